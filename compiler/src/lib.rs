@@ -1,0 +1,8 @@
+//! lfoc compiles robot-agnostic Learning-from-Observation task programs into timed joint
+//! trajectories. See ARCHITECTURE.md at the repository root for the tour: one module per
+//! pipeline stage, each a function from one named IR to the next.
+
+pub mod diag;
+pub mod geometry;
+pub mod span;
+pub mod world;

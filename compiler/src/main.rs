@@ -1,0 +1,3 @@
+fn main() {
+    println!("lfoc {}", env!("CARGO_PKG_VERSION"));
+}
