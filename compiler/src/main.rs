@@ -1,3 +1,5 @@
-fn main() {
-    println!("lfoc {}", env!("CARGO_PKG_VERSION"));
+//! The `lfoc` binary: all of it lives in `lfoc::cli`.
+
+fn main() -> std::process::ExitCode {
+    lfoc::cli::main()
 }

@@ -28,8 +28,13 @@ impl World for DiskWorld {
     #[allow(clippy::disallowed_methods)]
     fn read(&self, path: &Path) -> Result<String, FileError> {
         let bytes = std::fs::read(path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => FileError::NotFound { path: path.to_owned() },
-            _ => FileError::Io { path: path.to_owned(), reason: e.to_string() },
+            std::io::ErrorKind::NotFound => FileError::NotFound {
+                path: path.to_owned(),
+            },
+            _ => FileError::Io {
+                path: path.to_owned(),
+                reason: e.to_string(),
+            },
         })?;
         String::from_utf8(bytes).map_err(|e| FileError::NotUtf8 {
             path: path.to_owned(),
@@ -50,6 +55,8 @@ impl World for MemoryWorld {
             .iter()
             .find(|(p, _)| p == path)
             .map(|(_, text)| text.clone())
-            .ok_or_else(|| FileError::NotFound { path: path.to_owned() })
+            .ok_or_else(|| FileError::NotFound {
+                path: path.to_owned(),
+            })
     }
 }

@@ -1,0 +1,98 @@
+//! The command line. The CLI is the only module that reads or writes files, renders diagnostics
+//! and chooses exit codes: 0 ok, 1 diagnostics (the input is wrong), 2 usage (the command is).
+//! Each subcommand lives in its own file with its `Args` and a `run` returning an `Outcome`.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+mod check;
+mod fmt;
+mod robot;
+
+const EXAMPLES: &str = "\
+Examples:
+  lfoc check examples/place_on_plate.lfo
+  lfoc check --explain examples/shelf.lfo
+  lfoc fmt --check examples/*.lfo
+  lfoc compile --target fetch examples/place_on_plate.lfo
+  lfoc targets
+  lfoc fk --target nextage 0 -0.7 -1.4 -0.5 0 0";
+
+#[derive(Parser, Debug)]
+#[command(name = "lfoc", version, about = "Compile Learning-from-Observation task programs into robot joint trajectories", after_help = EXAMPLES)]
+pub struct Cli {
+    /// How to print diagnostics and reports.
+    #[arg(long, global = true, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// Readable text with labelled source snippets.
+    Human,
+    /// One JSON document on stdout, for editors and tools.
+    Json,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Parse and type-check task programs.
+    Check(check::Args),
+    /// Print task programs in canonical form.
+    Fmt(fmt::Args),
+    /// List the robot targets lfoc knows.
+    Targets(robot::TargetsArgs),
+    /// Forward kinematics of a target at a joint configuration.
+    Fk(robot::FkArgs),
+    /// Inverse kinematics of a target for a tool pose (or a CSV of poses).
+    Ik(robot::IkArgs),
+}
+
+/// How a subcommand ended; `main` turns it into the process exit code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    Ok,
+    /// The input had errors; they have been printed.
+    Diagnostics,
+    /// The command line was wrong; the message has been printed.
+    Usage,
+}
+
+impl From<Outcome> for ExitCode {
+    fn from(outcome: Outcome) -> ExitCode {
+        match outcome {
+            Outcome::Ok => ExitCode::SUCCESS,
+            Outcome::Diagnostics => ExitCode::from(1),
+            Outcome::Usage => ExitCode::from(2),
+        }
+    }
+}
+
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // clap prints help and version through the error path with exit code 0.
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let outcome = match &cli.command {
+        Command::Check(args) => check::run(args, cli.format),
+        Command::Fmt(args) => fmt::run(args, cli.format),
+        Command::Targets(args) => robot::targets(args, cli.format),
+        Command::Fk(args) => robot::fk(args, cli.format),
+        Command::Ik(args) => robot::ik(args, cli.format),
+    };
+    outcome.into()
+}
+
+/// Print a usage problem (a bad flag value, a missing file named on the command line).
+pub(crate) fn usage_error(message: impl std::fmt::Display) -> Outcome {
+    eprintln!("error: {message}");
+    Outcome::Usage
+}
