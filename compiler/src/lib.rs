@@ -5,5 +5,6 @@
 pub mod cli;
 pub mod diag;
 pub mod geometry;
+pub mod robot;
 pub mod span;
 pub mod world;
