@@ -2,6 +2,7 @@
 //! trajectories. See ARCHITECTURE.md at the repository root for the tour: one module per
 //! pipeline stage, each a function from one named IR to the next.
 
+pub mod checked;
 pub mod cli;
 pub mod diag;
 pub mod geometry;
