@@ -2,3 +2,4 @@
 //! No code here names a particular robot: a target is a URDF plus a manifest.
 
 pub mod chain;
+pub mod ik;
