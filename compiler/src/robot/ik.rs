@@ -25,7 +25,7 @@
 //!   the limits. Continuous joints without a range have no box: they are wrapped to (−π, π].
 //! - Restarts: an attempt stops when it converges, when `μ` grows beyond reach (no descent
 //!   direction: a local minimum of `E` at a limit or a singularity), when the cost fell by less
-//!   than a fifth over the last ten steps, or after a per-attempt cap. The next attempt starts at
+//!   than 30% over the last four steps, or after a per-attempt cap. The next attempt starts at
 //!   a configuration drawn uniformly from the box (continuous joints from [−π, π]) by a seeded
 //!   SplitMix64, so the same request always gives the same answer. The first attempt starts at
 //!   the caller's seed. Restarts continue within the [`IkBudget`] (iterations, restarts and an
@@ -182,6 +182,12 @@ const ROTATION_WEIGHT: f64 = 0.25;
 /// Sugihara's bias `w̄` in `λ = μ (E + w̄)`: keeps the system well posed at singularities.
 const DAMPING_BIAS: f64 = 1e-6;
 const MU_MAX: f64 = 1e6;
+/// An attempt that lowered its cost by less than 30% over the last 4 accepted steps is in a
+/// basin whose floor is not a solution (a local minimum, often against a limit): restarting is
+/// cheaper than crawling. Measured on the shared sets (BENCHMARKS.md), where windows of 4–5
+/// steps halve the Nextage p95 against 10, at an unchanged success rate.
+const STALL_WINDOW: usize = 4;
+const STALL_RATIO: f64 = 0.7;
 const MU_MIN: f64 = 1e-3;
 
 /// A solver for one chain, holding every buffer the iterations use (so `solve` allocates only
@@ -449,8 +455,8 @@ impl IkSolver {
                 }
             }
             accepted += 1;
-            if accepted % 10 == 0 {
-                if residual.cost > 0.8 * window_cost {
+            if accepted % STALL_WINDOW == 0 {
+                if residual.cost > STALL_RATIO * window_cost {
                     return (Attempt::Stalled, residual);
                 }
                 window_cost = residual.cost;
