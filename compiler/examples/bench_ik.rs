@@ -7,7 +7,8 @@
 //! For each set: cold solves from the README's mid-range seed and, where a warm-seed file
 //! exists, warm solves. A solve succeeds when its answer is within the joint limits and its
 //! tip, by the chain's own forward kinematics (`Chain::base_from_tip`, not the solver's
-//! kernel), is within 1e-5 m and 1e-4 rad of the target. Times are per solve, wall clock,
+//! kernel), is within 1e-5 m and 1e-4 rad of the target. The `unrch` rows time the error on
+//! 200 poses moved out of reach. Times are per solve, wall clock,
 //! over every target (failures included).
 
 use std::path::PathBuf;
@@ -140,5 +141,17 @@ fn main() {
                 poses_csv::parse_configurations(&warm_text, &names).expect("warm seeds parse");
             report(set, "warm", run(&chain, &rows, &|k| seeds[k].clone()));
         }
+        // Unreachable: the first 200 targets moved 2 m up, out of reach; every solve must end
+        // in an error (success 0%) within the default budget.
+        let far: Vec<poses_csv::PoseRow> = rows
+            .iter()
+            .take(200)
+            .map(|r| {
+                let mut r = r.clone();
+                r.base_from_tip.translation.vector.z += 2.0;
+                r
+            })
+            .collect();
+        report(set, "unrch", run(&chain, &far, &|_| cold.clone()));
     }
 }

@@ -125,15 +125,39 @@ fn unreachable_pose_is_an_error_with_the_residual() {
 
 #[test]
 fn small_budget_bounds_the_work() {
+    // Within reach, but not with the elbow confined to [-2, -1.5]: only the budget stops it.
+    let chain = ik_chains::fetch8();
+    let q_true = [0.2, 0.5, -0.4, 0.3, 1.2, -0.6, 0.9, 0.25];
+    let target = chain.base_from_tip(&q_true);
+    let seed = ik_chains::mid_range_seed(&chain);
+    let mut ranges = vec![(f64::NEG_INFINITY, f64::INFINITY); 8];
+    ranges[4] = (-2.0, -1.5);
+    let mut request = IkRequest::new(target, &seed);
+    request.ranges = Some(&ranges);
+    request.budget.max_iterations = 100;
+    let Err(IkError::NotReached {
+        iterations,
+        restarts,
+        ..
+    }) = ik::solve(&chain, &request)
+    else {
+        panic!("expected NotReached");
+    };
+    assert!(iterations <= 100, "{iterations}");
+    assert!(restarts > 0);
+}
+
+#[test]
+fn an_exhausted_time_budget_stops_after_the_first_attempt() {
     let chain = ik_chains::fetch8();
     let seed = ik_chains::mid_range_seed(&chain);
     let target = pose(Vec3::new(0.0, 0.0, 5.0), rpy(0.0, 0.0, 0.0));
     let mut request = IkRequest::new(target, &seed);
-    request.budget.max_iterations = 100;
-    let Err(IkError::NotReached { iterations, .. }) = ik::solve(&chain, &request) else {
+    request.budget.time = Some(std::time::Duration::ZERO);
+    let Err(IkError::NotReached { restarts, .. }) = ik::solve(&chain, &request) else {
         panic!("expected NotReached");
     };
-    assert!(iterations <= 100, "{iterations}");
+    assert_eq!(restarts, 0);
 }
 
 #[test]

@@ -29,7 +29,9 @@
 //!   a configuration drawn uniformly from the box (continuous joints from [−π, π]) by a seeded
 //!   SplitMix64, so the same request always gives the same answer. The first attempt starts at
 //!   the caller's seed. Restarts continue within the [`IkBudget`] (iterations, restarts and an
-//!   optional wall-clock limit); the best attempt is reported in [`IkError::NotReached`].
+//!   optional wall-clock limit); the best attempt is reported in [`IkError::NotReached`]. A
+//!   target outside the chain's reach sphere (`reach_bound`: link offsets and prismatic
+//!   travels summed from the first rotary joint) gets one attempt only, for the residual.
 //!
 //! Convergence is declared at [`IkTolerance`], by default ten times tighter than the 1e-5 m /
 //! 1e-4 rad of the benchmark (`../shared/bench/ik/README.md`), which a Gauss–Newton step near the
@@ -71,8 +73,8 @@ pub struct IkBudget {
 impl Default for IkBudget {
     fn default() -> Self {
         IkBudget {
-            max_iterations: 20_000,
-            max_restarts: 2_000,
+            max_iterations: 5_000,
+            max_restarts: 1_000,
             max_attempt_iterations: 60,
             time: None,
             random_seed: 0x1f0c_1c0d_e5ee_d5ed,
@@ -198,6 +200,9 @@ pub struct IkSolver {
     limits: Vec<(f64, f64)>,
     continuous: Vec<bool>,
     weights: Vector6<f64>,
+    /// The tip stays within `reach` (m) of `reach_center` (base frame); see [`reach_bound`].
+    reach_center: Vec3,
+    reach: f64,
     // Per-request state.
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -222,6 +227,7 @@ impl IkSolver {
             return Err(IkError::NoJoints);
         }
         let w = ROTATION_WEIGHT;
+        let (reach_center, reach) = reach_bound(chain);
         Ok(IkSolver {
             kernel: Kernel::new(chain),
             names: chain.joints.iter().map(|j| j.name.clone()).collect(),
@@ -232,6 +238,8 @@ impl IkSolver {
                 .map(|j| j.kind == JointKind::Continuous)
                 .collect(),
             weights: Vector6::new(w, w, w, 1.0, 1.0, 1.0),
+            reach_center,
+            reach,
             lower: vec![0.0; n],
             upper: vec![0.0; n],
             wrap: vec![false; n],
@@ -258,6 +266,9 @@ impl IkSolver {
         for i in 0..self.dof() {
             self.q[i] = self.project(i, request.seed[i]);
         }
+        // Beyond the reach bound no restart can help: one attempt (for the residual) is enough.
+        let out_of_reach =
+            (target_position - self.reach_center).norm() > self.reach + request.tolerance.position;
         let mut rng = SplitMix64::new(request.budget.random_seed);
         let mut best_cost = f64::INFINITY;
         let mut best_residual = None;
@@ -281,7 +292,8 @@ impl IkSolver {
                 });
             }
             let out_of_time = started.is_some_and(|(t0, limit)| t0.elapsed() >= limit);
-            if iterations >= request.budget.max_iterations
+            if out_of_reach
+                || iterations >= request.budget.max_iterations
                 || restarts >= request.budget.max_restarts
                 || out_of_time
             {
@@ -463,6 +475,38 @@ impl IkSolver {
             }
         }
     }
+}
+
+/// A sphere that contains every tip position: centred on the first rotary joint's axis point
+/// with the prismatic joints before it at mid-range; its radius adds their half-travel, the
+/// lengths of every later offset and the full travel of every later prismatic joint (rotations
+/// about an axis through the centre keep distances to it; the triangle inequality does the
+/// rest). A chain of prismatic joints only is centred at its tip at mid-range.
+fn reach_bound(chain: &Chain) -> (Vec3, f64) {
+    let mut base_from_link = Pose::identity();
+    let mut radius = 0.0;
+    let mut joints = chain.joints.iter();
+    let mut center = None;
+    for joint in joints.by_ref() {
+        base_from_link *= joint.parent_from_origin;
+        if joint.kind == JointKind::Prismatic {
+            let mid = 0.5 * (joint.lower + joint.upper);
+            base_from_link *= joint.motion(if mid.is_finite() { mid } else { 0.0 });
+            radius += 0.5 * (joint.upper - joint.lower);
+        } else {
+            center = Some(base_from_link.translation.vector);
+            break;
+        }
+    }
+    for joint in joints {
+        radius += joint.parent_from_origin.translation.vector.norm();
+        if joint.kind == JointKind::Prismatic {
+            radius += joint.lower.abs().max(joint.upper.abs());
+        }
+    }
+    radius += chain.last_from_tip.translation.vector.norm();
+    let center = center.unwrap_or((base_from_link * chain.last_from_tip).translation.vector);
+    (center, radius)
 }
 
 fn check_values(
