@@ -51,7 +51,7 @@ use nalgebra::Vector6;
 
 use crate::geometry::{Pose, Quat, Vec3};
 use crate::robot::chain::{Chain, JointKind};
-use kernel::{Frames, Kernel, Residual, Step};
+use kernel::{Bounds, Frames, Kernel, Residual, Step};
 use rng::SplitMix64;
 
 /// How far the solver may go before it gives up. Iterations count forward-kinematics
@@ -162,6 +162,8 @@ pub enum IkError {
         lower: f64,
         upper: f64,
     },
+    #[error("the target orientation is a quaternion of norm {norm}, not a unit quaternion")]
+    NotUnitQuaternion { norm: f64 },
     #[error("the chain has no movable joint")]
     NoJoints,
     #[error(
@@ -204,9 +206,7 @@ pub struct IkSolver {
     reach_center: Vec3,
     reach: f64,
     // Per-request state.
-    lower: Vec<f64>,
-    upper: Vec<f64>,
-    wrap: Vec<bool>,
+    bounds: Bounds,
     q: Vec<f64>,
     candidate: Vec<f64>,
     best: Vec<f64>,
@@ -240,9 +240,11 @@ impl IkSolver {
             weights: Vector6::new(w, w, w, 1.0, 1.0, 1.0),
             reach_center,
             reach,
-            lower: vec![0.0; n],
-            upper: vec![0.0; n],
-            wrap: vec![false; n],
+            bounds: Bounds {
+                lower: vec![0.0; n],
+                upper: vec![0.0; n],
+                wrap: vec![false; n],
+            },
             q: vec![0.0; n],
             candidate: vec![0.0; n],
             best: vec![0.0; n],
@@ -308,10 +310,10 @@ impl IkSolver {
             }
             restarts += 1;
             for i in 0..self.dof() {
-                self.q[i] = if self.wrap[i] {
+                self.q[i] = if self.bounds.wrap[i] {
                     rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
                 } else {
-                    rng.uniform(self.lower[i], self.upper[i])
+                    rng.uniform(self.bounds.lower[i], self.bounds.upper[i])
                 };
             }
         }
@@ -332,12 +334,8 @@ impl IkSolver {
                 });
             }
         }
-        if r.norm() < 1e-9 {
-            return Err(IkError::NotFinite {
-                what: "target orientation (a zero quaternion)",
-                index: 3,
-                value: 0.0,
-            });
+        if (r.norm() - 1.0).abs() > 1e-6 {
+            return Err(IkError::NotUnitQuaternion { norm: r.norm() });
         }
         check_values("seed", request.seed, n, |v| v.is_finite())?;
         if let Some(ranges) = request.ranges {
@@ -376,18 +374,18 @@ impl IkSolver {
             let bounded = a.is_finite() && b.is_finite();
             // A continuous joint without a range has no box and wraps; with one, the range is
             // its box. A limited joint with an infinite bound (a malformed chain) gets ±π.
-            self.wrap[i] = self.continuous[i] && !bounded;
-            (self.lower[i], self.upper[i]) = if bounded { (a, b) } else { (-pi, pi) };
+            self.bounds.wrap[i] = self.continuous[i] && !bounded;
+            (self.bounds.lower[i], self.bounds.upper[i]) = if bounded { (a, b) } else { (-pi, pi) };
         }
         Ok(())
     }
 
     /// Bring a value of joint `i` into its box (clip) or onto (−π, π] (wrap).
     fn project(&self, i: usize, value: f64) -> f64 {
-        if self.wrap[i] {
+        if self.bounds.wrap[i] {
             wrap_angle(value)
         } else {
-            value.clamp(self.lower[i], self.upper[i])
+            value.clamp(self.bounds.lower[i], self.bounds.upper[i])
         }
     }
 
@@ -433,8 +431,7 @@ impl IkSolver {
                     &self.weights,
                     lambda,
                     &self.q,
-                    &self.lower,
-                    &self.upper,
+                    &self.bounds,
                 );
                 if !ok {
                     return (Attempt::Stalled, residual);

@@ -133,6 +133,14 @@ pub(super) fn residual(
     }
 }
 
+/// The box of one request: per joint, `lower ≤ q ≤ upper`, or (`wrap`) a continuous joint
+/// kept in (−π, π] whose `lower`/`upper` of ∓π only serve to sample restarts.
+pub(super) struct Bounds {
+    pub(super) lower: Vec<f64>,
+    pub(super) upper: Vec<f64>,
+    pub(super) wrap: Vec<bool>,
+}
+
 /// Scratch space for one step.
 pub(super) struct Step {
     /// The geometric Jacobian's columns `[ω; v]`, one per joint.
@@ -173,15 +181,15 @@ pub(super) fn jacobian(kernel: &Kernel, frames: &Frames, step: &mut Step) {
 /// `Δq = Jᵀ (J Jᵀ + λ W_E⁻¹)⁻¹ e` (a 6×6 Cholesky whatever the DOF), first with every joint
 /// free; a joint that sits on a bound and whose step points out of the box is pinned (its
 /// column removed) and the step recomputed, a small active-set loop. What still leaves the box
-/// afterwards is clipped by the caller. Returns false when the system is not positive definite.
+/// afterwards is clipped by the caller (wrapping joints are never pinned). Returns false when
+/// the system is not positive definite.
 pub(super) fn damped_step(
     step: &mut Step,
     residual: &Residual,
     weights: &Vector6<f64>,
     lambda: f64,
     q: &[f64],
-    lower: &[f64],
-    upper: &[f64],
+    bounds: &Bounds,
 ) -> bool {
     let n = step.columns.len();
     step.free.iter_mut().for_each(|f| *f = true);
@@ -200,6 +208,8 @@ pub(super) fn damped_step(
         };
         let y = cholesky.solve(&residual.twist);
         let mut pinned_any = false;
+        // Six per-joint arrays in step: indexing reads better than a six-way zip.
+        #[allow(clippy::needless_range_loop)]
         for i in 0..n {
             if !step.free[i] {
                 step.dq[i] = 0.0;
@@ -207,9 +217,10 @@ pub(super) fn damped_step(
             }
             let d = step.columns[i].dot(&y);
             step.dq[i] = d;
-            let at_lower = q[i] <= lower[i] && d < 0.0;
-            let at_upper = q[i] >= upper[i] && d > 0.0;
-            if at_lower || at_upper {
+            // A wrapping joint has no bound: ±π is where it wraps, not a limit.
+            let at_lower = q[i] <= bounds.lower[i] && d < 0.0;
+            let at_upper = q[i] >= bounds.upper[i] && d > 0.0;
+            if !bounds.wrap[i] && (at_lower || at_upper) {
                 step.free[i] = false;
                 pinned_any = true;
             }
