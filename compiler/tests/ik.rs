@@ -206,6 +206,14 @@ fn non_finite_input_is_rejected_up_front() {
         "{err:?}"
     );
 
+    let mut scaled = good;
+    scaled.rotation = lfoc::geometry::Quat::new_unchecked(good.rotation.into_inner() * 2.0);
+    let err = ik::solve(&chain, &IkRequest::new(scaled, &seed)).unwrap_err();
+    assert!(
+        matches!(err, IkError::NotUnitQuaternion { norm } if (norm - 2.0).abs() < 1e-12),
+        "{err:?}"
+    );
+
     let err = ik::solve(&chain, &IkRequest::new(good, &seed[..3])).unwrap_err();
     assert_eq!(
         err,
