@@ -5,7 +5,9 @@
 pub mod checked;
 pub mod cli;
 pub mod diag;
+pub mod expand;
 pub mod geometry;
+pub mod plan;
 pub mod robot;
 pub mod span;
 pub mod world;
