@@ -283,7 +283,11 @@ impl HandPlan {
             Laterality::Left => "left",
             Laterality::Right => "right",
         };
-        let _ = writeln!(out, "hand-plan hand={} side={side}", self.hand_model);
+        let _ = writeln!(
+            out,
+            "hand-plan hand={} side={side} units=m,rad quaternion=xyzw",
+            self.hand_model
+        );
         let _ = writeln!(
             out,
             "initial posture={} laban={} start={}",
@@ -401,11 +405,30 @@ fn grasped_text(g: Grasped) -> String {
     }
 }
 
+/// The ITES label of a Labanotation cell (`forward_low`, `place_high`; lfo_theory.md §3.2).
 fn laban_text(d: LabanDirection) -> String {
+    const AZIMUTHS: [&str; 8] = [
+        "forward",
+        "leftforward",
+        "left",
+        "leftbackward",
+        "backward",
+        "rightbackward",
+        "right",
+        "rightforward",
+    ];
     match d {
-        LabanDirection::PlaceHigh => "place-high".to_string(),
-        LabanDirection::PlaceLow => "place-low".to_string(),
-        LabanDirection::Cell { azimuth, level } => format!("a{azimuth}l{level}"),
+        LabanDirection::PlaceHigh => "place_high".to_string(),
+        LabanDirection::PlaceLow => "place_low".to_string(),
+        LabanDirection::Cell { azimuth, level } => {
+            let level = match level {
+                l if l < 0 => "low",
+                0 => "middle",
+                _ => "high",
+            };
+            let azimuth = AZIMUTHS.get(azimuth as usize).copied().unwrap_or("unknown");
+            format!("{azimuth}_{level}")
+        }
     }
 }
 
