@@ -970,14 +970,54 @@ fn hand_model_must_match() {
 fn program_must_start_by_placing_the_hand() {
     let mut program = place_on_plate();
     program.tasks.remove(0);
-    // Without the grasp, the checker's states hold nothing: the first task cannot start.
-    for t in &mut program.tasks {
-        t.before.held = None;
+    // As if the box had been in the hand from the start: the lift has nowhere to start from.
+    program.tasks[0].before.held = None;
+    program.tasks[0].after.held = None;
+    match error_of(&program) {
+        ExpandErrorKind::NoHandPose { primitive } => assert_eq!(primitive, "translate"),
+        other => panic!("{other:?}"),
     }
-    assert!(matches!(
-        error_of(&program),
-        ExpandErrorKind::HeldMismatch { .. } | ExpandErrorKind::NoHandPose { .. }
-    ));
+}
+
+#[test]
+fn lowering_constants_are_data() {
+    // The same place with 6 mm steps from 2.5 cm short: five goals, the last one shorter.
+    let mut skills = standard();
+    skills
+        .extend_from_toml(
+            "place.toml",
+            r#"[skills.ptg13]
+steps = [{ primitive = "guarded_place", face = [0.0, 0.0, 1.0], short = 0.025, step = 0.006, max_steps = 10, stop = "contact" }]"#,
+        )
+        .unwrap();
+    let plan = expand(&place_on_plate(), &skills, &hand()).unwrap();
+    let Motion::Guarded(g) = &segments_of(&plan, 3)[1].motion else {
+        panic!("not guarded")
+    };
+    let heights: Vec<f64> = g.steps.iter().map(|p| position(p).z).collect();
+    let expected = [0.084, 0.078, 0.072, 0.066, 0.065];
+    for (h, e) in heights.iter().zip(expected) {
+        assert!((h - e).abs() < 1e-12, "{heights:?}");
+    }
+    assert_eq!(heights.len(), 5);
+    assert!((g.max_travel - 0.06).abs() < 1e-12);
+    // Too few steps allowed for the distance is an error with the numbers.
+    skills
+        .extend_from_toml(
+            "place.toml",
+            r#"[skills.ptg13]
+steps = [{ primitive = "guarded_place", face = [0.0, 0.0, 1.0], short = 0.025, step = 0.006, max_steps = 3, stop = "contact" }]"#,
+        )
+        .unwrap();
+    let err = expand(&place_on_plate(), &skills, &hand()).unwrap_err();
+    assert_eq!(
+        *err.kind,
+        ExpandErrorKind::TooManySteps {
+            steps: 5,
+            step: 0.006,
+            max_steps: 3
+        }
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
