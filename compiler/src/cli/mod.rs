@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 mod check;
 mod fmt;
+mod ik;
 mod robot;
 
 const EXAMPLES: &str = "\
@@ -48,7 +49,7 @@ pub enum Command {
     /// Forward kinematics of a target at a joint configuration.
     Fk(robot::FkArgs),
     /// Inverse kinematics of a target for a tool pose (or a CSV of poses).
-    Ik(robot::IkArgs),
+    Ik(ik::IkArgs),
 }
 
 /// How a subcommand ended; `main` turns it into the process exit code.
@@ -86,7 +87,7 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => fmt::run(args, cli.format),
         Command::Targets(args) => robot::targets(args, cli.format),
         Command::Fk(args) => robot::fk(args, cli.format),
-        Command::Ik(args) => robot::ik(args, cli.format),
+        Command::Ik(args) => ik::run(args, cli.format),
     };
     outcome.into()
 }
