@@ -231,6 +231,29 @@ pub enum UrdfError {
     },
 }
 
+impl UrdfError {
+    /// A stable short name of the error kind, for tests and JSON output.
+    pub fn code(&self) -> &'static str {
+        match self {
+            UrdfError::File(_) => "file",
+            UrdfError::Malformed { .. } => "malformed",
+            UrdfError::NonFinite { .. } => "non-finite",
+            UrdfError::NonPositive { .. } => "non-positive",
+            UrdfError::Duplicate { .. } => "duplicate",
+            UrdfError::MissingLink { .. } => "missing-link",
+            UrdfError::DanglingJoint { .. } => "dangling-joint",
+            UrdfError::Branching { .. } => "branching",
+            UrdfError::Cycle { .. } => "cycle",
+            UrdfError::NotConnected { .. } => "not-connected",
+            UrdfError::MissingLimit { .. } => "missing-limit",
+            UrdfError::Unsupported { .. } => "unsupported-joint",
+            UrdfError::MimicInChain { .. } => "mimic-in-chain",
+            UrdfError::ZeroAxis { .. } => "zero-axis",
+            UrdfError::NotHeld { .. } => "not-held",
+        }
+    }
+}
+
 /// Read and parse a URDF file through `world`.
 pub fn load(world: &dyn World, path: &Path, search: &SearchPath) -> Result<Robot, UrdfError> {
     let text = world.read(path)?;
