@@ -160,7 +160,17 @@ fn check_configuration(target: &Target, q: &[f64]) -> Option<Diagnostic> {
         );
     }
     for (i, (joint, &v)) in target.chain.joints.iter().zip(q).enumerate() {
-        if !v.is_finite() || v < joint.lower || v > joint.upper {
+        if !v.is_finite() {
+            return Some(Diagnostic::error(
+                "lfoc::fk::not-finite",
+                format!(
+                    "value {} for {} is {v}, not a finite number",
+                    i + 1,
+                    joint.name
+                ),
+            ));
+        }
+        if v < joint.lower || v > joint.upper {
             return Some(
                 Diagnostic::error(
                     "lfoc::fk::out-of-range",

@@ -690,25 +690,24 @@ impl Robot {
             if root != base_root {
                 continue; // A separate tree: nothing places it relative to the robot.
             }
-            let placed = match path
+            // The nearest joint (walking up) whose parent lies on the chain anchors the link.
+            let anchor = path
                 .iter()
-                .position(|&j| on_chain.contains_key(self.joints[j].parent.as_str()))
-            {
-                _ if on_chain.contains_key(link.name.as_str()) => on_chain[link.name.as_str()],
-                Some(k) => {
-                    let (frame, frame_from_anchor) = on_chain[self.joints[path[k]].parent.as_str()];
-                    (
-                        frame,
-                        frame_from_anchor * self.held_pose(&path[..=k], &link.name, held)?,
-                    )
-                }
-                None => {
-                    // Above or beside the base: go up to the root and back down to the base.
-                    let (base_path, _) = self.path_to_root(base)?;
-                    let root_from_base = self.held_pose(&base_path, &link.name, held)?;
-                    let root_from_link = self.held_pose(&path, &link.name, held)?;
-                    (0, root_from_base.inverse() * root_from_link)
-                }
+                .position(|&j| on_chain.contains_key(self.joints[j].parent.as_str()));
+            let placed = if let Some(&on) = on_chain.get(link.name.as_str()) {
+                on
+            } else if let Some(k) = anchor {
+                let (frame, frame_from_anchor) = on_chain[self.joints[path[k]].parent.as_str()];
+                (
+                    frame,
+                    frame_from_anchor * self.held_pose(&path[..=k], &link.name, held)?,
+                )
+            } else {
+                // Above or beside the base: go up to the root and back down to the base.
+                let (base_path, _) = self.path_to_root(base)?;
+                let root_from_base = self.held_pose(&base_path, &link.name, held)?;
+                let root_from_link = self.held_pose(&path, &link.name, held)?;
+                (0, root_from_base.inverse() * root_from_link)
             };
             bodies.push(Body {
                 link: link.name.clone(),
