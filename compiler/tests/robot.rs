@@ -697,6 +697,10 @@ fn laban_ranges_keep_the_arm_in_its_cells() {
     for name in ["fetch", "nextage"] {
         let t = target(name);
         let ranges = t.laban_ranges();
+        println!(
+            "{name}: {} (upper arm, forearm) pairs with ranges",
+            ranges.boxes.len()
+        );
         assert!(
             ranges.boxes.len() >= 40,
             "{name}: only {} reachable pairs",
@@ -728,6 +732,7 @@ fn laban_ranges_keep_the_arm_in_its_cells() {
                 .or_insert(0) += 1;
         }
         let covered = seen.get(&true).copied().unwrap_or(0);
+        println!("{name}: {covered} of 2000 random configurations fall in a pair with ranges");
         assert!(
             covered >= 1900,
             "{name}: {covered} of 2000 random configurations fall in a pair with ranges"
