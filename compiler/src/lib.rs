@@ -7,4 +7,6 @@ pub mod diag;
 pub mod geometry;
 pub mod robot;
 pub mod span;
+pub mod timing;
+pub mod trajectory;
 pub mod world;
