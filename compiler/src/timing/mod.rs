@@ -15,9 +15,10 @@
 //!    Based on Reachability Analysis", IEEE T-RO 34(3), 2018) on a grid of `GRID_PER_SEGMENT`
 //!    intervals per waypoint segment, with `ṡ` forced to zero at the ends and at stops. Unlike
 //!    TOPP-RA proper, each interval's acceleration is constrained at both of its ends and the
-//!    velocity over its whole length; an exact pass over every interval (joint acceleration is
-//!    a quadratic in `s` there) then rescales time uniformly if anything is still exceeded, so
-//!    the limits hold everywhere, not only at gridpoints.
+//!    velocity over its whole length; the exact maximum inside every interval (joint
+//!    acceleration is a quadratic in `s` there) tightens the intervals that exceed it for a
+//!    re-solve, and a final pass rescales time uniformly if anything is still exceeded, so the
+//!    limits hold everywhere, not only at gridpoints.
 //! 4. **Trajectory.** On each grid interval `s(t)` is quadratic, so `q(s(t))` is a degree-6
 //!    polynomial in time; these form the pieces of `trajectory::Trajectory`.
 //!

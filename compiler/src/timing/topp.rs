@@ -18,10 +18,15 @@
 //! bounds on `u` are linear in `x`, the gap `min upper(x) - max lower(x)` is concave, and a
 //! Newton iteration from the right on its active pieces finds the largest feasible `x` in a few
 //! steps. The forward pass is greedy: the largest admissible `u` that stays controllable, which
-//! is time-optimal for the discretised problem. The safety pass then finds the exact largest
-//! acceleration inside every interval (a quadratic in `s`) and, if any limit is exceeded by
-//! rounding or curvature between the ends, slows the whole trajectory uniformly: scaling time by
-//! `k` divides accelerations by `k²` along the same path, so the result is limit-safe exactly.
+//! is time-optimal for the discretised problem.
+//!
+//! Between its ends an interval's joint acceleration is a quadratic in `s` whose vertex can
+//! exceed the limit slightly. A refinement finds the exact maximum on every interval and, where
+//! it exceeds a limit by a factor `e`, shrinks that interval's acceleration bounds by `1/e` and
+//! solves again (`REFINE_ROUNDS` times; tightening only shrinks controllable sets, so each
+//! backward pass starts from the previous one). A final safety pass slows the whole trajectory
+//! uniformly by whatever excess remains: scaling time by `k` divides accelerations by `k²`
+//! along the same path, so the result is limit-safe exactly, not only at gridpoints.
 
 use super::path::{Path, Segment};
 use super::{JointLimits, TimingError};
@@ -30,6 +35,8 @@ use super::{JointLimits, TimingError};
 /// cannot push a sample over a limit.
 const MARGIN: f64 = 1e-7;
 const NEWTON_STEPS: usize = 64;
+/// Re-solves after tightening the intervals whose interior acceleration exceeds a limit.
+const REFINE_ROUNDS: usize = 2;
 
 /// The solved time law on the grid.
 pub(crate) struct Profile {
@@ -41,23 +48,35 @@ pub(crate) struct Profile {
     pub u: Vec<f64>,
 }
 
-/// A bound `u <= p + r x` (upper) or `u >= p + r x` (lower) on one interval, from a linear
-/// constraint `alpha u + beta x <= c` with `alpha != 0`.
+/// The two bounds `-p + r x <= u <= p + r x` that one acceleration constraint
+/// `|alpha u + beta x| <= a` puts on `u` (`p = a / |alpha|`, `r = -beta / alpha`).
 #[derive(Clone, Copy)]
-struct Bound {
+struct Band {
     p: f64,
     r: f64,
-    upper: bool,
 }
 
-/// One grid interval: where it lies on the path, its bounds on `u` (a range of
-/// `Intervals::bounds`) and the cap on `x` from constraints that do not involve `u`.
+/// One grid interval: where it lies on the path, its bands (a range of `Grid::bands`) and the
+/// cap on `x` from constraints that do not involve `u` (a joint with `q' = 0` there).
 struct Interval<'a> {
     segment: &'a Segment,
     sigma: f64,
     delta: f64,
-    bounds: std::ops::Range<usize>,
+    bands: std::ops::Range<usize>,
     x_cap: f64,
+}
+
+struct Grid<'a> {
+    intervals: Vec<Interval<'a>>,
+    bands: Vec<Band>,
+    /// `max |q'_j|` over interval `i`, at `i * dof + j`.
+    slopes: Vec<f64>,
+}
+
+impl Grid<'_> {
+    fn bands(&self, i: usize) -> &[Band] {
+        &self.bands[self.intervals[i].bands.clone()]
+    }
 }
 
 pub(crate) fn solve(
@@ -66,11 +85,25 @@ pub(crate) fn solve(
     limits: &[JointLimits],
     per_segment: usize,
 ) -> Result<Profile, TimingError> {
-    let (intervals, bounds) = intervals(path, limits, per_segment);
-    let x_max = velocity_bounds(&intervals, stops, limits, per_segment);
-    let beta = backward(&intervals, &bounds, &x_max);
-    let (mut x, mut u) = forward(&intervals, &bounds, &beta);
-    let k2 = safety_scale(&intervals, &x, &u, limits);
+    let mut grid = grid(path, limits, per_segment);
+    let x_max = velocity_bounds(&grid, stops, limits, per_segment);
+    // Tightening only shrinks controllable sets, so each round's β is a valid start for the next.
+    let mut beta = x_max;
+    let mut round = 0;
+    let (mut x, mut u, excess) = loop {
+        beta = backward(&grid, &beta);
+        let (x, u) = forward(&grid, &beta);
+        let excess = acceleration_excess(&grid, &x, &u, limits);
+        round += 1;
+        if round > REFINE_ROUNDS || excess.iter().all(|&e| e <= 1.0 + 1e-9) {
+            break (x, u, excess);
+        }
+        tighten(&mut grid, &excess);
+    };
+    let k2 = excess
+        .iter()
+        .copied()
+        .fold(velocity_excess(&grid, &x, limits), f64::max);
     if k2 > 1.0 {
         x.iter_mut().for_each(|x| *x /= k2);
         u.iter_mut().for_each(|u| *u /= k2);
@@ -83,18 +116,16 @@ pub(crate) fn solve(
     Ok(Profile { per_segment, x, u })
 }
 
-fn intervals<'a>(
-    path: &'a Path,
-    limits: &[JointLimits],
-    m: usize,
-) -> (Vec<Interval<'a>>, Vec<Bound>) {
-    let mut out = Vec::with_capacity(path.segments.len() * m);
-    let mut bounds = Vec::with_capacity(path.segments.len() * m * 4 * limits.len());
+fn grid<'a>(path: &'a Path, limits: &[JointLimits], m: usize) -> Grid<'a> {
+    let count = path.segments.len() * m;
+    let mut intervals = Vec::with_capacity(count);
+    let mut bands = Vec::with_capacity(count * 2 * limits.len());
+    let mut slopes = Vec::with_capacity(count * limits.len());
     for segment in &path.segments {
         let delta = segment.h / m as f64;
         for step in 0..m {
             let sigma = step as f64 * delta;
-            let first = bounds.len();
+            let first = bands.len();
             let mut x_cap = f64::INFINITY;
             for (j, lim) in limits.iter().enumerate() {
                 let a = lim.acceleration * (1.0 - MARGIN);
@@ -106,41 +137,39 @@ fn intervals<'a>(
                         if beta != 0.0 {
                             x_cap = x_cap.min(a / beta.abs());
                         }
-                        continue;
+                    } else {
+                        bands.push(Band {
+                            p: a / alpha.abs(),
+                            r: -beta / alpha,
+                        });
                     }
-                    let (p, r) = (a / alpha.abs(), -beta / alpha);
-                    bounds.push(Bound { p, r, upper: true });
-                    bounds.push(Bound {
-                        p: -p,
-                        r,
-                        upper: false,
-                    });
                 }
+                slopes.push(segment.max_abs_slope(j, sigma, sigma + delta));
             }
-            out.push(Interval {
+            intervals.push(Interval {
                 segment,
                 sigma,
                 delta,
-                bounds: first..bounds.len(),
+                bands: first..bands.len(),
                 x_cap,
             });
         }
     }
-    (out, bounds)
+    Grid {
+        intervals,
+        bands,
+        slopes,
+    }
 }
 
 /// The largest `x` at every gridpoint allowed by the velocity limits on both adjacent intervals,
 /// and zero at the ends and at stops.
-fn velocity_bounds(
-    intervals: &[Interval],
-    stops: &[bool],
-    limits: &[JointLimits],
-    m: usize,
-) -> Vec<f64> {
-    let mut x_max = vec![f64::INFINITY; intervals.len() + 1];
-    for (i, iv) in intervals.iter().enumerate() {
+fn velocity_bounds(grid: &Grid, stops: &[bool], limits: &[JointLimits], m: usize) -> Vec<f64> {
+    let dof = limits.len();
+    let mut x_max = vec![f64::INFINITY; grid.intervals.len() + 1];
+    for i in 0..grid.intervals.len() {
         for (j, lim) in limits.iter().enumerate() {
-            let slope = iv.segment.max_abs_slope(j, iv.sigma, iv.sigma + iv.delta);
+            let slope = grid.slopes[i * dof + j];
             if slope > 0.0 {
                 let bound = (lim.velocity * (1.0 - MARGIN) / slope).powi(2);
                 x_max[i] = x_max[i].min(bound);
@@ -156,78 +185,166 @@ fn velocity_bounds(
     x_max
 }
 
-/// The tightest lower and upper bound on `u` at `x`, each as `(value, p, r)`, including the
-/// landing condition `0 <= x + 2Δu <= beta_next`.
-fn u_range(bounds: &[Bound], delta: f64, beta_next: f64, x: f64) -> ([f64; 3], [f64; 3]) {
+/// The tightest lower and upper bound on `u` at `x`, each as `[value, p, r]` of its line
+/// `u = p + r x`, including the landing condition `0 <= x + 2Δu <= beta_next`.
+fn u_range(bands: &[Band], delta: f64, beta_next: f64, x: f64) -> ([f64; 3], [f64; 3]) {
     let inv = 1.0 / (2.0 * delta);
     let mut lower = [-x * inv, 0.0, -inv];
     let mut upper = [(beta_next - x) * inv, beta_next * inv, -inv];
-    for b in bounds {
-        let value = b.p + b.r * x;
-        if b.upper {
-            if value < upper[0] {
-                upper = [value, b.p, b.r];
-            }
-        } else if value > lower[0] {
-            lower = [value, b.p, b.r];
+    for b in bands {
+        let rx = b.r * x;
+        if b.p + rx < upper[0] {
+            upper = [b.p + rx, b.p, b.r];
+        }
+        if rx - b.p > lower[0] {
+            lower = [rx - b.p, -b.p, b.r];
         }
     }
     (lower, upper)
 }
 
-fn backward(intervals: &[Interval], bounds: &[Bound], x_max: &[f64]) -> Vec<f64> {
-    let n = intervals.len();
+/// Controllable sets `[0, β_i]`, searching each `β_i` downwards from `start[i]`, which must be
+/// at least the true value (the velocity bound, or the β of a looser solve).
+fn backward(grid: &Grid, start: &[f64]) -> Vec<f64> {
+    let n = grid.intervals.len();
     let mut beta = vec![0.0; n + 1];
     for i in (0..n).rev() {
-        let iv = &intervals[i];
-        let bounds = &bounds[iv.bounds.clone()];
-        let mut x = x_max[i].min(iv.x_cap).min(1e12);
+        let iv = &grid.intervals[i];
+        let bands = grid.bands(i);
+        let mut x = start[i].min(iv.x_cap).min(1e12);
         for _ in 0..NEWTON_STEPS {
-            let (lower, upper) = u_range(bounds, iv.delta, beta[i + 1], x);
+            let (lower, upper) = u_range(bands, iv.delta, beta[i + 1], x);
             if lower[0] <= upper[0] + 1e-12 * (1.0 + upper[0].abs()) {
                 break;
             }
             // The active lines cross where the gap closes; concavity puts that at or right of
-            // the true boundary, so the iteration decreases monotonically towards it.
+            // the true boundary, so the iteration decreases monotonically towards it. When the
+            // gap is at rounding level the step makes no progress: keep `x` (the safety pass
+            // absorbs the rounding). Parallel lines cannot occur while x = 0 is feasible, so if
+            // they do, fall back to rest.
             let next = (upper[1] - lower[1]) / (lower[2] - upper[2]);
-            x = if next.is_finite() && next < x {
-                next.max(0.0)
-            } else {
-                0.0
-            };
+            if !next.is_finite() {
+                x = 0.0;
+                break;
+            }
+            if next >= x {
+                break;
+            }
+            x = next.max(0.0);
         }
         beta[i] = x;
     }
     beta
 }
 
-fn forward(intervals: &[Interval], bounds: &[Bound], beta: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let n = intervals.len();
+/// The greedy forward pass with a one-step look-ahead. Greedy (largest `x_{i+1}`) is optimal
+/// while the largest speed reachable from a gridpoint grows with the speed there. Near a joint's
+/// turning point (`q'_j ≈ 0`, `q''_j ≠ 0`) it need not: arriving too fast forces the next
+/// interval to brake hard, down to rest at worst. So when the next interval's reach decreases at
+/// the greedy choice, arrive instead at the speed that maximises that reach.
+fn forward(grid: &Grid, beta: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let n = grid.intervals.len();
     let mut x = vec![0.0; n + 1];
     let mut u = vec![0.0; n];
-    for (i, iv) in intervals.iter().enumerate() {
-        let (_, upper) = u_range(&bounds[iv.bounds.clone()], iv.delta, beta[i + 1], x[i]);
-        let next = (x[i] + 2.0 * iv.delta * upper[0]).clamp(0.0, beta[i + 1]);
+    for (i, iv) in grid.intervals.iter().enumerate() {
+        let (lower, upper) = u_range(grid.bands(i), iv.delta, beta[i + 1], x[i]);
+        let reach = |u: f64| (x[i] + 2.0 * iv.delta * u).clamp(0.0, beta[i + 1]);
+        let (slowest, mut next) = (reach(lower[0]), reach(upper[0]));
+        if let Some(ahead) = grid.intervals.get(i + 1) {
+            next = best_arrival(grid.bands(i + 1), ahead.delta, beta[i + 2], slowest, next);
+        }
         x[i + 1] = next;
         u[i] = (next - x[i]) / (2.0 * iv.delta);
     }
     (x, u)
 }
 
-/// The square of the uniform time scale that brings every exact interval maximum within the
-/// limits (1 when nothing is exceeded).
-fn safety_scale(intervals: &[Interval], x: &[f64], u: &[f64], limits: &[JointLimits]) -> f64 {
+/// The arrival `x ∈ [lo, hi]` that maximises the next interval's reach
+/// `h(x) = x + 2Δ min(upper bounds on u at x)` (the landing bound included): `hi` when `h` is
+/// still non-decreasing there, else the crossing of the active falling line with the lowest
+/// rising one, found by walking left along the active lines of the concave `h`.
+fn best_arrival(bands: &[Band], delta: f64, beta_next: f64, lo: f64, hi: f64) -> f64 {
+    // Each upper bound `u <= p + r x` gives a reach line `h = 2Δp + (1 + 2Δr) x`; the landing
+    // bound gives the constant `beta_next`. Returns the lowest falling and rising lines at `x`,
+    // each as `[value, intercept, slope]`.
+    let active = |x: f64| {
+        let mut falling = [f64::INFINITY, 0.0, 0.0];
+        let mut rising = [beta_next, beta_next, 0.0];
+        for b in bands {
+            let (c, m) = (2.0 * delta * b.p, 1.0 + 2.0 * delta * b.r);
+            let h = c + m * x;
+            let lowest = if m < 0.0 { &mut falling } else { &mut rising };
+            if h < lowest[0] {
+                *lowest = [h, c, m];
+            }
+        }
+        (falling, rising)
+    };
+    let mut x = hi;
+    for _ in 0..NEWTON_STEPS {
+        let (falling, rising) = active(x);
+        if falling[0] >= rising[0] {
+            return x;
+        }
+        // Left of `x` the falling line rises and the rising one falls: they cross at `x' < x`.
+        let cross = (rising[1] - falling[1]) / (falling[2] - rising[2]);
+        if cross.is_nan() || cross >= x {
+            return x;
+        }
+        if cross <= lo {
+            return lo;
+        }
+        x = cross;
+    }
+    x
+}
+
+/// Per interval, the largest ratio of exact interior |acceleration| to its (margined) limit
+/// over all joints (at least 1).
+fn acceleration_excess(grid: &Grid, x: &[f64], u: &[f64], limits: &[JointLimits]) -> Vec<f64> {
+    grid.intervals
+        .iter()
+        .enumerate()
+        .map(|(i, iv)| {
+            limits
+                .iter()
+                .enumerate()
+                .map(|(j, lim)| {
+                    let a = lim.acceleration * (1.0 - MARGIN);
+                    max_abs_acceleration(iv, j, x[i], u[i]) / a
+                })
+                .fold(1.0, f64::max)
+        })
+        .collect()
+}
+
+/// The square of the largest ratio of |velocity| to its limit anywhere (at least 1): `x` is
+/// linear on an interval, so its larger end with the exact largest `|q'|` bounds it.
+fn velocity_excess(grid: &Grid, x: &[f64], limits: &[JointLimits]) -> f64 {
+    let dof = limits.len();
     let mut k2: f64 = 1.0;
-    for (i, iv) in intervals.iter().enumerate() {
+    for i in 0..grid.intervals.len() {
         let x_high = x[i].max(x[i + 1]);
         for (j, lim) in limits.iter().enumerate() {
-            let slope = iv.segment.max_abs_slope(j, iv.sigma, iv.sigma + iv.delta);
+            let slope = grid.slopes[i * dof + j];
             k2 = k2.max(slope * slope * x_high / (lim.velocity * lim.velocity));
-            let acc = max_abs_acceleration(iv, j, x[i], u[i]);
-            k2 = k2.max(acc / (lim.acceleration * (1.0 - MARGIN)));
         }
     }
     k2
+}
+
+/// Shrink the acceleration bands of every interval whose exact interior maximum exceeds a limit
+/// by the excess, so that the next solve keeps it inside. `p` and the u-free cap are
+/// proportional to the limit; the slopes `r` are not.
+fn tighten(grid: &mut Grid, excess: &[f64]) {
+    for (iv, &e) in grid.intervals.iter_mut().zip(excess) {
+        if e > 1.0 + 1e-9 {
+            grid.bands[iv.bands.clone()]
+                .iter_mut()
+                .for_each(|b| b.p /= e);
+            iv.x_cap /= e;
+        }
+    }
 }
 
 /// Exact `max |q'(s) u + q''(s) x(s)|` over one interval: a quadratic in the local parameter.
