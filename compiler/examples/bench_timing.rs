@@ -121,4 +121,19 @@ fn main() {
     println!("worst sampled |velocity|/limit at 1 ms: {worst_v:.6}");
     println!("worst sampled |acceleration|/limit at 1 ms: {worst_a:.6}");
     println!("largest waypoint miss: {worst_pass:.3e}");
+
+    // For comparison with Ruckig's stop-and-go figure (45.93 s, jerk-limited): every waypoint a
+    // stop, velocity and acceleration limits only.
+    let stop_and_go: Vec<Waypoint> = path
+        .iter()
+        .map(|wp| Waypoint {
+            q: wp.q.clone(),
+            stop: true,
+        })
+        .collect();
+    let stopped = parameterise_on_grid(&stop_and_go, &limits, grid).expect("valid");
+    println!(
+        "stop at every waypoint: {:.3} s (Ruckig, jerk-limited: 45.93 s)",
+        stopped.duration()
+    );
 }

@@ -432,3 +432,36 @@ fn bad_input_is_an_error_with_numbers() {
         "{err}"
     );
 }
+
+#[test]
+fn tiny_steps_and_extreme_limits_are_timed() {
+    let cases: Vec<(Vec<Waypoint>, Vec<JointLimits>)> = vec![
+        (
+            vec![
+                via(&[0.0, 0.0]),
+                via(&[1e-10, 0.0]),
+                via(&[1e-10, 2e-10]),
+                via(&[0.5, 0.5]),
+            ],
+            limits(&[1.0, 1.0], &[1.0, 1.0]),
+        ),
+        (
+            vec![via(&[0.0, 3.0]), via(&[0.2, 2.5]), via(&[-0.1, 2.9])],
+            limits(&[1e-3, 1e3], &[1e3, 1e-3]),
+        ),
+        // A joint that never moves alongside one that does.
+        (
+            vec![
+                via(&[0.7, 0.0]),
+                via(&[0.7, 0.4]),
+                via(&[0.7, -0.3]),
+                via(&[0.7, 0.1]),
+            ],
+            limits(&[1.0, 1.0], &[1.0, 1.0]),
+        ),
+    ];
+    for (path, limits) in cases {
+        let traj = parameterise(&path, &limits).unwrap();
+        check(&traj, &path, &limits);
+    }
+}

@@ -38,7 +38,7 @@ use crate::trajectory::{Piece, Trajectory};
 
 /// Grid intervals per segment between two distinct waypoints. More is closer to time-optimal
 /// and slower to compute; see BENCHMARKS.md "Time parameterisation".
-pub const GRID_PER_SEGMENT: usize = 10;
+pub const GRID_PER_SEGMENT: usize = 12;
 
 /// One configuration the trajectory must pass through.
 #[derive(Clone, Debug, PartialEq)]

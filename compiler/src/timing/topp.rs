@@ -21,12 +21,13 @@
 //! is time-optimal for the discretised problem.
 //!
 //! Between its ends an interval's joint acceleration is a quadratic in `s` whose vertex can
-//! exceed the limit slightly. A refinement finds the exact maximum on every interval and, where
-//! it exceeds a limit by a factor `e`, shrinks that interval's acceleration bounds by `1/e` and
-//! solves again (`REFINE_ROUNDS` times; tightening only shrinks controllable sets, so each
-//! backward pass starts from the previous one). A final safety pass slows the whole trajectory
-//! uniformly by whatever excess remains: scaling time by `k` divides accelerations by `k²`
-//! along the same path, so the result is limit-safe exactly, not only at gridpoints.
+//! exceed the limit slightly. The exact maximum on every interval is computed after the solve.
+//! Where it exceeds a limit by more than `REFINE_ABOVE`, that interval's acceleration bounds
+//! shrink by the excess and the problem is solved again (`REFINE_ROUNDS` times; tightening only
+//! shrinks controllable sets, so each backward pass starts from the previous one), so that one
+//! sharp interval does not slow the whole trajectory. A final safety pass then slows the whole
+//! trajectory uniformly by whatever excess remains: scaling time by `k` divides accelerations by
+//! `k²` along the same path, so the result is limit-safe exactly, not only at gridpoints.
 
 use super::path::{Path, Segment};
 use super::{JointLimits, TimingError};
@@ -35,8 +36,11 @@ use super::{JointLimits, TimingError};
 /// cannot push a sample over a limit.
 const MARGIN: f64 = 1e-7;
 const NEWTON_STEPS: usize = 64;
-/// Re-solves after tightening the intervals whose interior acceleration exceeds a limit.
-const REFINE_ROUNDS: usize = 2;
+/// Re-solves after tightening the intervals whose interior acceleration exceeds a limit by more
+/// than `REFINE_ABOVE`; smaller excesses are left to the uniform safety scaling, which costs at
+/// most `√REFINE_ABOVE - 1` (2.5%) of the duration and is cheaper than another solve.
+const REFINE_ROUNDS: usize = 1;
+const REFINE_ABOVE: f64 = 1.05;
 
 /// The solved time law on the grid.
 pub(crate) struct Profile {
@@ -95,7 +99,7 @@ pub(crate) fn solve(
         let (x, u) = forward(&grid, &beta);
         let excess = acceleration_excess(&grid, &x, &u, limits);
         round += 1;
-        if round > REFINE_ROUNDS || excess.iter().all(|&e| e <= 1.0 + 1e-9) {
+        if round > REFINE_ROUNDS || excess.iter().all(|&e| e <= REFINE_ABOVE) {
             break (x, u, excess);
         }
         tighten(&mut grid, &excess);
@@ -338,7 +342,7 @@ fn velocity_excess(grid: &Grid, x: &[f64], limits: &[JointLimits]) -> f64 {
 /// proportional to the limit; the slopes `r` are not.
 fn tighten(grid: &mut Grid, excess: &[f64]) {
     for (iv, &e) in grid.intervals.iter_mut().zip(excess) {
-        if e > 1.0 + 1e-9 {
+        if e > REFINE_ABOVE {
             grid.bands[iv.bands.clone()]
                 .iter_mut()
                 .for_each(|b| b.p /= e);
@@ -407,4 +411,45 @@ pub(crate) fn interval_duration(path: &Path, profile: &Profile, i: usize) -> f64
     let m = profile.per_segment;
     let delta = path.segments[i / m].h / m as f64;
     2.0 * delta / (profile.x[i].sqrt() + profile.x[i + 1].sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn best_arrival_stops_where_the_next_reach_peaks() {
+        // 2Δ = 1. Reach lines: 1 - 2x (falling), 0.5 + x (rising), landing cap 10.
+        let bands = [Band { p: 1.0, r: -3.0 }, Band { p: 0.5, r: 0.0 }];
+        let peak = best_arrival(&bands, 0.5, 10.0, 0.0, 1.0);
+        assert!((peak - 1.0 / 6.0).abs() < 1e-12, "{peak}");
+        assert_eq!(best_arrival(&bands, 0.5, 10.0, 0.0, 0.1), 0.1);
+        assert_eq!(best_arrival(&bands, 0.5, 10.0, 0.3, 1.0), 0.3);
+    }
+
+    #[test]
+    fn backward_finds_the_edge_of_the_controllable_set() {
+        // Landing at rest needs u = -x/(2Δ) = -x; the lower bound u >= -1 + x/2 allows it up to
+        // x = 2/3.
+        let segment = Segment {
+            h: 1.0,
+            joints: vec![[0.0, 1.0, 0.0, 0.0]],
+        };
+        let grid = Grid {
+            intervals: vec![Interval {
+                segment: &segment,
+                sigma: 0.0,
+                delta: 0.5,
+                bands: 0..1,
+                x_cap: f64::INFINITY,
+            }],
+            bands: vec![Band { p: 1.0, r: 0.5 }],
+            slopes: vec![1.0],
+        };
+        let beta = backward(&grid, &[100.0, 0.0]);
+        assert!((beta[0] - 2.0 / 3.0).abs() < 1e-12, "{beta:?}");
+        let (x, u) = forward(&grid, &beta);
+        assert_eq!(x[0], 0.0);
+        assert!(x[1].abs() < 1e-15 && u[0].abs() < 1e-15, "{x:?} {u:?}");
+    }
 }
