@@ -237,7 +237,11 @@ fn bench_input() -> Option<(Vec<Waypoint>, Vec<JointLimits>)> {
                 .collect::<Vec<f64>>())
         })
         .collect();
-    Some((path, limits(&numbers("vmax"), &numbers("amax"))))
+    let mut limits = limits(&numbers("vmax"), &numbers("amax"));
+    for (lim, name) in limits.iter_mut().zip(meta["names"].as_array().unwrap()) {
+        lim.name = name.as_str().unwrap().to_string();
+    }
+    Some((path, limits))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -256,7 +260,7 @@ fn bench_path_is_limit_safe_and_near_time_optimal() {
         "duration {} s",
         traj.duration()
     );
-    assert_eq!(traj.joint_names()[0], "joint0");
+    assert_eq!(traj.joint_names()[0], "torso_lift_joint");
 }
 
 #[test]

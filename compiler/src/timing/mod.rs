@@ -19,8 +19,8 @@
 //!    acceleration is a quadratic in `s` there) tightens the intervals that exceed it for a
 //!    re-solve, and a final pass rescales time uniformly if anything is still exceeded, so the
 //!    limits hold everywhere, not only at gridpoints.
-//! 4. **Trajectory.** On each grid interval `s(t)` is quadratic, so `q(s(t))` is a degree-6
-//!    polynomial in time; these form the pieces of `trajectory::Trajectory`.
+//! 4. **Trajectory** (`compose.rs`). On each grid interval `s(t)` is quadratic, so `q(s(t))` is
+//!    a degree-6 polynomial in time; these form the pieces of `trajectory::Trajectory`.
 //!
 //! The result is time-optimal for the chosen path up to the grid resolution; other paths
 //! through the same waypoints could be faster, but the spline's time-like spacing keeps this one
@@ -31,10 +31,11 @@
 //! rest-to-rest motion of 1.5 s (0.5 s accelerating, 0.5 s cruising, 0.5 s braking). Rejected: a waypoint `[NaN]` gives `TimingError::NonFinite { waypoint: 0,
 //! joint: 0, .. }`.
 
+mod compose;
 mod path;
 mod topp;
 
-use crate::trajectory::{Piece, Trajectory};
+use crate::trajectory::Trajectory;
 
 /// Grid intervals per segment between two distinct waypoints. More is closer to time-optimal
 /// and slower to compute; see BENCHMARKS.md "Time parameterisation".
@@ -116,26 +117,14 @@ pub fn parameterise_on_grid(
     }
     let geometry = path::build(&points, &stops, limits);
     let profile = topp::solve(&geometry, &stops, limits, per_segment)?;
-
-    let intervals = profile.u.len();
-    let mut pieces = Vec::with_capacity(intervals);
-    let mut start = 0.0;
-    for i in 0..intervals {
-        let duration = topp::interval_duration(&geometry, &profile, i);
-        pieces.push(Piece {
-            start,
-            duration,
-            joints: topp::interval_polys(&geometry, &profile, i, limits.len()),
-        });
-        start += duration;
-    }
-    let end = start;
-    let waypoint_times = index_of_input
-        .iter()
-        .map(|&k| pieces.get(k * per_segment).map_or(end, |piece| piece.start))
-        .collect();
     let rest = points[points.len() - 1].clone();
-    Ok(Trajectory::new(names, waypoint_times, pieces, rest))
+    Ok(compose::trajectory(
+        names,
+        &geometry,
+        &profile,
+        &index_of_input,
+        rest,
+    ))
 }
 
 fn validate(path: &[Waypoint], limits: &[JointLimits]) -> Result<(), TimingError> {

@@ -370,49 +370,6 @@ fn max_abs_acceleration(iv: &Interval, j: usize, x0: f64, u: f64) -> f64 {
     best
 }
 
-/// Local time polynomial of joint position on interval `i` of the solved profile:
-/// `q(σ_i + P(τ))` with `P(τ) = √x_i τ + u τ²/2`, expanded around the interval start.
-pub(crate) fn interval_polys(
-    path: &Path,
-    profile: &Profile,
-    i: usize,
-    dof: usize,
-) -> Vec<[f64; 7]> {
-    let m = profile.per_segment;
-    let segment = &path.segments[i / m];
-    let sigma = (i % m) as f64 * segment.h / m as f64;
-    let p1 = profile.x[i].sqrt();
-    let p2 = profile.u[i] / 2.0;
-    (0..dof)
-        .map(|j| {
-            let c = &segment.joints[j];
-            let qa = if i % m == 0 {
-                c[0]
-            } else {
-                c[0] + sigma * (c[1] + sigma * (c[2] + sigma * c[3]))
-            };
-            let (e1, d2) = segment.derivatives(j, sigma);
-            let (e2, e3) = (d2 / 2.0, c[3]);
-            [
-                qa,
-                e1 * p1,
-                e1 * p2 + e2 * p1 * p1,
-                2.0 * e2 * p1 * p2 + e3 * p1 * p1 * p1,
-                e2 * p2 * p2 + 3.0 * e3 * p1 * p1 * p2,
-                3.0 * e3 * p1 * p2 * p2,
-                e3 * p2 * p2 * p2,
-            ]
-        })
-        .collect()
-}
-
-/// Duration of grid interval `i` (s): `Δ / mean(ṡ)` with `ṡ` linear in time.
-pub(crate) fn interval_duration(path: &Path, profile: &Profile, i: usize) -> f64 {
-    let m = profile.per_segment;
-    let delta = path.segments[i / m].h / m as f64;
-    2.0 * delta / (profile.x[i].sqrt() + profile.x[i + 1].sqrt())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
