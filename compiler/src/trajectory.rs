@@ -52,13 +52,14 @@ pub struct Trajectory {
     joint_names: Vec<String>,
     waypoint_times: Vec<f64>,
     pieces: Vec<Piece>,
-    /// The configuration of a trajectory without pieces.
+    /// The final configuration (the last waypoint), where the trajectory comes to rest.
     rest: Vec<f64>,
 }
 
 impl Trajectory {
-    /// Assemble a trajectory. The caller (time parameterisation) guarantees the invariants
-    /// documented on the type; this constructor only checks the shapes in debug builds.
+    /// Assemble a trajectory; `rest` is the final configuration (the last waypoint). The caller
+    /// (time parameterisation) guarantees the invariants documented on the type; this
+    /// constructor only checks the shapes in debug builds.
     pub fn new(
         joint_names: Vec<String>,
         waypoint_times: Vec<f64>,
@@ -99,12 +100,23 @@ impl Trajectory {
     }
 
     /// Positions, velocities and accelerations at time `t` (s), clamped to `[0, duration()]`.
-    /// At a boundary between two pieces the later piece is used.
+    /// At a boundary between two pieces the later piece is used. At and after the end the
+    /// positions are exactly the final waypoint and the velocities exactly zero (what a
+    /// controller checks); the acceleration is the last piece's, braking to rest.
     pub fn sample(&self, t: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let zeros = vec![0.0; self.dof()];
         let Some(index) = self.piece_at(t) else {
-            let zeros = vec![0.0; self.dof()];
             return (self.rest.clone(), zeros.clone(), zeros);
         };
+        if t >= self.duration() {
+            let piece = &self.pieces[index];
+            let qdd = piece
+                .joints
+                .iter()
+                .map(|p| eval(p, piece.duration).2)
+                .collect();
+            return (self.rest.clone(), zeros, qdd);
+        }
         let piece = &self.pieces[index];
         let tau = (t - piece.start).clamp(0.0, piece.duration);
         let mut q = Vec::with_capacity(self.dof());

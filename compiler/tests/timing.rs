@@ -35,6 +35,12 @@ fn check(traj: &Trajectory, path: &[Waypoint], limits: &[JointLimits]) {
         "waypoint times are monotone: {times:?}"
     );
     check_pieces(traj);
+    // joint_trajectory_controller rejects a non-zero final velocity (formats.md §3.4).
+    let (_, final_velocity, _) = traj.sample(duration);
+    assert!(
+        final_velocity.iter().all(|&v| v == 0.0),
+        "final velocity {final_velocity:?}"
+    );
 
     // Passes exactly through every waypoint; at rest at the ends and at stops, moving elsewhere.
     for (k, (wp, &t)) in path.iter().zip(times).enumerate() {
