@@ -15,10 +15,10 @@
 //!    Based on Reachability Analysis", IEEE T-RO 34(3), 2018) on a grid of `GRID_PER_SEGMENT`
 //!    intervals per waypoint segment, with `ṡ` forced to zero at the ends and at stops. Unlike
 //!    TOPP-RA proper, each interval's acceleration is constrained at both of its ends and the
-//!    velocity over its whole length; the exact maximum inside every interval (joint
-//!    acceleration is a quadratic in `s` there) tightens the intervals that exceed it for a
-//!    re-solve, and a final pass rescales time uniformly if anything is still exceeded, so the
-//!    limits hold everywhere, not only at gridpoints.
+//!    velocity over its whole length. The exact maximum inside every interval (joint
+//!    acceleration is a quadratic in `s` there) then tightens the intervals that exceed a limit
+//!    by more than 5% for one re-solve, and a final pass rescales time uniformly by whatever
+//!    excess remains, so the limits hold everywhere, not only at gridpoints.
 //! 4. **Trajectory** (`compose.rs`). On each grid interval `s(t)` is quadratic, so `q(s(t))` is
 //!    a degree-6 polynomial in time; these form the pieces of `trajectory::Trajectory`.
 //!
@@ -28,8 +28,8 @@
 //! trajectory is C¹), zero only at the ends and at stops; acceleration is piecewise smooth.
 //!
 //! Accepted: two waypoints `[0]`, `[1]` with limits `v = 1, a = 2` give the trapezoidal
-//! rest-to-rest motion of 1.5 s (0.5 s accelerating, 0.5 s cruising, 0.5 s braking). Rejected: a waypoint `[NaN]` gives `TimingError::NonFinite { waypoint: 0,
-//! joint: 0, .. }`.
+//! rest-to-rest motion of 1.5 s (0.5 s accelerating, 0.5 s cruising, 0.5 s braking).
+//! Rejected: a waypoint `[NaN]` gives `TimingError::NonFinite { waypoint: 0, joint: 0, .. }`.
 
 mod compose;
 mod path;
