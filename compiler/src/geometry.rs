@@ -7,6 +7,8 @@
 //! translation of the point at the origin (lfo_theory.md §1.1).
 
 pub use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+/// Fixed-size vectors and matrices for the small dense algebra of the contact cones.
+pub use nalgebra::{SMatrix, SVector, Vector6};
 
 /// A rigid transform between two frames; name variables `<to>_from_<from>`.
 pub type Pose = Isometry3<f64>;

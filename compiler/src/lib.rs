@@ -3,6 +3,7 @@
 //! pipeline stage, each a function from one named IR to the next.
 
 pub mod cli;
+pub mod contact;
 pub mod diag;
 pub mod geometry;
 pub mod robot;
