@@ -5,6 +5,11 @@
 //!
 //! Run: `cargo run --release --example bench_contact`. Prints a Markdown table (µs per call,
 //! the median of 7 runs of a fixed number of calls each).
+//!
+//! Wall-clock figures on a shared machine move with its load, so there is also a mode for a
+//! load-independent count: `bench_contact repeat SET N` runs `ContactSet::new` +
+//! `contact_state` N times on set number SET and prints nothing; under
+//! `valgrind --tool=callgrind`, (Ir(N) − Ir(0)) / N is the instruction count per call.
 
 use lfoc::contact::shapes::{
     against_plane, door_on_hinge, drawer_in_rails, peg_in_hole, resting_contacts, BoxShape,
@@ -128,6 +133,27 @@ fn time_us(calls: u32, mut f: impl FnMut()) -> f64 {
 }
 
 fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("repeat") {
+        let (Some(set), Some(n)) = (args.get(1), args.get(2)) else {
+            eprintln!("usage: bench_contact repeat SET N");
+            std::process::exit(2);
+        };
+        let (Ok(set), Ok(n)) = (set.parse::<usize>(), n.parse::<u32>()) else {
+            eprintln!("usage: bench_contact repeat SET N (numbers)");
+            std::process::exit(2);
+        };
+        let all = sets();
+        let Some((_, contacts, semantic)) = all.get(set) else {
+            eprintln!("there are {} sets", all.len());
+            std::process::exit(2);
+        };
+        for _ in 0..n {
+            let set = ContactSet::with_semantic(black_box(contacts), semantic).unwrap();
+            black_box(contact_state(&set).unwrap());
+        }
+        return;
+    }
     println!("| contact set | class, rotation | new (µs) | translation + rotation index (µs) | contact_state (µs) | new + contact_state (µs) | LP only (µs) |");
     println!("|---|---|---:|---:|---:|---:|---:|");
     for (name, contacts, semantic) in sets() {

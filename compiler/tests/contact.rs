@@ -826,3 +826,65 @@ fn shapes_that_do_not_fit_over_constrain() {
         })
     );
 }
+
+#[test]
+fn a_rotation_that_escapes_a_translational_constraint_counts_as_rotational_detaching() {
+    // Two single-point guides 1 m apart along x: pure translation in y is blocked (2d-s), but
+    // turning about z while sliding in y frees it. APO's formula would give r_c = −1 here.
+    let guides = [
+        Contact::new(v(0.0, 0.0, 0.0), v(0.0, 1.0, 0.0)),
+        Contact::new(v(1.0, 0.01, 0.0), v(0.0, -1.0, 0.0)),
+    ];
+    let s = state(&guides);
+    assert_eq!(s.class(), TranslationClass::D2s);
+    assert_eq!((s.rotation.r_m, s.rotation.r_d, s.rotation.r_c), (2, 1, 0));
+    let set = ContactSet::new(&guides).unwrap();
+    let escape = Twist {
+        angular: v(0.0, 0.0, -0.1),
+        linear: v(0.0, 0.05, 0.0),
+    };
+    assert!(set.report(&escape).unwrap().detaches());
+}
+
+#[test]
+fn messages_carry_the_numbers() {
+    let plate = Solid::Box(BoxShape {
+        size: v(0.2, 0.03, 0.2),
+        centre: v(0.0, 0.0, 0.5),
+        yaw: 0.0,
+    });
+    let err = between_guides(
+        &plate,
+        &plane(v(0.0, -0.01, 0.0), v(0.0, 1.0, 0.0)),
+        &plane(v(0.0, 0.01, 0.0), v(0.0, -1.0, 0.0)),
+    )
+    .unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "object between guides: the object would have to sink 0.005000 m into a guide; the \
+         contacts over-constrain it (it does not fit)"
+    );
+    let zero = ContactSet::new(&[Contact::new(v(0.0, 0.0, 0.0), Vec3::zeros())]).unwrap_err();
+    assert_eq!(
+        zero.to_string(),
+        "contact 0: its normal (0.0000, 0.0000, 0.0000) has length 0.000e0; a contact needs the \
+         environment's outward surface normal, a non-zero vector"
+    );
+    let lower = BoxShape {
+        size: v(0.2, 0.2, 0.1),
+        centre: v(0.0, 0.0, 0.05),
+        yaw: 0.0,
+    };
+    let beside = Solid::Box(BoxShape {
+        size: v(0.1, 0.1, 0.1),
+        centre: v(1.0, 0.0, 0.15),
+        yaw: 0.0,
+    });
+    assert_eq!(
+        support_gap(&beside, &Support::BoxTop(lower))
+            .unwrap_err()
+            .to_string(),
+        "the object's footprint (centre (1.0000, 0.0000) m) does not overlap its support's top \
+         face (centre (0.0000, 0.0000) m); the overlap area is 0.000000 m²"
+    );
+}

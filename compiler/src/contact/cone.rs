@@ -79,8 +79,9 @@ impl<const D: usize> Svd<D> {
     }
 }
 
-/// One-sided Jacobi SVD of a square matrix.
-pub(crate) fn svd<const D: usize>(m: &SMatrix<f64, D, D>) -> Svd<D> {
+/// One-sided Jacobi SVD of a square matrix; the right singular vectors are accumulated only
+/// when `WITH_V` (ranks need the singular values alone).
+pub(crate) fn svd<const D: usize, const WITH_V: bool>(m: &SMatrix<f64, D, D>) -> Svd<D> {
     let mut u = *m;
     let mut v = SMatrix::<f64, D, D>::identity();
     // Columns below roundoff of the whole matrix are numerically zero: rotating them against
@@ -111,9 +112,13 @@ pub(crate) fn svd<const D: usize>(m: &SMatrix<f64, D, D>) -> Svd<D> {
                     let (up, uq) = (u[(i, p)], u[(i, q)]);
                     u[(i, p)] = c * up - s * uq;
                     u[(i, q)] = s * up + c * uq;
-                    let (vp, vq) = (v[(i, p)], v[(i, q)]);
-                    v[(i, p)] = c * vp - s * vq;
-                    v[(i, q)] = s * vp + c * vq;
+                }
+                if WITH_V {
+                    for i in 0..D {
+                        let (vp, vq) = (v[(i, p)], v[(i, q)]);
+                        v[(i, p)] = c * vp - s * vq;
+                        v[(i, q)] = s * vp + c * vq;
+                    }
                 }
             }
         }
@@ -128,9 +133,16 @@ pub(crate) fn svd<const D: usize>(m: &SMatrix<f64, D, D>) -> Svd<D> {
     Svd { sigma, v }
 }
 
-/// The SVD of a stack of rows (through its triangular factor).
+/// The singular values of a stack of rows (through its triangular factor); `v` is not set.
+pub(crate) fn singular_values_of_rows<'a, const D: usize>(
+    rows: impl IntoIterator<Item = &'a V<D>>,
+) -> Svd<D> {
+    svd::<D, false>(&triangular_factor(rows))
+}
+
+/// The SVD of a stack of rows, with right singular vectors.
 pub(crate) fn svd_of_rows<'a, const D: usize>(rows: impl IntoIterator<Item = &'a V<D>>) -> Svd<D> {
-    svd(&triangular_factor(rows))
+    svd::<D, true>(&triangular_factor(rows))
 }
 
 /// Unit rows with near-duplicates dropped and near-opposites snapped to exact opposites, so
@@ -140,12 +152,23 @@ pub(crate) fn distinct<const D: usize>(rows: &[V<D>]) -> (Vec<V<D>>, usize) {
     let mut out: Vec<V<D>> = Vec::with_capacity(rows.len());
     let mut merged = 0;
     for row in rows {
-        if out.iter().any(|kept| kept.dot(row) > DUPLICATE_COS) {
+        // One pass: a duplicate anywhere wins over an opposite found earlier.
+        let mut opposite: Option<V<D>> = None;
+        let mut duplicate = false;
+        for kept in &out {
+            let cos = kept.dot(row);
+            if cos > DUPLICATE_COS {
+                duplicate = true;
+                break;
+            }
+            if cos < -DUPLICATE_COS && opposite.is_none() {
+                opposite = Some(-*kept);
+            }
+        }
+        if duplicate {
             merged += 1;
-        } else if let Some(kept) = out.iter().find(|kept| kept.dot(row) < -DUPLICATE_COS) {
-            out.push(-*kept);
         } else {
-            out.push(*row);
+            out.push(opposite.unwrap_or(*row));
         }
     }
     (out, merged)

@@ -32,7 +32,7 @@ pub(crate) fn split<const D: usize>(
             implicit_rank: 0,
         });
     }
-    let full = cone::svd_of_rows(rows);
+    let full = cone::singular_values_of_rows(rows);
     // One absolute threshold for both ranks: the singular values of a subset of rows never
     // exceed those of the whole stack, so `implicit_rank ≤ rank` holds by construction.
     let threshold = RANK_TOL * full.max();
@@ -49,7 +49,7 @@ pub(crate) fn split<const D: usize>(
     } else if equalities.len() == rows.len() {
         rank
     } else {
-        cone::svd_of_rows(equalities).rank_above(threshold)
+        cone::singular_values_of_rows(equalities).rank_above(threshold)
     };
     Ok(Split {
         rank,
