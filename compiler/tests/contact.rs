@@ -888,3 +888,65 @@ fn messages_carry_the_numbers() {
          face (centre (0.0000, 0.0000) m); the overlap area is 0.000000 m²"
     );
 }
+
+#[test]
+fn the_lp_and_the_active_set_agree_on_boxes_touching_any_faces() {
+    // Every subset of the six faces of a yawed box touching a plane: 64 sets, all with the
+    // structured (coplanar, opposed) rows where implicit equalities arise in 6-D.
+    let body = BoxShape {
+        size: v(0.3, 0.2, 0.1),
+        centre: v(0.4, -0.3, 0.05),
+        yaw: 0.7,
+    };
+    let (s, c) = 0.7_f64.sin_cos();
+    let (ex, ey) = (v(c, s, 0.0), v(-s, c, 0.0));
+    let faces = [
+        (ex, 0.15),
+        (-ex, 0.15),
+        (ey, 0.1),
+        (-ey, 0.1),
+        (Vec3::z(), 0.05),
+        (-Vec3::z(), 0.05),
+    ];
+    let mut classes = std::collections::BTreeSet::new();
+    let mut rotations = std::collections::BTreeSet::new();
+    for mask in 0u32..64 {
+        let mut contacts = Vec::new();
+        for (bit, (outward, half)) in faces.iter().enumerate() {
+            if mask & (1 << bit) != 0 {
+                // The environment's plane touches this face; its normal points into the box.
+                let wall = plane(body.centre + outward * *half, -outward);
+                contacts.extend(against_plane(&Solid::Box(body), &wall).unwrap());
+            }
+        }
+        let set = ContactSet::new(&contacts).unwrap();
+        let exact = contact_state_with(&set, ConeMethod::ActiveSet).unwrap();
+        assert_eq!(
+            exact,
+            contact_state_with(&set, ConeMethod::Lp).unwrap(),
+            "faces {mask:06b}"
+        );
+        // Each face pins what its normal pins: an opposed pair of faces constrains, one face
+        // detaches; c = number of opposed pairs, d = number of lone faces.
+        let pairs = (0..3).filter(|k| mask >> (2 * k) & 3 == 3).count() as u8;
+        let lone = (0..3)
+            .filter(|k| (mask >> (2 * k) & 3).count_ones() == 1)
+            .count() as u8;
+        assert_eq!(
+            (exact.translation.d, exact.translation.c),
+            (lone, pairs),
+            "faces {mask:06b}"
+        );
+        let r = exact.rotation;
+        match mask {
+            0b10_0000 => assert_eq!((r.r_m, r.r_d, r.r_c), (1, 2, 0), "on the floor"),
+            0b11_0000 => assert_eq!((r.r_m, r.r_d, r.r_c), (1, 0, 2), "floor and ceiling"),
+            0b11_1111 => assert_eq!((r.r_m, r.r_d, r.r_c), (0, 0, 3), "enclosed"),
+            _ => {}
+        }
+        classes.insert(exact.class());
+        rotations.insert(r);
+    }
+    assert_eq!(classes.len(), 10);
+    assert!(rotations.len() >= 3, "{rotations:?}");
+}

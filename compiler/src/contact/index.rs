@@ -76,6 +76,17 @@ pub(crate) fn implicit_rows<const D: usize>(
             }
         }
     }
+    // The sum of the rows is often itself a feasible direction (a corner, a table): when it
+    // is, it proves every row it lifts non-implicit at the cost of k dot products.
+    let sum: V<D> = rows.iter().sum();
+    if rows.iter().all(|row| row.dot(&sum) >= -1e-12 * sum.norm()) {
+        let floor = CONE_TOL * sum.norm();
+        for (row, s) in rows.iter().zip(status.iter_mut()) {
+            if s.is_none() && row.dot(&sum) > floor {
+                *s = Some(false);
+            }
+        }
+    }
     for i in 0..rows.len() {
         if status[i].is_some() {
             continue;
