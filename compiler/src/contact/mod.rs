@@ -27,13 +27,15 @@
 //! 2. **Rank** `r = rank N` by SVD (Givens-folded to 3×3, one-sided Jacobi); a singular value
 //!    below 1e-6 · σ_max counts as zero. `m = 3 − r`.
 //! 3. **Implicit equalities**: the rows with `nᵢ · d = 0` for every `d ∈ F`. Row `i` is one iff
-//!    `−nᵢ` lies in the cone of the other rows (Farkas). We decide that exactly by
-//!    Lawson–Hanson NNLS, `min ‖Σ λⱼ nⱼ + nᵢ‖, λ ≥ 0`: a residual ≤ 1e-6 means implicit, and
-//!    then every row with `λⱼ > 0` is implicit too; otherwise the negated residual is a
-//!    feasible `d` with `nᵢ · d > 0`, which also proves every other row it lifts non-implicit.
-//!    So a set usually needs one or two NNLS solves, not one per row. If NNLS gives up
-//!    (dependent columns, iteration cap) the row falls back to the LP of `lp.rs`
-//!    (`max nᵢ · d  s.t.  N d ≥ 0, ‖d‖∞ ≤ 1`; implicit iff the optimum ≤ 1e-6).
+//!    `−nᵢ` lies in the cone of the other rows (Farkas). Decided exactly, cheapest first:
+//!    a row with an exact opposite (after snapping) is implicit; if the sum of the rows is a
+//!    feasible direction, every row it lifts is not; each remaining row gets a Lawson–Hanson
+//!    NNLS solve `min ‖Σ λⱼ nⱼ + nᵢ‖, λ ≥ 0`: a residual ≤ 1e-6 means implicit, and then every
+//!    row with `λⱼ > 0` is implicit too; otherwise the negated residual is a feasible `d` with
+//!    `nᵢ · d > 0` (KKT), which also proves every other row it lifts non-implicit. So a set
+//!    needs few solves, not one per row. If NNLS gives up (dependent columns, iteration cap)
+//!    the row falls back to the LP of `lp.rs` (`max nᵢ · d  s.t.  N d ≥ 0, ‖d‖∞ ≤ 1`; implicit
+//!    iff the optimum ≤ 1e-6). The tests check both methods agree on every test set.
 //! 4. `c = rank N_eq` (same absolute singular-value threshold as step 2, so `c ≤ r`),
 //!    `d = r − c`; the class is named `(3−c)d-{s,a,b,c}[d]` ([`TranslationClass`]).
 //! 5. **Rotation**: the same split of the k×6 rows gives `M6` (null space), `D6` (pointed part)
