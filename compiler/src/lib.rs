@@ -4,6 +4,7 @@
 
 pub mod checked;
 pub mod cli;
+pub mod contact;
 pub mod diag;
 pub mod expand;
 pub mod geometry;
