@@ -6,6 +6,7 @@ pub mod checked;
 pub mod cli;
 pub mod diag;
 pub mod geometry;
+pub mod observe;
 pub mod robot;
 pub mod span;
 pub mod world;
