@@ -604,3 +604,89 @@ fn round_trips_hold_for_many_noise_draws() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The command line: exit codes, atomic output, nothing written on failure.
+
+#[allow(clippy::disallowed_methods)] // the test writes a demonstration folder to disk
+fn demo_dir(name: &str, texts: &DemoTexts) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lfoc-observe-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for (file, text) in [
+        (observe::BODY_FILE, &texts.body),
+        (observe::TRANSCRIPT_FILE, &texts.transcript),
+        (observe::CAMERA_FILE, &texts.camera),
+        (observe::SCENE_FILE, &texts.scene),
+    ] {
+        std::fs::write(dir.join(file), text).unwrap();
+    }
+    dir
+}
+
+fn lfoc(args: &[&std::ffi::OsStr]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_lfoc"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+#[allow(clippy::disallowed_methods)]
+fn cli_writes_the_program_or_nothing() {
+    let dir = demo_dir("ok", &demo());
+    let out = dir.join("place_on_plate.lfo");
+    let run = lfoc(&[
+        "observe".as_ref(),
+        dir.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with("// place_on_plate"), "{text}");
+    assert!(String::from_utf8_lossy(&run.stderr).contains("grasp-type-defaulted"));
+
+    let mut bad = demo();
+    bad.transcript = bad.transcript.replace("pick it up", "wiggle it up");
+    let dir = demo_dir("bad", &bad);
+    let out = dir.join("out.lfo");
+    let run = lfoc(&[
+        "--format".as_ref(),
+        "json".as_ref(),
+        "observe".as_ref(),
+        dir.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(!out.exists(), "nothing is written on failure");
+    let doc: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(doc["diagnostics"][0]["code"], "lfoc::observe::unknown-verb");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+
+    let mut broken = demo();
+    broken.body.truncate(broken.body.len() / 2);
+    let dir = demo_dir("broken", &broken);
+    let run = lfoc(&["observe".as_ref(), dir.as_os_str()]);
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("body.json:") && stderr.contains("lfoc::observe::json"),
+        "{stderr}"
+    );
+    assert!(run.stdout.is_empty());
+
+    let run = lfoc(&["observe".as_ref(), "no/such/folder".as_ref()]);
+    assert_eq!(run.status.code(), Some(2));
+}

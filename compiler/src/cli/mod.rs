@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 mod check;
 mod fmt;
+mod observe;
 mod robot;
 
 const EXAMPLES: &str = "\
@@ -16,6 +17,7 @@ Examples:
   lfoc check --explain examples/shelf.lfo
   lfoc fmt --check examples/*.lfo
   lfoc compile --target fetch examples/place_on_plate.lfo
+  lfoc observe demos/place_on_plate -o place_on_plate.lfo
   lfoc targets
   lfoc fk --target nextage 0 -0.7 -1.4 -0.5 0 0";
 
@@ -49,6 +51,8 @@ pub enum Command {
     Fk(robot::FkArgs),
     /// Inverse kinematics of a target for a tool pose (or a CSV of poses).
     Ik(robot::IkArgs),
+    /// Observe a recorded demonstration and write its task program.
+    Observe(observe::Args),
 }
 
 /// How a subcommand ended; `main` turns it into the process exit code.
@@ -87,6 +91,7 @@ pub fn main() -> ExitCode {
         Command::Targets(args) => robot::targets(args, cli.format),
         Command::Fk(args) => robot::fk(args, cli.format),
         Command::Ik(args) => robot::ik(args, cli.format),
+        Command::Observe(args) => observe::run(args, cli.format),
     };
     outcome.into()
 }

@@ -1,0 +1,135 @@
+//! `lfoc observe DEMO_DIR [-o OUT.lfo]`: a recorded demonstration to a task program.
+//! The program goes to stdout, or to OUT atomically (a temporary file in the same folder, then
+//! a rename), and only when observation succeeded: on any error nothing is written.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use super::{Format, Outcome};
+use crate::diag::{Diagnostic, Severity};
+use crate::observe::{self, FileDiagnostic};
+use crate::span::line_col;
+use crate::world::{DiskWorld, World};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The demonstration folder: body.json, transcript.json, camera.json, scene.lfo
+    /// (docs/observe.md).
+    pub demo: PathBuf,
+    /// Write the program here instead of stdout.
+    #[arg(short, long, value_name = "OUT.lfo")]
+    pub output: Option<PathBuf>,
+}
+
+pub fn run(args: &Args, format: Format) -> Outcome {
+    if !args.demo.is_dir() {
+        return super::usage_error(format!(
+            "{}: not a demonstration folder",
+            args.demo.display()
+        ));
+    }
+    match observe::observe_dir(&DiskWorld, &args.demo) {
+        Ok(observation) => {
+            report(&observation.warnings, format);
+            let text = observe::write::program_text(&observation);
+            match &args.output {
+                Some(path) => match write_atomically(path, &text) {
+                    Ok(()) => Outcome::Ok,
+                    Err(e) => super::usage_error(format!("{}: {e}", path.display())),
+                },
+                None => {
+                    print!("{text}");
+                    Outcome::Ok
+                }
+            }
+        }
+        Err(problems) => {
+            report(&problems, format);
+            Outcome::Diagnostics
+        }
+    }
+}
+
+#[allow(clippy::disallowed_methods)] // the CLI is where files are written
+fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map_or("out.lfo".into(), |n| n.to_string_lossy().into_owned());
+    let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut file = std::fs::File::create(&temp)?;
+        file.write_all(text.as_bytes())?;
+        file.sync_all()?;
+        std::fs::rename(&temp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    result
+}
+
+/// Print diagnostics: `file:line:col: severity[code]: message` plus notes and help, or one JSON
+/// document on stdout.
+fn report(problems: &[FileDiagnostic], format: Format) {
+    if problems.is_empty() {
+        return;
+    }
+    match format {
+        Format::Human => {
+            for p in problems {
+                eprint!("{}", human(p));
+            }
+        }
+        Format::Json => {
+            let items: Vec<serde_json::Value> = problems.iter().map(json).collect();
+            let doc = serde_json::json!({ "schema": "lfoc.diagnostics/1", "diagnostics": items });
+            println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+        }
+    }
+}
+
+fn place(p: &FileDiagnostic) -> Option<(usize, usize)> {
+    let span = p.diagnostic.primary_span()?;
+    let source = DiskWorld.read(&p.path).ok()?;
+    Some(line_col(&source, span.start))
+}
+
+fn human(p: &FileDiagnostic) -> String {
+    let d: &Diagnostic = &p.diagnostic;
+    let at = match place(p) {
+        Some((line, col)) => format!("{}:{line}:{col}", p.path.display()),
+        None => p.path.display().to_string(),
+    };
+    let mut s = format!(
+        "{}[{}]: {}\n  --> {at}\n",
+        d.severity.as_str(),
+        d.code,
+        d.message
+    );
+    for note in &d.notes {
+        s.push_str(&format!("  = note: {note}\n"));
+    }
+    if let Some(help) = &d.help {
+        s.push_str(&format!("  = help: {help}\n"));
+    }
+    s
+}
+
+fn json(p: &FileDiagnostic) -> serde_json::Value {
+    let d = &p.diagnostic;
+    let (line, column) = place(p).map_or((None, None), |(l, c)| (Some(l), Some(c)));
+    serde_json::json!({
+        "file": p.path.display().to_string(),
+        "severity": match d.severity { Severity::Error => "error", Severity::Warning => "warning" },
+        "code": d.code,
+        "message": d.message,
+        "line": line,
+        "column": column,
+        "notes": d.notes,
+        "help": d.help,
+    })
+}
