@@ -5,6 +5,8 @@
 pub mod cli;
 pub mod diag;
 pub mod geometry;
+pub mod library;
 pub mod robot;
 pub mod span;
+pub mod syntax;
 pub mod world;

@@ -1,14 +1,111 @@
-//! `lfoc check`.
+//! `lfoc check FILE...`: parse (and, once the checker lands, type-check) each file and print
+//! every diagnostic. Exit 0 when clean, 1 when any file has an error, 2 when a file cannot be
+//! read at all.
 
-use super::{Format, Outcome};
+use std::path::{Path, PathBuf};
+
+use super::{render, Format, Outcome};
+use crate::diag::{has_errors, Diagnostic};
+use crate::library::Library;
+use crate::syntax;
+use crate::world::{DiskWorld, FileError, World};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Task program files.
     #[arg(required = true)]
-    pub files: Vec<std::path::PathBuf>,
+    pub files: Vec<PathBuf>,
 }
 
-pub fn run(_args: &Args, _format: Format) -> Outcome {
-    super::usage_error("`lfoc check` is not built yet")
+pub fn run(args: &Args, format: Format) -> Outcome {
+    let library = Library::standard();
+    let mut usage = false;
+    let mut failed = 0usize;
+    let mut json_items = Vec::new();
+    for path in &args.files {
+        let (source, diagnostics) = match read_source(path) {
+            Ok(Source::Text(text)) => {
+                let diagnostics = check_text(&text, &library);
+                (text, diagnostics)
+            }
+            Ok(Source::Unreadable { lossy, diagnostic }) => (lossy, vec![diagnostic]),
+            Err(message) => {
+                super::usage_error(message);
+                usage = true;
+                continue;
+            }
+        };
+        if has_errors(&diagnostics) {
+            failed += 1;
+        }
+        match format {
+            Format::Human => eprint!("{}", render::human(path, &source, &diagnostics)),
+            Format::Json => {
+                if let serde_json::Value::Array(items) =
+                    render::json_value(path, &source, &diagnostics)
+                {
+                    json_items.extend(items);
+                }
+            }
+        }
+    }
+    if format == Format::Json {
+        let doc = serde_json::json!({ "schema": render::JSON_SCHEMA, "diagnostics": json_items });
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&doc).expect("JSON serialises")
+        );
+    } else if failed > 0 {
+        let files = if failed == 1 { "file" } else { "files" };
+        eprintln!("lfoc check: errors in {failed} {files}");
+    }
+    if usage {
+        Outcome::Usage
+    } else if failed > 0 {
+        Outcome::Diagnostics
+    } else {
+        Outcome::Ok
+    }
+}
+
+/// Every diagnostic of one program.
+fn check_text(source: &str, library: &Library) -> Vec<Diagnostic> {
+    let (program, diagnostics) = syntax::parse(source, library);
+    // The type checker's call site: once `check/` exists, run it on `program` here when
+    // parsing succeeded and append its diagnostics.
+    let _ = program;
+    diagnostics
+}
+
+/// A file as the CLI got it.
+pub(super) enum Source {
+    Text(String),
+    /// Not UTF-8: a lossy copy for showing the place, and the diagnostic that says where.
+    Unreadable {
+        lossy: String,
+        diagnostic: Diagnostic,
+    },
+}
+
+/// Read a program file. `Err` is a usage problem (missing file, a directory, no permission);
+/// a file that is not UTF-8 is the input's fault and becomes a diagnostic with its position.
+pub(super) fn read_source(path: &Path) -> Result<Source, String> {
+    match DiskWorld.read(path) {
+        Ok(text) => Ok(Source::Text(text)),
+        Err(FileError::NotUtf8 { offset, .. }) => {
+            #[allow(clippy::disallowed_methods)] // the CLI may touch the file system
+            let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let lossy = String::from_utf8_lossy(&bytes).into_owned();
+            // The valid prefix is copied unchanged, so `offset` is where U+FFFD (3 bytes) is.
+            let span = crate::span::Span::new(offset, (offset + 3).min(lossy.len()));
+            let diagnostic = Diagnostic::error("lfoc::io::not-utf8", "the file is not valid UTF-8")
+                .with_label(
+                    span,
+                    format!("byte {offset} is not part of a UTF-8 character"),
+                )
+                .with_help("save the program as UTF-8 text");
+            Ok(Source::Unreadable { lossy, diagnostic })
+        }
+        Err(e) => Err(e.to_string()),
+    }
 }

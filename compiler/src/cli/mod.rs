@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 mod check;
 mod fmt;
+pub mod render;
 mod robot;
 
 const EXAMPLES: &str = "\
