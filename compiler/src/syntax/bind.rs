@@ -36,6 +36,7 @@ pub(crate) fn bind(
         last_span: owner.span,
         errors,
         params: Vec::new(),
+        ran_out: false,
     };
     let free = pattern.free_order_start();
     let mut order = 0;
@@ -88,10 +89,24 @@ pub(crate) fn bind(
                     span,
                     found: describe_atom(atom),
                     expected: leads.iter().map(|l| format!("`{l}`")).collect(),
-                    suggestion,
+                    suggestion: suggestion.clone(),
                     task: owner.name.clone(),
                 });
                 b.advance();
+                // A misspelt clause keyword (`surfce +z`): bind the rest of the clause it
+                // resembles, so its value is not reported a second time.
+                let resembled = suggestion.and_then(|s| {
+                    tail.iter_mut()
+                        .find(|(g, _, seen)| seen.is_none() && lead_text(&g[0]) == s)
+                });
+                if let Some((group, first, seen)) = resembled {
+                    if matches!(group[0], Element::Keyword(_)) {
+                        *seen = Some(span);
+                        let before = b.params.len();
+                        b.group(&group[1..], *first);
+                        b.params.truncate(before);
+                    }
+                }
             }
         }
     }
@@ -125,6 +140,8 @@ struct Binder<'a, 'e> {
     last_span: Span,
     errors: &'e mut Vec<SyntaxError>,
     params: Vec<(usize, Param)>,
+    /// The atoms ran out before the pattern did: report that once, not once per element.
+    ran_out: bool,
 }
 
 impl<'a> Binder<'a, '_> {
@@ -191,11 +208,15 @@ impl<'a> Binder<'a, '_> {
                 Some(w.span)
             }
             other => {
+                if self.ran_out {
+                    return None;
+                }
+                self.ran_out = other.is_none();
                 let span = other.map_or(end_of(self.last_span), Atom::span);
                 self.errors.push(SyntaxError::MissingKeyword {
                     span,
                     keyword: keyword.to_owned(),
-                    found: other.map(describe_atom_plain),
+                    found: other.map(describe_atom),
                 });
                 // A misspelt keyword (`ontoo`) is taken as the keyword, so its value still binds.
                 if let Some(Atom::Word(w)) = other {
@@ -210,6 +231,10 @@ impl<'a> Binder<'a, '_> {
 
     fn slot(&mut self, slot: &Slot) -> Option<Value> {
         let Some(atom) = self.peek() else {
+            if self.ran_out {
+                return None;
+            }
+            self.ran_out = true;
             self.errors.push(SyntaxError::MissingValue {
                 span: self.last_span,
                 slot: slot.name.replace('_', " "),
@@ -401,18 +426,15 @@ pub(crate) fn kind_of(atom: &Atom) -> &'static str {
     }
 }
 
+/// An atom for messages: its text when short (`` `approach` ``, `` `+z` ``), else its sort.
 fn describe_atom(atom: &Atom) -> String {
     match atom {
-        Atom::Word(w) => format!("`{}`", w.name),
+        Atom::Word(w) | Atom::SignedWord(w) => format!("`{}`", w.name),
+        Atom::Axis { axis, negative, .. } => {
+            let sign = if *negative { '-' } else { '+' };
+            format!("`{sign}{}`", format!("{axis:?}").to_lowercase())
+        }
         Atom::Call { name, .. } => format!("`{}(...)`", name.name),
-        other => kind_of(other).to_owned(),
-    }
-}
-
-fn describe_atom_plain(atom: &Atom) -> String {
-    match atom {
-        Atom::Word(w) => w.name.clone(),
-        Atom::Call { name, .. } => format!("{}(...)", name.name),
         other => kind_of(other).to_owned(),
     }
 }

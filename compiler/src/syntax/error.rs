@@ -271,7 +271,8 @@ impl SyntaxError {
                 format!("expected `{expected}`, found `{found}`"),
             )
             .with_label(*close, format!("this should be `{expected}`"))
-            .with_label(*open, "to close this"),
+            .with_label(*open, "to close this")
+            .with_help(format!("close the bracket with `{expected}`")),
             E::UnclosedScene {
                 open,
                 stopped_at,
@@ -283,7 +284,7 @@ impl SyntaxError {
                 )
                 .with_label(*open, "the block opens here");
                 let d = if *at_end_of_file {
-                    d.with_label(*stopped_at, "the file ends before `}`")
+                    d.with_label(*stopped_at, "the file ends after this, before `}`")
                 } else {
                     d.with_label(*stopped_at, "this cannot be inside a scene")
                 };
@@ -384,9 +385,7 @@ impl SyntaxError {
                 keyword,
                 found,
             } => {
-                let what = found
-                    .as_deref()
-                    .map_or("the end of the statement".to_owned(), |f| format!("`{f}`"));
+                let what = found.as_deref().unwrap_or("the end of the statement");
                 Diagnostic::error(
                     code("lfoc::parse::missing-keyword"),
                     format!("expected `{keyword}`, found {what}"),
@@ -531,7 +530,7 @@ impl SyntaxError {
                 };
                 Diagnostic::error(
                     code("lfoc::parse::unexpected-clause"),
-                    format!("unexpected {found} in `{task}`"),
+                    format!("`{task}` does not take {found} here"),
                 )
                 .with_label(*span, label)
                 .with_help(format!(

@@ -62,10 +62,9 @@ pub fn parse(source: &str, library: &Library) -> (Program, Vec<Diagnostic>) {
         }
     }
     if let Some(scene) = p.open_scene.take() {
-        let end = Span::new(source.len(), source.len());
         p.errors.push(SyntaxError::UnclosedScene {
             open: scene.open,
-            stopped_at: end,
+            stopped_at: scene.last_item.unwrap_or(scene.open),
             at_end_of_file: true,
         });
         p.finish_scene(scene, None);
@@ -81,6 +80,7 @@ struct OpenScene {
     open: Span,
     start: usize,
     last_end: usize,
+    last_item: Option<Span>,
     items: Vec<ast::SceneItem>,
 }
 
@@ -109,7 +109,7 @@ impl ProgramBuilder<'_> {
             });
             return;
         }
-        if let Some(first) = &self.program.scene {
+        if let (Some(first), "scene") = (&self.program.scene, head_text) {
             self.errors.push(SyntaxError::DuplicateScene {
                 span: head.to(brace),
                 first: Span::new(first.span.start, first.span.start + 5),
@@ -124,6 +124,7 @@ impl ProgramBuilder<'_> {
             open: Span::new(start, brace.end),
             start,
             last_end: brace.end,
+            last_item: None,
             items: Vec::new(),
         });
     }
@@ -201,6 +202,7 @@ impl ProgramBuilder<'_> {
             return;
         };
         scene.last_end = span.end;
+        scene.last_item = Some(span);
         if let Some(item) = scene::scene_item(name, &stmt.atoms, span, &mut self.errors) {
             if let Some(scene) = self.open_scene.as_mut() {
                 scene.items.push(item);
