@@ -8,6 +8,10 @@
 //! - a task kind from extra TOML text parses with no compiler change;
 //! - the `lfoc` binary's exit codes and outputs for check and fmt.
 
+// A test harness reads its data files and writes scratch files directly; the pure-core rule is
+// for the library.
+#![allow(clippy::disallowed_methods)]
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
