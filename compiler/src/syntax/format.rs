@@ -172,7 +172,12 @@ fn place_comments<'a>(program: &'a Program, entries: &[Entry]) -> Placed<'a> {
         at_end: Vec::new(),
     };
     for c in &program.comments {
-        let inside = entries.iter().position(|e| {
+        // Entries are sorted by start: the last one starting before the comment is the only
+        // one that can contain it, and the one after it is the next statement.
+        let next = entries.partition_point(|e| e.span.start <= c.span.start);
+        let before = next.checked_sub(1);
+        let inside = before.filter(|&i| {
+            let e = &entries[i];
             matches!(
                 e.kind,
                 EntryKind::SceneItem(_) | EntryKind::Hand | EntryKind::Task(_)
@@ -183,13 +188,10 @@ fn place_comments<'a>(program: &'a Program, entries: &[Entry]) -> Placed<'a> {
             placed.per_entry[i].leading.push(c);
             continue;
         }
-        let before = entries.iter().rposition(|e| e.span.start < c.span.start);
         match (c.own_line, before) {
             (false, Some(i)) => placed.per_entry[i].trailing.push(c),
-            _ => match entries.iter().position(|e| e.span.start > c.span.start) {
-                Some(i) => placed.per_entry[i].leading.push(c),
-                None => placed.at_end.push(c),
-            },
+            _ if next < entries.len() => placed.per_entry[next].leading.push(c),
+            _ => placed.at_end.push(c),
         }
     }
     placed
