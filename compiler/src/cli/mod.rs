@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 mod check;
 mod fmt;
 mod observe;
+pub mod render;
 mod robot;
 
 const EXAMPLES: &str = "\
