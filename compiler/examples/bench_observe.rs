@@ -114,7 +114,7 @@ fn main() {
             std::hint::black_box(recording);
             let t = Instant::now();
             let observation = observe::observe(&texts).expect("synthetic demonstration observes");
-            let text = observe::write::program_text(&observation);
+            let text = observe::write::program_text(&observation).expect("observed program parses");
             total.push(t.elapsed().as_secs_f64() * 1e3);
             tasks = observation.tasks.len();
             std::hint::black_box(text);

@@ -279,7 +279,14 @@ fn round_trip(want: &Observation, options: &synth::SynthOptions) -> (Observation
     let demo = synth::render(want, options);
     let got = observe::observe(&demo.texts).unwrap_or_else(|e| panic!("{}", messages(&e)));
     assert_matches(&got, want, &demo.motions);
-    let text = observe::write::program_text(&got);
+    let text = observe::write::program_text(&got)
+        .unwrap_or_else(|d| panic!("{:?}\n{}", d, observe::write::raw_program_text(&got)));
+    // The written program parses cleanly and is already in canonical form.
+    let library = lfoc::library::Library::standard();
+    let (program, diagnostics) = lfoc::syntax::parse(&text, &library);
+    assert!(diagnostics.is_empty(), "{diagnostics:?}\n{text}");
+    assert_eq!(lfoc::syntax::format(&program, &library), text);
+    assert_eq!(program.tasks.len(), want.tasks.len());
     (got, text)
 }
 
@@ -297,7 +304,7 @@ fn place_on_plate_round_trips() {
     // The grasp type was not said: it is written as passive, with a warning.
     assert_eq!(got.warnings.len(), 1, "{:?}", got.warnings);
     assert!(text.contains("grasp box passive approach -z"), "{text}");
-    assert!(text.contains("ptg11 +z 10.0 cm"), "{text}");
+    assert!(text.contains("ptg11 +z 10 cm"), "{text}");
     assert!(text.contains("ptg13 onto plate"), "{text}");
     assert!(text.contains("release depart +z"), "{text}");
     assert_eq!(text.matches("// t = ").count(), 5, "{text}");
@@ -332,7 +339,7 @@ fn drawer_round_trips() {
         },
     );
     assert!(text.contains("grasp drawer lazy approach +x"), "{text}");
-    assert!(text.contains("ptg3 -x 10."), "{text}");
+    assert!(text.contains("ptg3 -x 10"), "{text}");
 }
 
 #[test]
@@ -373,8 +380,8 @@ fn output_is_deterministic() {
     let demo = synth::render(&place_on_plate(), &synth::SynthOptions::default());
     let again = synth::render(&place_on_plate(), &synth::SynthOptions::default());
     assert_eq!(demo.texts.body, again.texts.body);
-    let a = observe::write::program_text(&observe::observe(&demo.texts).unwrap());
-    let b = observe::write::program_text(&observe::observe(&again.texts).unwrap());
+    let a = observe::write::program_text(&observe::observe(&demo.texts).unwrap()).unwrap();
+    let b = observe::write::program_text(&observe::observe(&again.texts).unwrap()).unwrap();
     assert_eq!(a, b);
 }
 
@@ -689,4 +696,9 @@ fn cli_writes_the_program_or_nothing() {
 
     let run = lfoc(&["observe".as_ref(), "no/such/folder".as_ref()]);
     assert_eq!(run.status.code(), Some(2));
+    for name in ["ok", "bad", "broken"] {
+        let _ = std::fs::remove_dir_all(
+            std::env::temp_dir().join(format!("lfoc-observe-{name}-{}", std::process::id())),
+        );
+    }
 }

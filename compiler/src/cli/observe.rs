@@ -31,7 +31,21 @@ pub fn run(args: &Args, format: Format) -> Outcome {
     match observe::observe_dir(&DiskWorld, &args.demo) {
         Ok(observation) => {
             report(&observation.warnings, format);
-            let text = observe::write::program_text(&observation);
+            let text = match observe::write::program_text(&observation) {
+                Ok(text) => text,
+                Err(diagnostics) => {
+                    let generated = args.demo.join("<generated program>");
+                    let problems: Vec<FileDiagnostic> = diagnostics
+                        .into_iter()
+                        .map(|diagnostic| FileDiagnostic {
+                            path: generated.clone(),
+                            diagnostic,
+                        })
+                        .collect();
+                    report(&problems, format);
+                    return Outcome::Diagnostics;
+                }
+            };
             match &args.output {
                 Some(path) => match write_atomically(path, &text) {
                     Ok(()) => Outcome::Ok,

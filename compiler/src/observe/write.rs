@@ -1,22 +1,41 @@
 //! Writing an [`Observation`] as a task program in the lfoc language (docs/language.md): the
 //! scene block verbatim, the hand line, then one task per segment, each preceded by a comment
-//! with its segment's time range and utterance. Numbers have fixed precision (positions in
-//! metres to the millimetre, distances in centimetres to a tenth, angles in degrees to a
-//! tenth), so the same observation always gives the same text.
+//! with its segment's time range and utterance. Numbers are rounded to a fixed precision
+//! (positions in metres to the millimetre, distances in centimetres to a tenth, angles in
+//! degrees to a tenth) before the canonical formatter prints them, so the same observation
+//! always gives the same text.
 //!
 //! A direction within [`AXIS_SNAP_DEG`] of a world axis is written as that axis (`+z`): a
 //! demonstrated "straight up" is never exactly vertical, and the axis is what was meant; any
 //! other direction is written as its unit vector.
 
 use crate::checked::{GraspType, Laban, Laterality};
+use crate::diag::{has_errors, Diagnostic};
 use crate::geometry::{Unit, Vec3};
+use crate::library::Library;
+use crate::syntax;
 
 use super::laban::text as laban_text;
 use super::{Observation, ObservedTask, TaskKind};
 
 pub const AXIS_SNAP_DEG: f64 = 3.0;
 
-pub fn program_text(observation: &Observation) -> String {
+/// The program as the canonical formatter prints it: the text below is parsed into an
+/// `ast::Program` (with the standard task library) and formatted, so what observation writes is
+/// exactly what `lfoc fmt` would print and is known to parse. A parse error here is a bug in
+/// this writer; it is returned, never written.
+pub fn program_text(observation: &Observation) -> Result<String, Vec<Diagnostic>> {
+    let raw = raw_program_text(observation);
+    let library = Library::standard();
+    let (program, diagnostics) = syntax::parse(&raw, &library);
+    if has_errors(&diagnostics) {
+        return Err(diagnostics);
+    }
+    Ok(syntax::format(&program, &library))
+}
+
+/// The program text before canonical formatting.
+pub fn raw_program_text(observation: &Observation) -> String {
     let mut out = String::new();
     out.push_str(observation.scene_text.trim_end());
     out.push_str("\n\n");
