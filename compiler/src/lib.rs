@@ -4,6 +4,7 @@
 
 pub mod checked;
 pub mod cli;
+pub mod collision;
 pub mod diag;
 pub mod expand;
 pub mod geometry;

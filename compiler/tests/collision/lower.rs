@@ -1,0 +1,53 @@
+//! A small stand-in for retargeting, enough to give the collision tests real joint trajectories:
+//! tool poses solved by `robot::ik`, each seeded from the previous solution, and the joint path
+//! timed by `timing::parameterise`.
+
+use lfoc::geometry::Pose;
+use lfoc::robot::ik::{IkRequest, IkSolver};
+use lfoc::robot::target::Target;
+use lfoc::timing::{parameterise, JointLimits, Waypoint};
+use lfoc::trajectory::Trajectory;
+
+pub struct Lowered {
+    pub trajectory: Trajectory,
+}
+
+/// Solve a tool pose in the world, seeded from `seed`.
+pub fn solve(
+    solver: &mut IkSolver,
+    target: &Target,
+    world_from_tool: &Pose,
+    seed: &[f64],
+) -> Vec<f64> {
+    let base_from_tip =
+        target.world_from_base().inverse() * world_from_tool * target.tip_from_tool().inverse();
+    solver
+        .solve(&IkRequest::new(base_from_tip, seed))
+        .unwrap_or_else(|e| panic!("IK of {world_from_tool:?} on {}: {e}", target.name))
+        .q
+}
+
+pub fn limits(target: &Target) -> Vec<JointLimits> {
+    target
+        .joint_names()
+        .iter()
+        .zip(
+            target
+                .velocity_limits()
+                .iter()
+                .zip(target.acceleration_limits()),
+        )
+        .map(|(name, (&velocity, &acceleration))| JointLimits {
+            name: name.to_string(),
+            velocity,
+            acceleration,
+        })
+        .collect()
+}
+
+/// Time a joint path; its last waypoint is a stop.
+pub fn lower_waypoints(mut waypoints: Vec<Waypoint>, target: &Target) -> Lowered {
+    waypoints.last_mut().expect("a waypoint").stop = true;
+    let trajectory = parameterise(&waypoints, &limits(target)).expect("times");
+    Lowered { trajectory }
+}
