@@ -13,7 +13,11 @@
 //!
 //! `D(Δ) = min( Σ L_j v_j · Δ ,  Σ L_j (|q̇_j(t)| Δ + a_j Δ²/2) )`,
 //!
-//! and the distance between two elements changes by at most `D_a(Δ) + D_b(Δ)`. If the pair is
+//! and the distance between an element and the static scene changes by at most that. Between two
+//! robot elements (or a held element and a link) only the joints between their chain frames
+//! change the distance, so the sums run over those joints alone, with the levers of the element
+//! farther out (in the frame of the nearer one, the farther one is moved by exactly those
+//! joints). If the pair is
 //! `d ≥ 0` apart at `t`, it cannot overlap by more than the contact tolerance `δ` before the
 //! instant `t + Δ` at which `D_a + D_b = d + δ`; that is the pair's next check. Every pair is
 //! checked on its own schedule: pairs far apart are looked at rarely (their bounding-sphere
@@ -51,18 +55,20 @@ struct Pair {
     a: Side,
     b: Side,
     next: f64,
+    /// How fast the distance between the two can change.
+    motion: Mover,
 }
 
 /// Everything placed at one instant.
 struct Placed {
     robot: Vec<Pose>,
     held: Vec<Pose>,
-    /// Current speed bound Σ L_j |q̇_j| per robot element and per held element.
-    robot_speed: Vec<f64>,
-    held_speed: Vec<f64>,
+    qd: Vec<f64>,
 }
 
-/// Motion bounds of one moving element: levers and their sums against the limits.
+/// Motion bounds of one moving element, or of one element relative to another: levers and their
+/// sums against the limits.
+#[derive(Clone)]
 struct Mover {
     levers: Vec<f64>,
     /// Σ L_j a_j and Σ L_j v_j.
@@ -83,6 +89,17 @@ impl Mover {
 
     fn speed(&self, qd: &[f64]) -> f64 {
         self.levers.iter().zip(qd).map(|(l, v)| l * v.abs()).sum()
+    }
+
+    /// The motion of an element relative to chain frame `frame`: only the joints after that
+    /// frame move it there, and distances do not change under the motion both share.
+    fn relative_to(levers: &[f64], frame: usize, robot: &RobotModel) -> Mover {
+        let levers = levers
+            .iter()
+            .enumerate()
+            .map(|(j, &l)| if j < frame { 0.0 } else { l })
+            .collect();
+        Mover::new(levers, robot)
     }
 }
 
@@ -270,7 +287,7 @@ impl Checker<'_> {
                 elements.iter().map(|e| p * e.body_from_shape).collect()
             })
             .collect();
-        let mut pairs = self.pairs(iv, held_index, held_elements.len());
+        let mut pairs = self.pairs(iv, held_index, &held_movers);
         let mut clearance = Clearance {
             segment: iv.segment,
             label: iv.label.clone(),
@@ -283,13 +300,11 @@ impl Checker<'_> {
         let mut found: BTreeMap<(Body, Body), Collision> = BTreeMap::new();
         let mut t = iv.start;
         loop {
-            let placed = self.place(t, &last_from_held, held_elements, &held_movers);
+            let placed = self.place(t, &last_from_held, held_elements);
             for pair in pairs.iter_mut().filter(|p| p.next <= t) {
                 self.queries += 1;
-                let (pa, ea, sa, ma) =
-                    self.side(pair.a, &placed, &scene_poses, held_elements, &held_movers);
-                let (pb, eb, sb, mb) =
-                    self.side(pair.b, &placed, &scene_poses, held_elements, &held_movers);
+                let (pa, ea) = self.side(pair.a, &placed, &scene_poses, held_elements);
+                let (pb, eb) = self.side(pair.b, &placed, &scene_poses, held_elements);
                 let bound = ea.distance_bound(&pa, eb, &pb);
                 let exact = bound < EXACT_RANGE;
                 let d = if exact {
@@ -328,12 +343,13 @@ impl Checker<'_> {
                         entry.deepest_time = t;
                     }
                 }
-                let (accel, top) = match (ma, mb) {
-                    (Some(a), Some(b)) => (a.accel + b.accel, a.top + b.top),
-                    (Some(m), None) | (None, Some(m)) => (m.accel, m.top),
-                    (None, None) => (0.0, 0.0),
-                };
-                let step = safe_step(d.max(0.0) + CONTACT_TOLERANCE, sa + sb, accel, top);
+                let m = &pair.motion;
+                let step = safe_step(
+                    d.max(0.0) + CONTACT_TOLERANCE,
+                    m.speed(&placed.qd),
+                    m.accel,
+                    m.top,
+                );
                 pair.next = t + step;
             }
             if t >= iv.end {
@@ -345,15 +361,19 @@ impl Checker<'_> {
         (clearance, found.into_values().collect())
     }
 
-    /// The pairs checked in an interval, each due at the interval's start.
-    fn pairs(&self, iv: &Interval, held_index: Option<usize>, held_count: usize) -> Vec<Pair> {
+    /// The pairs checked in an interval, each due at the interval's start, with the bound on
+    /// how fast their distance can change: a robot or held element against the static scene
+    /// moves with all its levers; two robot elements (or a held one and a link) move relative to
+    /// each other only by the joints between their frames.
+    fn pairs(&self, iv: &Interval, held_index: Option<usize>, held: &[Mover]) -> Vec<Pair> {
         let robot = self.robot;
         let mut pairs = Vec::new();
-        let push = |pairs: &mut Vec<Pair>, a, b| {
+        let push = |pairs: &mut Vec<Pair>, a, b, motion| {
             pairs.push(Pair {
                 a,
                 b,
                 next: iv.start,
+                motion,
             })
         };
         let held_body = held_index.map(|i| self.world.bodies[i].named.body.clone());
@@ -362,18 +382,26 @@ impl Checker<'_> {
                 continue;
             }
             let scene_body = &body.named.body;
-            for k in 0..self.scene_elements[s].len() {
+            for (k, element) in self.scene_elements[s].iter().enumerate() {
                 for (i, e) in robot.elements.iter().enumerate() {
                     let link = Body::Link(robot.bodies[e.body].clone());
-                    if self.exempt.contains(&(e.body, s)) || iv.allows(&link, scene_body) {
+                    // A surface is cut at the front of the stationary body (frame 0), which
+                    // therefore touches it by construction.
+                    let stand = e.frame == 0 && element.is_surface();
+                    if stand || self.exempt.contains(&(e.body, s)) || iv.allows(&link, scene_body) {
                         continue;
                     }
-                    push(&mut pairs, Side::Robot(i), Side::Scene(s, k));
+                    push(
+                        &mut pairs,
+                        Side::Robot(i),
+                        Side::Scene(s, k),
+                        self.robot_movers[i].clone(),
+                    );
                 }
-                if let Some(held) = &held_body {
-                    if !iv.allows(held, scene_body) {
-                        for h in 0..held_count {
-                            push(&mut pairs, Side::Held(h), Side::Scene(s, k));
+                if let Some(held_body) = &held_body {
+                    if !iv.allows(held_body, scene_body) {
+                        for (h, m) in held.iter().enumerate() {
+                            push(&mut pairs, Side::Held(h), Side::Scene(s, k), m.clone());
                         }
                     }
                 }
@@ -382,14 +410,17 @@ impl Checker<'_> {
         for (i, a) in robot.elements.iter().enumerate() {
             for (j, b) in robot.elements.iter().enumerate().skip(i + 1) {
                 if robot.checks_pair(a.body, b.body) {
-                    push(&mut pairs, Side::Robot(i), Side::Robot(j));
+                    let (low, high) = if a.frame <= b.frame { (a, b) } else { (b, a) };
+                    let motion = Mover::relative_to(&high.levers, low.frame, robot);
+                    push(&mut pairs, Side::Robot(i), Side::Robot(j), motion);
                 }
             }
-            if let Some(held) = &held_body {
+            if let Some(held_body) = &held_body {
                 let link = Body::Link(robot.bodies[a.body].clone());
-                if !iv.allows(held, &link) {
-                    for h in 0..held_count {
-                        push(&mut pairs, Side::Held(h), Side::Robot(i));
+                if !iv.allows(held_body, &link) {
+                    for (h, m) in held.iter().enumerate() {
+                        let motion = Mover::relative_to(&m.levers, a.frame, robot);
+                        push(&mut pairs, Side::Held(h), Side::Robot(i), motion);
                     }
                 }
             }
@@ -397,13 +428,7 @@ impl Checker<'_> {
         pairs
     }
 
-    fn place(
-        &self,
-        t: f64,
-        last_from_held: &Pose,
-        held: &[Element],
-        held_movers: &[Mover],
-    ) -> Placed {
+    fn place(&self, t: f64, last_from_held: &Pose, held: &[Element]) -> Placed {
         let (q, qd, _) = self.trajectory.sample(t);
         let frames = self.robot.frames(&q);
         let world_from_base = self.robot.world_from_base;
@@ -420,34 +445,22 @@ impl Checker<'_> {
                 .iter()
                 .map(|e| world_from_held * e.body_from_shape)
                 .collect(),
-            robot_speed: self.robot_movers.iter().map(|m| m.speed(&qd)).collect(),
-            held_speed: held_movers.iter().map(|m| m.speed(&qd)).collect(),
+            qd,
         }
     }
 
-    /// Pose, element, current speed bound and motion bounds of one side of a pair.
+    /// Pose and element of one side of a pair.
     fn side<'s>(
         &'s self,
         side: Side,
         placed: &Placed,
         scene_poses: &[Vec<Pose>],
         held: &'s [Element],
-        held_movers: &'s [Mover],
-    ) -> (Pose, &'s Element, f64, Option<&'s Mover>) {
+    ) -> (Pose, &'s Element) {
         match side {
-            Side::Robot(i) => (
-                placed.robot[i],
-                &self.robot.elements[i].element,
-                placed.robot_speed[i],
-                Some(&self.robot_movers[i]),
-            ),
-            Side::Held(h) => (
-                placed.held[h],
-                &held[h],
-                placed.held_speed[h],
-                Some(&held_movers[h]),
-            ),
-            Side::Scene(s, k) => (scene_poses[s][k], &self.scene_elements[s][k], 0.0, None),
+            Side::Robot(i) => (placed.robot[i], &self.robot.elements[i].element),
+            Side::Held(h) => (placed.held[h], &held[h]),
+            Side::Scene(s, k) => (scene_poses[s][k], &self.scene_elements[s][k]),
         }
     }
 
