@@ -42,6 +42,10 @@ use super::scene::CollisionWorld;
 use super::timeline::{Interval, Timeline};
 use super::{CONTACT_TOLERANCE, EXACT_RANGE};
 
+/// A floor under every step (s), so that time always advances in floating point; far below any
+/// step the bound gives for real limits (1 mm at 10 m/s is 100 µs).
+const MIN_STEP: f64 = 1e-9;
+
 /// One side of a pair: a robot element, an element of the held body, or a scene element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Side {
@@ -350,7 +354,7 @@ impl Checker<'_> {
                     m.accel,
                     m.top,
                 );
-                pair.next = t + step;
+                pair.next = t + step.max(MIN_STEP);
             }
             if t >= iv.end {
                 break;

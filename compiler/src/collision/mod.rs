@@ -5,8 +5,9 @@
 //!
 //! # The pieces
 //!
-//! - `scene.rs` — [`CollisionWorld`] from `checked::Scene`: surfaces (half-spaces, unless a
-//!   fixture's top face carries them), objects (box, cylinder, superquadric as its bounding box),
+//! - `scene.rs` — [`CollisionWorld`] from `checked::Scene`: surfaces (the material below the
+//!   plane, unless a fixture's top face carries them; the check cuts them at the front of the
+//!   robot's stationary body), objects (box, cylinder, superquadric as its bounding box),
 //!   fixtures and articulated fixtures (boxes, at the state of each task). Building it checks the
 //!   initial scene: a shape that cannot be built or an object already inside another body is a
 //!   [`SceneError`] before any motion is looked at.
