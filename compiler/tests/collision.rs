@@ -570,3 +570,45 @@ fn an_object_inside_a_fixture_at_the_start_is_a_scene_error() {
     // Resting on the table and the plate lying on it are not intersections.
     assert!(CollisionWorld::new(&place_on_plate().scene).is_ok());
 }
+
+#[test]
+fn a_thin_sheet_crossed_at_speed_is_not_missed_between_checks() {
+    // A held card (2 mm thick) crosses a 2 mm sheet: they overlap only over a few millimetres
+    // of travel, which a fixed sampling grid can step over; conservative advancement cannot.
+    for robot in ROBOTS {
+        let t = target(robot);
+        let p = tool_start(&t);
+        let scene = Scene {
+            objects: vec![object(
+                "card",
+                Shape::Box {
+                    size: Vec3::new(0.002, 0.10, 0.10),
+                },
+                [p.x, p.y + 1.0, p.z],
+            )],
+            fixtures: vec![Fixture {
+                name: "sheet".to_string(),
+                size: Vec3::new(0.002, 0.40, 0.30),
+                world_from_fixture: pose(
+                    Vec3::new(p.x + ahead_sign(&t) * 0.07, p.y, p.z - 0.05),
+                    Quat::identity(),
+                ),
+            }],
+            ..Scene::default()
+        };
+        let world = CollisionWorld::new(&scene).expect("scene");
+        let path = hand_path(&t, &[ahead(&t, 0.07, 0.0), ahead(&t, 0.14, 0.0)]);
+        let held = Some((0, lfoc::geometry::Pose::identity()));
+        let found = collisions(check(
+            &world,
+            &t,
+            &path.trajectory,
+            &whole(&path.trajectory, &world, held),
+        ));
+        assert!(
+            found.iter().any(|c| c.b.name == "sheet"),
+            "{robot}: {:?}",
+            found.iter().map(names).collect::<Vec<_>>()
+        );
+    }
+}

@@ -251,3 +251,66 @@ impl RobotModel {
         Body::Link(self.bodies[element.body].clone())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The lever bound the check relies on: for any configuration and any small joint motion,
+    /// every element's origin moves at most `Σ_j levers_j |Δq_j|` (which also covers its points,
+    /// since each lever includes the element's radius).
+    #[test]
+    fn levers_bound_how_far_every_element_moves() {
+        for name in ["fetch", "nextage"] {
+            let target = Target::bundled(name).unwrap().unwrap();
+            let model = RobotModel::new(&target).unwrap();
+            let mut state = 0x2545_f491_4f6c_dd1du64;
+            let mut uniform = || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            };
+            for _ in 0..200 {
+                let q: Vec<f64> = target
+                    .chain
+                    .joints
+                    .iter()
+                    .map(|j| {
+                        let (lo, hi) = if j.is_limited() {
+                            (j.lower, j.upper)
+                        } else {
+                            (-3.1, 3.1)
+                        };
+                        lo + (hi - lo) * uniform()
+                    })
+                    .collect();
+                let dq: Vec<f64> = (0..q.len()).map(|_| 0.02 * (uniform() - 0.5)).collect();
+                let moved: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a + b).collect();
+                let (f0, f1) = (model.frames(&q), model.frames(&moved));
+                for e in &model.elements {
+                    let a = (f0[e.frame] * e.frame_from_shape).translation.vector;
+                    let b = (f1[e.frame] * e.frame_from_shape).translation.vector;
+                    let bound: f64 = e.levers.iter().zip(&dq).map(|(l, d)| l * d.abs()).sum();
+                    assert!(
+                        (a - b).norm() <= bound + 1e-12,
+                        "{name} {}: moved {} > bound {bound}",
+                        model.bodies[e.body],
+                        (a - b).norm()
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn adjacent_and_disabled_pairs_are_not_checked() {
+        let target = Target::bundled("fetch").unwrap().unwrap();
+        let model = RobotModel::new(&target).unwrap();
+        let index = |n: &str| model.body_index(n).unwrap();
+        assert!(!model.checks_pair(index("upperarm_roll_link"), index("elbow_flex_link")));
+        assert!(!model.checks_pair(index("wrist_flex_link"), model.hand()));
+        assert!(model.checks_pair(index("base_link"), index("forearm_roll_link")));
+        assert!(model.checks_pair(index("torso_lift_link"), model.hand()));
+    }
+}
