@@ -34,7 +34,7 @@
 //!
 //! Accepted: a hand path over a shelf board, reported with its smallest clearance per segment.
 //! Rejected: the same path straight through the board gives a `Collision` whose `b` is
-//! `fixture "upper_board"`, with the instant and the penetration depth.
+//! `fixture "shelf_board"`, with the instant and the penetration depth (tests/collision.rs).
 
 mod check;
 mod element;
