@@ -1,6 +1,8 @@
 //! Parse and fmt throughput on a generated 10,000-task program (plus a 200-item scene).
-//! Run: `cargo run --release --example bench_parse`. Prints MB/s for each, the best of several
-//! runs on one thread; BENCHMARKS.md records the figures.
+//! Run: `cargo run --release --example bench_parse [TASKS]`. Prints the median and the best of
+//! 15 runs on one thread, in ms and MB/s; BENCHMARKS.md records the figures. On a shared machine
+//! the wall-clock figures vary; `valgrind --tool=callgrind` on this binary gives a
+//! load-independent instruction count.
 
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -37,16 +39,22 @@ fn program(tasks: usize) -> String {
     s
 }
 
-fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
-    let mut best = f64::INFINITY;
+/// The median and the best wall-clock time of `runs` runs of `f`, and the last result.
+fn timed<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, f64, T) {
+    let mut times = Vec::with_capacity(runs);
     let mut last = None;
     for _ in 0..runs {
         let start = Instant::now();
         let out = f();
-        best = best.min(start.elapsed().as_secs_f64());
+        times.push(start.elapsed().as_secs_f64());
         last = Some(out);
     }
-    (best, last.expect("at least one run"))
+    times.sort_by(f64::total_cmp);
+    (
+        times[times.len() / 2],
+        times[0],
+        last.expect("at least one run"),
+    )
 }
 
 fn main() {
@@ -58,23 +66,33 @@ fn main() {
         .unwrap_or(10_000);
     let source = program(tasks);
     let mb = source.len() as f64 / 1e6;
-    let (parse_s, (program, diagnostics)) = best_of(10, || syntax::parse(&source, &library));
+    let (parse_s, parse_best, (program, diagnostics)) =
+        timed(15, || syntax::parse(&source, &library));
     assert!(
         diagnostics.is_empty(),
         "the generated program must be clean"
     );
     assert_eq!(program.tasks.len(), tasks);
-    let (fmt_s, text) = best_of(10, || syntax::format(&program, &library));
+    let (fmt_s, fmt_best, text) = timed(15, || syntax::format(&program, &library));
     println!(
         "input: {} tasks, {} bytes ({mb:.2} MB)",
         program.tasks.len(),
         source.len()
     );
-    println!("parse: {:.2} ms, {:.1} MB/s", parse_s * 1e3, mb / parse_s);
     println!(
-        "fmt:   {:.2} ms, {:.1} MB/s (output {} bytes)",
+        "parse: median {:.2} ms, {:.1} MB/s; best {:.2} ms, {:.1} MB/s",
+        parse_s * 1e3,
+        mb / parse_s,
+        parse_best * 1e3,
+        mb / parse_best
+    );
+    let out_mb = text.len() as f64 / 1e6;
+    println!(
+        "fmt:   median {:.2} ms, {:.1} MB/s; best {:.2} ms, {:.1} MB/s (output {} bytes)",
         fmt_s * 1e3,
-        text.len() as f64 / 1e6 / fmt_s,
+        out_mb / fmt_s,
+        fmt_best * 1e3,
+        out_mb / fmt_best,
         text.len()
     );
 }

@@ -5,6 +5,8 @@
 //! - `fmt` is idempotent over every example and ok file and keeps the AST (up to spans);
 //! - every ```lfo block of docs/language.md parses;
 //! - seeded random mutations of the examples never make parse, fmt or rendering panic;
+//! - the fast statement lexer agrees with the pest grammar (identical atoms or a deferral) on
+//!   all of the above and on seeded random mutations of it;
 //! - a task kind from extra TOML text parses with no compiler change;
 //! - the `lfoc` binary's exit codes and outputs for check and fmt.
 
@@ -362,6 +364,106 @@ fn mutated_programs_never_panic() {
             let _ = render::json(Path::new("m.lfo"), &input, &diagnostics);
         }
     }
+}
+
+/// Every text the differential test starts from: the parse test data (all of
+/// `tests/data/parse/**`), the examples and every ```lfo block of docs/language.md.
+fn corpus() -> Vec<(String, String)> {
+    let mut texts = Vec::new();
+    for dir in [
+        "tests/data/parse/ok",
+        "tests/data/parse/err",
+        "tests/data/parse/library",
+        "examples",
+    ] {
+        for path in lfo_files(dir) {
+            texts.push((shown(&path).display().to_string(), read(&path)));
+        }
+    }
+    let doc = read(&root().join("docs/language.md"));
+    for (n, block) in doc.split("```lfo\n").skip(1).enumerate() {
+        let block = &block[..block.find("```").expect("code block closes")];
+        texts.push((
+            format!("docs/language.md block {}", n + 1),
+            block.to_owned(),
+        ));
+    }
+    texts
+}
+
+/// Mutations aimed at the lexer's edges: number forms, units glued to words, signs, labels,
+/// whitespace other than space, comments inside statements, brackets and separators.
+fn mutate_tokens(rng: &mut Rng, text: &str) -> String {
+    const PIECES: [&str; 40] = [
+        "1.", ".5", "1e", "1e+", "1E-3", "+.5", "-.", "+x", "-q", "+_a", "cm", "mm", "m2", "mx",
+        "deg", "rad", "\u{b}", "\u{c}", "\t", "\r\n", " // c\n", "//", ",", ", ,", ":", " :", "(",
+        ")", "()", "(,)", "[", "]", "[]", "f(", "laban(", "=", " = ", "1e999", "é", "_",
+    ];
+    let mut s = text.to_owned();
+    for _ in 0..1 + rng.below(3) {
+        let mut at = rng.below(s.len() + 1);
+        while !s.is_char_boundary(at) {
+            at -= 1;
+        }
+        if rng.below(4) == 0 {
+            let mut end = (at + 1 + rng.below(3)).min(s.len());
+            while !s.is_char_boundary(end) {
+                end += 1;
+            }
+            s.replace_range(at..end, "");
+        } else {
+            s.insert_str(at, PIECES[rng.below(PIECES.len())]);
+        }
+    }
+    s
+}
+
+#[test]
+fn fast_lexer_agrees_with_the_grammar() {
+    let library = Library::standard();
+    let texts = corpus();
+    assert!(texts.len() >= 60, "only {} texts", texts.len());
+    let mut total = syntax::LexerAgreement::default();
+    let mut add = |name: &str, text: &str, clean: bool| {
+        let a = syntax::lexer_agreement(text, &library);
+        assert!(
+            a.disagreements.is_empty(),
+            "{name}: the lexer and the grammar disagree:\n{}",
+            a.disagreements.join("\n")
+        );
+        // On clean input the fast path must be the one that runs.
+        if clean {
+            assert_eq!(
+                a.deferred_accepted, 0,
+                "{name}: the lexer deferred on a good statement"
+            );
+        }
+        total.statements += a.statements;
+        total.identical += a.identical;
+        total.deferred_errors += a.deferred_errors;
+        total.deferred_accepted += a.deferred_accepted;
+    };
+    for (name, text) in &texts {
+        add(name, text, !name.contains("/err/"));
+    }
+    let mut rng = Rng(0xD1FF_1E55);
+    for round in 0..4000 {
+        let (name, text) = &texts[round % texts.len()];
+        let input = if round % 2 == 0 {
+            mutate_tokens(&mut rng, text)
+        } else {
+            mutate(&mut rng, text)
+        };
+        add(
+            &format!("mutation {round} of {name}: {input:?}"),
+            &input,
+            false,
+        );
+    }
+    // The comparison must have had both kinds of statement to compare.
+    assert!(total.identical > 10_000, "{total:?}");
+    assert!(total.deferred_errors > 1_000, "{total:?}");
+    println!("{total:?}");
 }
 
 #[test]

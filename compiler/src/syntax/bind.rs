@@ -13,8 +13,8 @@
 //! whatever order they were written in, so the AST does not depend on clause order.
 
 use super::ast::*;
+use super::atom::{Arg, Atom, RawQuantity, RawVector};
 use super::error::SyntaxError;
-use super::parser::{Arg, Atom, RawQuantity, RawVector};
 use super::suggest::suggest;
 use crate::library::{Element, Pattern, Slot, SlotKind};
 use crate::span::Span;

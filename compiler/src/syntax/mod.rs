@@ -12,9 +12,11 @@
 //! Problems are [`error::SyntaxError`] values, turned into [`Diagnostic`]s at the end.
 
 pub mod ast;
+mod atom;
 mod bind;
 pub mod error;
 mod format;
+mod lexer;
 mod parser;
 pub mod scene;
 mod split;
@@ -27,9 +29,56 @@ use crate::diag::Diagnostic;
 use crate::library::Library;
 use crate::span::Span;
 use ast::{Ident, Program, Scene, Task};
+use atom::{Atom, Statement};
 use error::{StatementKind, SyntaxError};
-use parser::{Atom, Statement};
 use split::Piece;
+
+/// How the fast statement lexer and the pest grammar compare on one source text (test support
+/// for the differential test in `compiler/tests/parse.rs`; not part of the stable API).
+#[doc(hidden)]
+#[derive(Clone, Debug, Default)]
+pub struct LexerAgreement {
+    /// Statements compared (those the splitter hands to the statement parser).
+    pub statements: usize,
+    /// The lexer produced atoms, identical to pest's.
+    pub identical: usize,
+    /// The lexer deferred and pest reported an error.
+    pub deferred_errors: usize,
+    /// The lexer deferred although pest accepted the statement (allowed, but slow).
+    pub deferred_accepted: usize,
+    /// Statements where the lexer produced atoms that differ from pest's result, with both.
+    pub disagreements: Vec<String>,
+}
+
+/// Run both statement parsers on every statement of `source`; see [`LexerAgreement`].
+#[doc(hidden)]
+pub fn lexer_agreement(source: &str, library: &Library) -> LexerAgreement {
+    let starts = |word: &str| library.task(word).is_some();
+    let mut out = LexerAgreement::default();
+    for piece in split::split(source, &starts).pieces {
+        let Piece::Statement {
+            span,
+            broken: false,
+            ..
+        } = piece
+        else {
+            continue;
+        };
+        out.statements += 1;
+        let fast = lexer::lex_statement(source, span);
+        let reference = parser::parse_statement(source, span);
+        match (fast, reference) {
+            (Some(f), Ok(r)) if format!("{f:?}") == format!("{r:?}") => out.identical += 1,
+            (None, Ok(_)) => out.deferred_accepted += 1,
+            (None, Err(_)) => out.deferred_errors += 1,
+            (Some(f), r) => out.disagreements.push(format!(
+                "statement {:?}\n  lexer: {f:?}\n  pest:  {r:?}",
+                &source[span.start..span.end]
+            )),
+        }
+    }
+    out
+}
 
 /// Parse a whole program. The diagnostics are in source order of their primary span.
 pub fn parse(source: &str, library: &Library) -> (Program, Vec<Diagnostic>) {
@@ -153,7 +202,12 @@ impl ProgramBuilder<'_> {
     }
 
     fn statement(&mut self, span: Span, terminated: bool) {
-        let stmt = match parser::parse_statement(self.source, span) {
+        // The fast lexer first; pest for everything it does not accept (and for every error).
+        let parsed = match lexer::lex_statement(self.source, span) {
+            Some(stmt) => Ok(stmt),
+            None => parser::parse_statement(self.source, span),
+        };
+        let stmt = match parsed {
             Ok(stmt) => stmt,
             Err(e) => {
                 self.errors.push(e);

@@ -4,9 +4,9 @@
 use std::sync::OnceLock;
 
 use super::ast::*;
+use super::atom::Atom;
 use super::bind::bind;
 use super::error::SyntaxError;
-use super::parser::Atom;
 use super::suggest::suggest;
 use crate::library::Pattern;
 
