@@ -381,13 +381,18 @@ fn unit_like(word: &str) -> Option<Option<&'static str>> {
     let foreign = [
         "km", "um", "nm", "in", "inch", "inches", "ft", "feet", "yd", "grad",
     ];
+    let is_foreign = foreign.contains(&word);
+    // Only short words count as misspelt units, so a following name (`on table`) does not.
+    // Tested before the edit distance: this runs after every number and vector.
+    if !is_foreign && word.len() > 4 {
+        return None;
+    }
     let ours = Unit::ALL.map(Unit::as_str);
     let close = suggest(word, ours);
-    if foreign.contains(&word) {
+    if is_foreign {
         return Some(close);
     }
-    // Only short words count as misspelt units, so a following name (`on table`) does not.
-    (word.len() <= 4 && close.is_some()).then_some(close)
+    close.is_some().then_some(close)
 }
 
 fn end_of(span: Span) -> Span {

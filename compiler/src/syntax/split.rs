@@ -107,6 +107,17 @@ pub(crate) fn split(source: &str, starts_statement: &dyn Fn(&str) -> bool) -> La
                 });
                 line_has_code = true;
             }
+            _ if is_plain(b) => {
+                // A run of bytes that mean nothing to the splitter (words, numbers, `,`, `=`,
+                // any non-ASCII character): one step. It ends on an ASCII byte or at the end,
+                // so on a character boundary.
+                let run = bytes[i..].iter().position(|&c| !is_plain(c));
+                let end = run.map_or(bytes.len(), |r| i + r);
+                s.plain(i, end);
+                line_has_code = true;
+                i = end;
+                continue;
+            }
             _ => {
                 s.code(i, b);
                 line_has_code = true;
@@ -132,7 +143,24 @@ struct Splitter<'a> {
     broken: bool,
 }
 
+/// Whether a byte is ordinary statement text to the splitter (not a separator, bracket,
+/// whitespace or a possible comment start).
+fn is_plain(b: u8) -> bool {
+    !matches!(
+        b,
+        b'/' | b'\n' | b' ' | b'\t' | b'\r' | b';' | b'{' | b'}' | b'(' | b')' | b'[' | b']'
+    )
+}
+
 impl Splitter<'_> {
+    /// Ordinary statement text `start..end`.
+    fn plain(&mut self, start: usize, end: usize) {
+        if self.start.is_none() {
+            self.start = Some(start);
+        }
+        self.end = end;
+    }
+
     fn code(&mut self, i: usize, b: u8) {
         if self.start.is_none() {
             self.start = Some(i);
@@ -215,12 +243,11 @@ fn memchr_newline(bytes: &[u8], from: usize) -> usize {
 }
 
 fn is_blank_line(bytes: &[u8], from: usize) -> bool {
+    // Blank: only spaces, tabs and `\r` up to a newline (a last line without one is not).
     let rest = &bytes[from..];
-    let end = rest.iter().position(|&b| b == b'\n');
-    match end {
-        Some(e) => rest[..e].iter().all(|b| matches!(b, b' ' | b'\t' | b'\r')),
-        None => false,
-    }
+    rest.iter()
+        .position(|b| !matches!(b, b' ' | b'\t' | b'\r'))
+        .is_some_and(|p| rest[p] == b'\n')
 }
 
 /// Whether the line starting at `from` begins with a task keyword, `scene`, or `NAME =`.

@@ -12,6 +12,11 @@ pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         if candidate == word {
             continue;
         }
+        // The distance is at least the difference in length: skip hopeless candidates
+        // without the dynamic programme (byte lengths are character counts for ASCII).
+        if word.is_ascii() && candidate.is_ascii() && word.len().abs_diff(candidate.len()) > limit {
+            continue;
+        }
         let d = distance(word, candidate);
         let better = match best {
             Some((b, _)) => d < b,
