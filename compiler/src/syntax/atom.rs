@@ -8,17 +8,35 @@ use crate::span::Span;
 
 /// A statement as the grammar sees it: an optional `NAME =` and a sequence of clause atoms.
 #[derive(Clone, Debug)]
-pub(crate) struct Statement {
+pub(crate) struct Statement<'a> {
     pub binding: Option<Ident>,
-    pub atoms: Vec<Atom>,
+    pub atoms: Vec<Atom<'a>>,
+}
+
+/// A word as written, borrowed from the source: the words that only select a clause
+/// (`approach`, `via`, the `laban` directions) cost no allocation; [`Word::ident`] makes the
+/// AST's owned [`Ident`] for the words that stay in the tree.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Word<'a> {
+    pub name: &'a str,
+    pub span: Span,
+}
+
+impl Word<'_> {
+    pub fn ident(&self) -> Ident {
+        Ident {
+            name: self.name.to_owned(),
+            span: self.span,
+        }
+    }
 }
 
 /// One clause atom. Which atoms a construct accepts is decided by `bind`, not by the grammar.
 #[derive(Clone, Debug)]
-pub(crate) enum Atom {
-    Word(Ident),
+pub(crate) enum Atom<'a> {
+    Word(Word<'a>),
     /// `+q`: a sign before a word that is not an axis.
-    SignedWord(Ident),
+    SignedWord(Word<'a>),
     Axis {
         axis: Axis,
         negative: bool,
@@ -27,17 +45,17 @@ pub(crate) enum Atom {
     Quantity(RawQuantity),
     Vector(RawVector),
     List {
-        items: Vec<Atom>,
+        items: Vec<Atom<'a>>,
         span: Span,
     },
     Call {
-        name: Ident,
-        args: Vec<Arg>,
+        name: Word<'a>,
+        args: Vec<Arg<'a>>,
         span: Span,
     },
 }
 
-impl Atom {
+impl<'a> Atom<'a> {
     pub fn span(&self) -> Span {
         match self {
             Atom::Word(i) | Atom::SignedWord(i) => i.span,
@@ -47,9 +65,9 @@ impl Atom {
         }
     }
 
-    pub fn word(&self) -> Option<&str> {
+    pub fn word(&self) -> Option<&'a str> {
         match self {
-            Atom::Word(i) => Some(&i.name),
+            Atom::Word(w) => Some(w.name),
             _ => None,
         }
     }
@@ -73,8 +91,8 @@ pub(crate) struct RawVector {
 
 /// One argument of a call: `upper: forward low`, `r 10 cm` or `6 cm`.
 #[derive(Clone, Debug)]
-pub(crate) struct Arg {
-    pub label: Option<Ident>,
-    pub atoms: Vec<Atom>,
+pub(crate) struct Arg<'a> {
+    pub label: Option<Word<'a>>,
+    pub atoms: Vec<Atom<'a>>,
     pub span: Span,
 }

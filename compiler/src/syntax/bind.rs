@@ -13,7 +13,7 @@
 //! whatever order they were written in, so the AST does not depend on clause order.
 
 use super::ast::*;
-use super::atom::{Arg, Atom, RawQuantity, RawVector};
+use super::atom::{Arg, Atom, RawQuantity, RawVector, Word};
 use super::error::SyntaxError;
 use super::suggest::suggest;
 use crate::library::{Element, Pattern, Slot, SlotKind};
@@ -133,8 +133,8 @@ fn lead_text(element: &Element) -> String {
     }
 }
 
-struct Binder<'a, 'e> {
-    atoms: &'a [Atom],
+struct Binder<'a, 's, 'e> {
+    atoms: &'a [Atom<'s>],
     cur: usize,
     /// The span of the last atom consumed, where a missing value is reported.
     last_span: Span,
@@ -144,12 +144,12 @@ struct Binder<'a, 'e> {
     ran_out: bool,
 }
 
-impl<'a> Binder<'a, '_> {
-    fn peek(&self) -> Option<&'a Atom> {
+impl<'a, 's> Binder<'a, 's, '_> {
+    fn peek(&self) -> Option<&'a Atom<'s>> {
         self.atoms.get(self.cur)
     }
 
-    fn advance(&mut self) -> Option<&'a Atom> {
+    fn advance(&mut self) -> Option<&'a Atom<'s>> {
         let atom = self.atoms.get(self.cur)?;
         self.cur += 1;
         self.last_span = atom.span();
@@ -220,7 +220,7 @@ impl<'a> Binder<'a, '_> {
                 });
                 // A misspelt keyword (`ontoo`) is taken as the keyword, so its value still binds.
                 if let Some(Atom::Word(w)) = other {
-                    if suggest(&w.name, [keyword]).is_some() {
+                    if suggest(w.name, [keyword]).is_some() {
                         self.advance();
                     }
                 }
@@ -254,17 +254,17 @@ impl<'a> Binder<'a, '_> {
             None
         };
         match (&slot.kind, atom) {
-            (SlotKind::Object | SlotKind::Surface, Atom::Word(w)) => Some(Value::Name(w.clone())),
+            (SlotKind::Object | SlotKind::Surface, Atom::Word(w)) => Some(Value::Name(w.ident())),
             (SlotKind::Enum(options), Atom::Word(w)) => {
-                if options.contains(&w.name) {
-                    Some(Value::Word(w.clone()))
+                if options.iter().any(|o| o == w.name) {
+                    Some(Value::Word(w.ident()))
                 } else {
                     self.errors.push(SyntaxError::BadWord {
                         span: w.span,
                         slot: slot.name.replace('_', " "),
-                        found: w.name.clone(),
+                        found: w.name.to_owned(),
                         options: options.clone(),
-                        suggestion: suggest(&w.name, options.iter().map(String::as_str))
+                        suggestion: suggest(w.name, options.iter().map(String::as_str))
                             .map(str::to_owned),
                     });
                     None
@@ -340,12 +340,12 @@ impl<'a> Binder<'a, '_> {
         let Some(Atom::Word(w)) = self.peek() else {
             return false;
         };
-        let Some(suggestion) = unit_like(&w.name) else {
+        let Some(suggestion) = unit_like(w.name) else {
             return false;
         };
         self.errors.push(SyntaxError::UnknownUnit {
             span: w.span,
-            found: w.name.clone(),
+            found: w.name.to_owned(),
             suggestion,
             wants_angle,
         });
@@ -459,7 +459,7 @@ fn direction(atom: &Atom) -> Result<Option<Direction>, SyntaxError> {
             axis: *axis,
             negative: *negative,
         },
-        Atom::Word(w) => match w.name.as_str() {
+        Atom::Word(w) => match w.name {
             "x" => DirectionKind::Axis {
                 axis: Axis::X,
                 negative: false,
@@ -490,8 +490,8 @@ fn direction(atom: &Atom) -> Result<Option<Direction>, SyntaxError> {
             let candidates = ["+x", "-x", "+y", "-y", "+z", "-z"];
             return Err(SyntaxError::BadDirection {
                 span: w.span,
-                found: w.name.clone(),
-                suggestion: suggest(&w.name, candidates).map(str::to_owned),
+                found: w.name.to_owned(),
+                suggestion: suggest(w.name, candidates).map(str::to_owned),
             });
         }
         Atom::Vector(v) => {
@@ -578,7 +578,7 @@ fn laban(args: &[Arg], span: Span) -> Result<Laban, SyntaxError> {
     let mut upper = None;
     let mut fore = None;
     for arg in args {
-        let slot = match arg.label.as_ref().map(|l| l.name.as_str()) {
+        let slot = match arg.label.as_ref().map(|l| l.name) {
             Some("upper") => &mut upper,
             Some("fore") => &mut fore,
             other => {
@@ -610,12 +610,12 @@ fn laban_direction(arg: &Arg) -> Result<LabanDirection, SyntaxError> {
     let mut words: Vec<&str> = Vec::new();
     for atom in &arg.atoms {
         match atom {
-            Atom::Word(w) if LABAN_WORDS.contains(&w.name.as_str()) => words.push(&w.name),
+            Atom::Word(w) if LABAN_WORDS.contains(&w.name) => words.push(w.name),
             Atom::Word(w) => {
                 return Err(SyntaxError::LabanUnknownWord {
                     span: w.span,
-                    found: w.name.clone(),
-                    suggestion: suggest(&w.name, LABAN_WORDS),
+                    found: w.name.to_owned(),
+                    suggestion: suggest(w.name, LABAN_WORDS),
                 })
             }
             other => {
@@ -705,8 +705,8 @@ const BOX_USAGE: &str = "box(X, Y, Z)";
 const CYLINDER_USAGE: &str = "cylinder(r R, h H)";
 const SUPERQUADRIC_USAGE: &str = "superquadric(a A, b B, c C, e1 E1, e2 E2)";
 
-fn shape(name: &Ident, args: &[Arg], span: Span) -> Result<Shape, SyntaxError> {
-    let kind = match name.name.as_str() {
+fn shape(name: &Word<'_>, args: &[Arg<'_>], span: Span) -> Result<Shape, SyntaxError> {
+    let kind = match name.name {
         "box" => {
             let bad = || SyntaxError::ShapeArguments {
                 span,

@@ -21,11 +21,11 @@
 //! and seeded random mutations of them, and requires identical atoms or a deferral.
 
 use super::ast::{Axis, Ident, Unit};
-use super::atom::{Arg, Atom, RawQuantity, RawVector, Statement};
+use super::atom::{Arg, Atom, RawQuantity, RawVector, Statement, Word};
 use crate::span::Span;
 
 /// Lex the statement text `source[span]`, or `None` to defer to the pest path.
-pub(crate) fn lex_statement(source: &str, span: Span) -> Option<Statement> {
+pub(crate) fn lex_statement(source: &str, span: Span) -> Option<Statement<'_>> {
     let text = &source[span.start..span.end];
     let mut c = Cursor {
         text,
@@ -71,7 +71,7 @@ fn is_ident_char(b: u8) -> bool {
     b.is_ascii_alphanumeric() || b == b'_'
 }
 
-impl Cursor<'_> {
+impl<'a> Cursor<'a> {
     fn peek(&self) -> Option<u8> {
         self.bytes.get(self.pos).copied()
     }
@@ -112,12 +112,12 @@ impl Cursor<'_> {
         Some(self.pos + 1 + run)
     }
 
-    fn ident(&mut self) -> Option<Ident> {
+    fn word(&mut self) -> Option<Word<'a>> {
         let start = self.pos;
         let end = self.ident_end()?;
         self.pos = end;
-        Some(Ident {
-            name: self.text[start..end].to_owned(),
+        Some(Word {
+            name: &self.text[start..end],
             span: self.span(start, end),
         })
     }
@@ -142,7 +142,7 @@ impl Cursor<'_> {
 
     /// `atom = _{ vector | list | quantity | axis | call | word }`. `None` leaves the position
     /// unspecified; every caller then fails or restores.
-    fn atom(&mut self) -> Option<Atom> {
+    fn atom(&mut self) -> Option<Atom<'a>> {
         match self.peek()? {
             b'[' => self.list(),
             b'a'..=b'z' | b'A'..=b'Z' | b'_' => {
@@ -151,14 +151,14 @@ impl Cursor<'_> {
                     // `call` is tried before `word`. When the call fails the statement fails in
                     // the grammar too (only a vector could follow the word, and a vector body
                     // is also a call body), but pest shall say so: defer.
-                    let name = self.ident()?;
+                    let name = self.word()?;
                     let call = self.call(name);
                     if call.is_none() {
                         self.defer = true;
                     }
                     call
                 } else {
-                    self.ident().map(Atom::Word)
+                    self.word().map(Atom::Word)
                 }
             }
             _ => self.arg_atom(),
@@ -166,7 +166,7 @@ impl Cursor<'_> {
     }
 
     /// `arg_atom = _{ vector | quantity | axis | word }`.
-    fn arg_atom(&mut self) -> Option<Atom> {
+    fn arg_atom(&mut self) -> Option<Atom<'a>> {
         match self.peek()? {
             b'(' => self.vector().map(Atom::Vector),
             b'0'..=b'9' | b'.' => self.quantity().map(Atom::Quantity),
@@ -174,13 +174,13 @@ impl Cursor<'_> {
                 b'0'..=b'9' | b'.' => self.quantity().map(Atom::Quantity),
                 _ => self.axis(),
             },
-            b'a'..=b'z' | b'A'..=b'Z' | b'_' => self.ident().map(Atom::Word),
+            b'a'..=b'z' | b'A'..=b'Z' | b'_' => self.word().map(Atom::Word),
             _ => None,
         }
     }
 
     /// `axis = @{ ("+" | "-") ~ ident }`.
-    fn axis(&mut self) -> Option<Atom> {
+    fn axis(&mut self) -> Option<Atom<'a>> {
         let start = self.pos;
         self.pos += 1;
         let end = self.ident_end()?;
@@ -191,8 +191,8 @@ impl Cursor<'_> {
             "y" => Axis::Y,
             "z" => Axis::Z,
             _ => {
-                return Some(Atom::SignedWord(Ident {
-                    name: self.text[start..end].to_owned(),
+                return Some(Atom::SignedWord(Word {
+                    name: &self.text[start..end],
                     span,
                 }))
             }
@@ -331,7 +331,7 @@ impl Cursor<'_> {
     }
 
     /// `list = { "[" ~ (atom ~ (comma ~ atom)*)? ~ comma? ~ close_bracket }`.
-    fn list(&mut self) -> Option<Atom> {
+    fn list(&mut self) -> Option<Atom<'a>> {
         let start = self.pos;
         self.pos += 1;
         self.skip();
@@ -366,7 +366,7 @@ impl Cursor<'_> {
 
     /// `call = { call_name ~ "(" ~ (arg ~ (comma ~ arg)*)? ~ comma? ~ close_paren }`, with the
     /// name already read and `pos` on the `(`.
-    fn call(&mut self, name: Ident) -> Option<Atom> {
+    fn call(&mut self, name: Word<'a>) -> Option<Atom<'a>> {
         self.pos += 1;
         self.skip();
         let mut args = Vec::new();
@@ -397,15 +397,15 @@ impl Cursor<'_> {
     }
 
     /// `arg = { (label ~ colon)? ~ arg_atom+ }`.
-    fn arg(&mut self) -> Option<Arg> {
+    fn arg(&mut self) -> Option<Arg<'a>> {
         let start = self.pos;
         let mut label = None;
         if let Some(end) = self.ident_end() {
             self.pos = end;
             self.skip();
             if self.peek() == Some(b':') {
-                label = Some(Ident {
-                    name: self.text[start..end].to_owned(),
+                label = Some(Word {
+                    name: &self.text[start..end],
                     span: self.span(start, end),
                 });
                 self.pos += 1;

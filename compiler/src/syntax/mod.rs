@@ -281,7 +281,7 @@ impl ProgramBuilder<'_> {
 
     fn task(&mut self, stmt: Statement, span: Span) {
         let keyword: Ident = match stmt.atoms.first() {
-            Some(Atom::Word(w)) => w.clone(),
+            Some(Atom::Word(w)) => w.ident(),
             Some(other) => {
                 self.errors
                     .push(SyntaxError::ExpectedKeyword { span: other.span() });

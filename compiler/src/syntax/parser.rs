@@ -7,7 +7,7 @@ use pest::iterators::Pair;
 use pest::Parser as _;
 
 use super::ast::{Axis, Ident, Unit};
-use super::atom::{Arg, Atom, RawQuantity, RawVector, Statement};
+use super::atom::{Arg, Atom, RawQuantity, RawVector, Statement, Word};
 use super::error::SyntaxError;
 use crate::span::Span;
 
@@ -16,7 +16,7 @@ use crate::span::Span;
 struct Grammar;
 
 /// Parse the statement text `source[span]`.
-pub(crate) fn parse_statement(source: &str, span: Span) -> Result<Statement, SyntaxError> {
+pub(crate) fn parse_statement(source: &str, span: Span) -> Result<Statement<'_>, SyntaxError> {
     let text = &source[span.start..span.end];
     let mut pairs =
         Grammar::parse(Rule::statement, text).map_err(|e| syntax_error(text, span.start, e))?;
@@ -48,23 +48,27 @@ impl Builder {
     }
 
     fn ident(&self, pair: &Pair<'_, Rule>) -> Ident {
-        Ident {
-            name: pair.as_str().to_owned(),
+        self.word(pair).ident()
+    }
+
+    fn word<'i>(&self, pair: &Pair<'i, Rule>) -> Word<'i> {
+        Word {
+            name: pair.as_str(),
             span: self.span(pair),
         }
     }
 
-    fn atom(&self, pair: Pair<'_, Rule>) -> Result<Atom, SyntaxError> {
+    fn atom<'i>(&self, pair: Pair<'i, Rule>) -> Result<Atom<'i>, SyntaxError> {
         let span = self.span(&pair);
         Ok(match pair.as_rule() {
-            Rule::word | Rule::label => Atom::Word(self.ident(&pair)),
+            Rule::word | Rule::label => Atom::Word(self.word(&pair)),
             Rule::axis => {
                 let text = pair.as_str();
                 let axis = match &text[1..] {
                     "x" => Axis::X,
                     "y" => Axis::Y,
                     "z" => Axis::Z,
-                    _ => return Ok(Atom::SignedWord(self.ident(&pair))),
+                    _ => return Ok(Atom::SignedWord(self.word(&pair))),
                 };
                 Atom::Axis {
                     axis,
@@ -100,7 +104,7 @@ impl Builder {
             }
             Rule::call => {
                 let mut inner = pair.into_inner();
-                let name = self.ident(&inner.next().expect("call has a name"));
+                let name = self.word(&inner.next().expect("call has a name"));
                 let mut args = Vec::new();
                 for arg in inner {
                     if arg.as_rule() == Rule::arg {
@@ -113,7 +117,7 @@ impl Builder {
         })
     }
 
-    fn arg(&self, pair: Pair<'_, Rule>) -> Result<Arg, SyntaxError> {
+    fn arg<'i>(&self, pair: Pair<'i, Rule>) -> Result<Arg<'i>, SyntaxError> {
         let span = self.span(&pair);
         let mut label = None;
         let mut atoms = Vec::new();
@@ -123,7 +127,7 @@ impl Builder {
         while let Some(p) = inner.next() {
             match p.as_rule() {
                 Rule::label if inner.peek().map(|n| n.as_rule()) == Some(Rule::colon) => {
-                    label = Some(self.ident(&p));
+                    label = Some(self.word(&p));
                 }
                 Rule::colon => {}
                 _ => atoms.push(self.atom(p)?),

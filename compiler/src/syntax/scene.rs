@@ -4,7 +4,7 @@
 use std::sync::OnceLock;
 
 use super::ast::*;
-use super::atom::Atom;
+use super::atom::{Atom, Word};
 use super::bind::bind;
 use super::error::SyntaxError;
 use super::suggest::suggest;
@@ -171,7 +171,7 @@ impl Params {
 
 /// `hand LEFT_OR_RIGHT MODEL`: `atoms` starts after the word `hand`.
 pub(crate) fn hand_decl(
-    keyword: &Ident,
+    keyword: &Word<'_>,
     atoms: &[Atom],
     span: crate::span::Span,
     errors: &mut Vec<SyntaxError>,
@@ -216,13 +216,13 @@ pub(crate) fn hand_decl(
             return None;
         }
     };
-    let laterality = match side.name.as_str() {
+    let laterality = match side.name {
         "left" => Laterality::Left,
         "right" => Laterality::Right,
         _ => {
             errors.push(SyntaxError::BadLaterality {
                 span: side.span,
-                found: side.name.clone(),
+                found: side.name.to_owned(),
             });
             return None;
         }
@@ -230,7 +230,7 @@ pub(crate) fn hand_decl(
     Some(HandDecl {
         laterality,
         laterality_span: side.span,
-        model: model.clone(),
+        model: model.ident(),
         span,
     })
 }

@@ -30,12 +30,44 @@ pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 }
 
 fn distance(a: &str, b: &str) -> usize {
+    // Short ASCII words (every keyword, unit and direction) on the stack: this runs on the
+    // happy path too (the unit-typo check after every number), so it must not allocate.
+    const SHORT: usize = 24;
+    if a.is_ascii() && b.is_ascii() && a.len() < SHORT && b.len() < SHORT {
+        return osa(a.as_bytes(), b.as_bytes(), &mut [[0; SHORT]; 3]);
+    }
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    // Three rolling rows of the dynamic programme: i-2, i-1 and i.
-    let mut prev2 = vec![0usize; b.len() + 1];
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    let mut row = vec![0usize; b.len() + 1];
+    let mut rows = vec![vec![0usize; b.len() + 1]; 3];
+    let [prev2, prev, row] = rows.as_mut_slice() else {
+        unreachable!("three rows")
+    };
+    osa_rows(&a, &b, prev2, prev, row)
+}
+
+/// The optimal string alignment distance of two short byte strings, rows on the stack.
+fn osa(a: &[u8], b: &[u8], rows: &mut [[usize; 24]; 3]) -> usize {
+    let [prev2, prev, row] = rows;
+    osa_rows(
+        a,
+        b,
+        &mut prev2[..=b.len()],
+        &mut prev[..=b.len()],
+        &mut row[..=b.len()],
+    )
+}
+
+/// The dynamic programme over three rolling rows (i-2, i-1 and i), each `b.len() + 1` long.
+fn osa_rows<'r, T: PartialEq>(
+    a: &[T],
+    b: &[T],
+    mut prev2: &'r mut [usize],
+    mut prev: &'r mut [usize],
+    mut row: &'r mut [usize],
+) -> usize {
+    for (j, p) in prev.iter_mut().enumerate() {
+        *p = j;
+    }
     for i in 1..=a.len() {
         row[0] = i;
         for j in 1..=b.len() {
@@ -68,5 +100,10 @@ mod tests {
         assert_eq!(suggest("km", ["m", "cm", "mm"]), Some("m"));
         assert_eq!(suggest("at", ["m", "cm", "mm"]), None);
         assert_eq!(distance("rigth", "right"), 1);
+        // The allocating path (non-ASCII or long words) gives the same distances.
+        assert_eq!(distance("rigthé", "righté"), 1);
+        let long = "a_very_long_surface_name_indeed";
+        assert_eq!(distance(long, &long.replace("surface", "surfcae")), 1);
+        assert_eq!(distance("", "abc"), 3);
     }
 }
