@@ -4,7 +4,11 @@
 //! The stages inside, each in its own file:
 //! 1. [`split`] cuts the text into statements at `;` and block braces (matching brackets and
 //!    collecting comments), so a bad statement does not hide the next;
-//! 2. [`parser`] (the only module that names pest) parses one statement into clause atoms;
+//! 2. [`lexer`] turns one statement into clause atoms ([`atom`]) by hand, fast; on any
+//!    statement it does not accept, [`parser`] (the only module that names pest) parses it
+//!    with `grammar.pest` and explains the error. The grammar is the specification; the lexer
+//!    is a transcription of it, checked against it by a differential test
+//!    (`compiler/tests/parse.rs`, through [`lexer_agreement`]);
 //! 3. [`bind`] binds a task's atoms to the named parameters of its signature, which is data
 //!    from the [`Library`] (`stdlib/tasks.toml`); [`scene`] does the same for scene items with
 //!    the fixed scene patterns.

@@ -1,6 +1,9 @@
 //! The pest boundary (STYLE.md 13): the only module that names `pest`. It parses one statement
 //! (already cut out of the program by `split`) into our own clause atoms and turns a pest error
 //! into a [`SyntaxError`] in user words. Spans here are absolute byte offsets into the file.
+//!
+//! This is the reference path: `super::lexer` handles statements first and defers here for
+//! every statement it does not accept, so all syntax errors are pest's.
 
 use pest::error::{ErrorVariant, InputLocation};
 use pest::iterators::Pair;
