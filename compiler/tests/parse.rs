@@ -418,6 +418,8 @@ fn mutate_tokens(rng: &mut Rng, text: &str) -> String {
     s
 }
 
+/// The fast lexer and the pest grammar give identical atoms, or the lexer defers to pest.
+/// `LFOC_DIFF_ROUNDS=N` runs N random mutations instead of 4,000, for a longer local run.
 #[test]
 fn fast_lexer_agrees_with_the_grammar() {
     let library = Library::standard();
@@ -446,8 +448,53 @@ fn fast_lexer_agrees_with_the_grammar() {
     for (name, text) in &texts {
         add(name, text, !name.contains("/err/"));
     }
+    // The corners of the grammar where pest's behaviour shows in spans or is easy to get
+    // wrong by hand, each on its own as a statement (most do not bind; only atoms matter).
+    const EDGES: [&str; 34] = [
+        "a (1 , 2 ,) cm",
+        "a (1 cm , 2) x",
+        "a ( ) ( , )",
+        "a [ ] [ , ] [1,]",
+        "a 1.5.3 .5 1. 1.e5",
+        "a 1e 1e+ x",
+        "a 1E-3m 10cmx 1m2 2 mm_x",
+        "a +x -y +z -q +_a",
+        "a - 1",
+        "a +.x",
+        "a f(1) g () h(,) k(a: 1, b : 2 cm,)",
+        "a laban(upper: f(1))",
+        "a laban(x 1 , y)",
+        "a f(1 2 3 ,)",
+        "a f(a:)",
+        "a [f(1), [2], (3, 4) m, +z]",
+        "a [1 2]",
+        "a = = b",
+        "a =b c",
+        "a// c\n= b",
+        "a\u{b}b\u{c}c",
+        "a 1e999",
+        "a (1e999)",
+        "a [1e999]",
+        "a é",
+        "a b_1 _c C9",
+        "a (1, 2) // c\n by",
+        "a 6 // c\n, 7",
+        "a f(6 // c\n)",
+        "a f(r 1 // c\n)",
+        "a 0 deg 1 rad 2 m 3 mm 4 cm",
+        "a 1 2 3",
+        "a .",
+        "a f(",
+    ];
+    for edge in EDGES {
+        add(&format!("edge {edge:?}"), edge, false);
+    }
+    let rounds = std::env::var("LFOC_DIFF_ROUNDS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(4000);
     let mut rng = Rng(0xD1FF_1E55);
-    for round in 0..4000 {
+    for round in 0..rounds {
         let (name, text) = &texts[round % texts.len()];
         let input = if round % 2 == 0 {
             mutate_tokens(&mut rng, text)
