@@ -1,12 +1,16 @@
 //! The pest boundary (STYLE.md 13): the only module that names `pest`. It parses one statement
 //! (already cut out of the program by `split`) into our own clause atoms and turns a pest error
 //! into a [`SyntaxError`] in user words. Spans here are absolute byte offsets into the file.
+//!
+//! This is the reference path: `super::lexer` handles statements first and defers here for
+//! every statement it does not accept, so all syntax errors are pest's.
 
 use pest::error::{ErrorVariant, InputLocation};
 use pest::iterators::Pair;
 use pest::Parser as _;
 
 use super::ast::{Axis, Ident, Unit};
+use super::atom::{Arg, Atom, RawQuantity, RawVector, Statement, Word};
 use super::error::SyntaxError;
 use crate::span::Span;
 
@@ -14,81 +18,8 @@ use crate::span::Span;
 #[grammar = "syntax/grammar.pest"]
 struct Grammar;
 
-/// A statement as the grammar sees it: an optional `NAME =` and a sequence of clause atoms.
-#[derive(Clone, Debug)]
-pub(crate) struct Statement {
-    pub binding: Option<Ident>,
-    pub atoms: Vec<Atom>,
-}
-
-/// One clause atom. Which atoms a construct accepts is decided by `bind`, not by the grammar.
-#[derive(Clone, Debug)]
-pub(crate) enum Atom {
-    Word(Ident),
-    /// `+q`: a sign before a word that is not an axis.
-    SignedWord(Ident),
-    Axis {
-        axis: Axis,
-        negative: bool,
-        span: Span,
-    },
-    Quantity(RawQuantity),
-    Vector(RawVector),
-    List {
-        items: Vec<Atom>,
-        span: Span,
-    },
-    Call {
-        name: Ident,
-        args: Vec<Arg>,
-        span: Span,
-    },
-}
-
-impl Atom {
-    pub fn span(&self) -> Span {
-        match self {
-            Atom::Word(i) | Atom::SignedWord(i) => i.span,
-            Atom::Axis { span, .. } | Atom::List { span, .. } | Atom::Call { span, .. } => *span,
-            Atom::Quantity(q) => q.span,
-            Atom::Vector(v) => v.span,
-        }
-    }
-
-    pub fn word(&self) -> Option<&str> {
-        match self {
-            Atom::Word(i) => Some(&i.name),
-            _ => None,
-        }
-    }
-}
-
-/// A number with an optional unit. Invariant: `value` is finite.
-#[derive(Clone, Debug)]
-pub(crate) struct RawQuantity {
-    pub value: f64,
-    pub unit: Option<Unit>,
-    pub span: Span,
-}
-
-/// A parenthesised list of numbers, any length (the binder insists on three).
-#[derive(Clone, Debug)]
-pub(crate) struct RawVector {
-    pub components: Vec<RawQuantity>,
-    pub unit: Option<(Unit, Span)>,
-    pub span: Span,
-}
-
-/// One argument of a call: `upper: forward low`, `r 10 cm` or `6 cm`.
-#[derive(Clone, Debug)]
-pub(crate) struct Arg {
-    pub label: Option<Ident>,
-    pub atoms: Vec<Atom>,
-    pub span: Span,
-}
-
 /// Parse the statement text `source[span]`.
-pub(crate) fn parse_statement(source: &str, span: Span) -> Result<Statement, SyntaxError> {
+pub(crate) fn parse_statement(source: &str, span: Span) -> Result<Statement<'_>, SyntaxError> {
     let text = &source[span.start..span.end];
     let mut pairs =
         Grammar::parse(Rule::statement, text).map_err(|e| syntax_error(text, span.start, e))?;
@@ -120,23 +51,27 @@ impl Builder {
     }
 
     fn ident(&self, pair: &Pair<'_, Rule>) -> Ident {
-        Ident {
-            name: pair.as_str().to_owned(),
+        self.word(pair).ident()
+    }
+
+    fn word<'i>(&self, pair: &Pair<'i, Rule>) -> Word<'i> {
+        Word {
+            name: pair.as_str(),
             span: self.span(pair),
         }
     }
 
-    fn atom(&self, pair: Pair<'_, Rule>) -> Result<Atom, SyntaxError> {
+    fn atom<'i>(&self, pair: Pair<'i, Rule>) -> Result<Atom<'i>, SyntaxError> {
         let span = self.span(&pair);
         Ok(match pair.as_rule() {
-            Rule::word | Rule::label => Atom::Word(self.ident(&pair)),
+            Rule::word | Rule::label => Atom::Word(self.word(&pair)),
             Rule::axis => {
                 let text = pair.as_str();
                 let axis = match &text[1..] {
                     "x" => Axis::X,
                     "y" => Axis::Y,
                     "z" => Axis::Z,
-                    _ => return Ok(Atom::SignedWord(self.ident(&pair))),
+                    _ => return Ok(Atom::SignedWord(self.word(&pair))),
                 };
                 Atom::Axis {
                     axis,
@@ -172,7 +107,7 @@ impl Builder {
             }
             Rule::call => {
                 let mut inner = pair.into_inner();
-                let name = self.ident(&inner.next().expect("call has a name"));
+                let name = self.word(&inner.next().expect("call has a name"));
                 let mut args = Vec::new();
                 for arg in inner {
                     if arg.as_rule() == Rule::arg {
@@ -185,7 +120,7 @@ impl Builder {
         })
     }
 
-    fn arg(&self, pair: Pair<'_, Rule>) -> Result<Arg, SyntaxError> {
+    fn arg<'i>(&self, pair: Pair<'i, Rule>) -> Result<Arg<'i>, SyntaxError> {
         let span = self.span(&pair);
         let mut label = None;
         let mut atoms = Vec::new();
@@ -195,7 +130,7 @@ impl Builder {
         while let Some(p) = inner.next() {
             match p.as_rule() {
                 Rule::label if inner.peek().map(|n| n.as_rule()) == Some(Rule::colon) => {
-                    label = Some(self.ident(&p));
+                    label = Some(self.word(&p));
                 }
                 Rule::colon => {}
                 _ => atoms.push(self.atom(p)?),
