@@ -2,8 +2,10 @@
 //! trajectories. See ARCHITECTURE.md at the repository root for the tour: one module per
 //! pipeline stage, each a function from one named IR to the next.
 
+pub mod check;
 pub mod checked;
 pub mod cli;
+pub mod contact;
 pub mod diag;
 pub mod expand;
 pub mod geometry;
