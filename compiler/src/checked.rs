@@ -184,6 +184,8 @@ pub enum Grasped {
 pub enum Value {
     Object(Grasped),
     Surface(SurfaceId),
+    /// A static fixture used as a surface (its top face), as in `ptg13 onto shelf`.
+    Fixture(FixtureId),
     /// A unit vector in the world frame.
     Direction(Unit<Vec3>),
     /// Metres.

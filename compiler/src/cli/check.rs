@@ -1,10 +1,12 @@
-//! `lfoc check FILE...`: parse (and, once the checker lands, type-check) each file and print
-//! every diagnostic. Exit 0 when clean, 1 when any file has an error, 2 when a file cannot be
-//! read at all.
+//! `lfoc check [--explain] FILE...`: parse and type-check each file and print every
+//! diagnostic; `--explain` also prints the state trace (hand, class and contacts of every body
+//! after each task) as a table, or under `explain` in `--format json`. Exit 0 when clean, 1 when
+//! any file has an error, 2 when a file cannot be read at all.
 
 use std::path::{Path, PathBuf};
 
 use super::{render, Format, Outcome};
+use crate::check::{self, explain::Trace};
 use crate::diag::{has_errors, Diagnostic};
 use crate::library::Library;
 use crate::syntax;
@@ -15,6 +17,10 @@ pub struct Args {
     /// Task program files.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
+    /// Print the contact-state trace: after each task, what the hand holds and each object's
+    /// translation class, rotation index and contacts.
+    #[arg(long)]
+    pub explain: bool,
 }
 
 pub fn run(args: &Args, format: Format) -> Outcome {
@@ -22,10 +28,20 @@ pub fn run(args: &Args, format: Format) -> Outcome {
     let mut usage = false;
     let mut failed = 0usize;
     let mut json_items = Vec::new();
+    let mut json_explain = Vec::new();
     for path in &args.files {
         let (source, diagnostics) = match read_source(path) {
             Ok(Source::Text(text)) => {
-                let diagnostics = check_text(&text, &library);
+                let (diagnostics, trace) = check_text(&text, &library, args.explain);
+                if let Some(trace) = trace {
+                    match format {
+                        Format::Human => {
+                            println!("{}:", path.display());
+                            print!("{}", trace.to_text());
+                        }
+                        Format::Json => json_explain.push(super::explain::json(path, &trace)),
+                    }
+                }
                 (text, diagnostics)
             }
             Ok(Source::Unreadable { lossy, diagnostic }) => (lossy, vec![diagnostic]),
@@ -50,7 +66,11 @@ pub fn run(args: &Args, format: Format) -> Outcome {
         }
     }
     if format == Format::Json {
-        let doc = serde_json::json!({ "schema": render::JSON_SCHEMA, "diagnostics": json_items });
+        let mut doc =
+            serde_json::json!({ "schema": render::JSON_SCHEMA, "diagnostics": json_items });
+        if args.explain {
+            doc["explain"] = serde_json::Value::Array(json_explain);
+        }
         println!(
             "{}",
             serde_json::to_string_pretty(&doc).expect("JSON serialises")
@@ -68,13 +88,22 @@ pub fn run(args: &Args, format: Format) -> Outcome {
     }
 }
 
-/// Every diagnostic of one program.
-fn check_text(source: &str, library: &Library) -> Vec<Diagnostic> {
-    let (program, diagnostics) = syntax::parse(source, library);
-    // The type checker's call site: once `check/` exists, run it on `program` here when
-    // parsing succeeded and append its diagnostics.
-    let _ = program;
-    diagnostics
+/// Every diagnostic of one program, and its state trace when asked for. The checker runs only
+/// on a program that parsed without error: a half-bound task would give misleading typing
+/// errors.
+pub fn check_text(
+    source: &str,
+    library: &Library,
+    explain: bool,
+) -> (Vec<Diagnostic>, Option<Trace>) {
+    let (program, mut diagnostics) = syntax::parse(source, library);
+    if has_errors(&diagnostics) {
+        return (diagnostics, None);
+    }
+    let checked = check::check(source, &program, library, check::Options { trace: explain });
+    diagnostics.extend(checked.diagnostics);
+    diagnostics.sort_by_key(|d| d.primary_span().map(|s| (s.start, s.end)));
+    (diagnostics, checked.trace)
 }
 
 /// A file as the CLI got it.

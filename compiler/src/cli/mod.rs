@@ -6,7 +6,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-mod check;
+pub mod check;
+mod explain;
 mod fmt;
 pub mod render;
 mod robot;

@@ -547,6 +547,7 @@ fn value_kind(value: &Value) -> &'static str {
     match value {
         Value::Object(_) => "an object",
         Value::Surface(_) => "a surface",
+        Value::Fixture(_) => "a fixture",
         Value::Direction(_) => "a direction",
         Value::Length(_) => "a length",
         Value::Angle(_) => "an angle",

@@ -10,8 +10,10 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 pub mod tasks;
+pub mod typing;
 
 pub use tasks::{Element, Pattern, Slot, SlotKind, TaskSignature};
+pub use typing::{Effect, Holds, Requirement, TaskTyping};
 
 /// The embedded `stdlib/tasks.toml`.
 pub const STANDARD_TASKS: &str = include_str!("../../../stdlib/tasks.toml");

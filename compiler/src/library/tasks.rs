@@ -23,6 +23,9 @@ pub(super) struct TaskEntry {
     #[serde(default)]
     pub aliases: Vec<String>,
     pub syntax: String,
+    /// The checker's preconditions and effects (`library/typing.rs`).
+    #[serde(default)]
+    pub typing: Option<super::typing::TaskTyping>,
 }
 
 /// The serde mirror of the `[common]` table: the clauses every task accepts.
@@ -44,6 +47,8 @@ pub struct TaskSignature {
     pub summary: String,
     /// The concrete syntax after the keyword.
     pub syntax: Pattern,
+    /// What the checker requires and does for this task; `None` for a kind with no typing.
+    pub typing: Option<super::typing::TaskTyping>,
 }
 
 impl TaskSignature {
@@ -52,11 +57,27 @@ impl TaskSignature {
         for alias in &entry.aliases {
             check_identifier(alias).map_err(|e| format!("alias `{alias}`: {e}"))?;
         }
+        let syntax = Pattern::parse(&entry.syntax)?;
+        if let Some(typing) = &entry.typing {
+            let mut known = syntax.slots().map(|s| s.name.as_str());
+            if let Some(missing) = typing
+                .slot_names()
+                .into_iter()
+                .find(|n| !syntax.slots().any(|s| s.name == *n))
+            {
+                let slots: Vec<&str> = known.by_ref().collect();
+                return Err(format!(
+                    "typing names slot `{missing}`, which the syntax does not have (slots: {})",
+                    quote_list(&slots)
+                ));
+            }
+        }
         Ok(TaskSignature {
             name: name.to_owned(),
             aliases: entry.aliases,
             summary: entry.summary,
-            syntax: Pattern::parse(&entry.syntax)?,
+            syntax,
+            typing: entry.typing,
         })
     }
 }

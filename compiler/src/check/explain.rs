@@ -1,0 +1,181 @@
+//! The state trace behind `lfoc check --explain`: after the scene and after each task, what the
+//! hand holds and, for every object and articulated fixture, its translation class, rotation
+//! index and contacts. Data here; the text table is [`Trace::to_text`], the JSON mirror is the
+//! CLI's.
+
+use super::scene::Resolved;
+use super::state::{joint_constraints, State};
+use crate::checked::{FixtureJoint, GraspType, Grasped, ObjectId};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    pub steps: Vec<Step>,
+}
+
+/// The state after one task (`task` is `None` for the initial scene).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step {
+    /// 0-based index, 1-based line and keyword of the task.
+    pub task: Option<(usize, usize, String)>,
+    pub hand: String,
+    pub bodies: Vec<Body>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    pub name: String,
+    /// `3d-a`, or `degenerate` when the contacts could not be analysed.
+    pub class: String,
+    /// `(m, d, c)` of the translations.
+    pub translation: (usize, usize, usize),
+    pub rotation: (usize, usize, usize),
+    /// What it touches (`table`), semantic constraints (`upright (semantic)`), or the joint
+    /// state of a fixture (`open 0.100 m`).
+    pub contacts: Vec<String>,
+}
+
+impl Trace {
+    pub(super) fn new(_: &Resolved) -> Trace {
+        Trace { steps: Vec::new() }
+    }
+
+    pub(super) fn record(
+        &mut self,
+        task: Option<(usize, usize, String)>,
+        r: &Resolved,
+        s: &mut State,
+    ) {
+        let hand = match s.held {
+            None => "empty".to_owned(),
+            Some((g, t)) => {
+                let name = match g {
+                    Grasped::Object(id) => &r.scene.objects[id.0].name,
+                    Grasped::Handle(id) => &r.scene.articulated[id.0].name,
+                };
+                let kind = match t {
+                    GraspType::Passive => "passive",
+                    GraspType::Active => "active",
+                    GraspType::Lazy => "lazy",
+                };
+                format!("{name} ({kind})")
+            }
+        };
+        let mut bodies = Vec::new();
+        for k in 0..r.scene.objects.len() {
+            let id = ObjectId(k);
+            let mut contacts: Vec<String> = s
+                .touching(r, id)
+                .iter()
+                .map(|n| n.trim_matches('`').to_owned())
+                .collect();
+            if s.upright[k] {
+                contacts.push("upright (semantic)".to_owned());
+            }
+            if s.held_object() == Some(id) {
+                contacts.insert(0, "hand".to_owned());
+            }
+            let body = match s.analysis(r, id) {
+                Ok((_, a)) => Body {
+                    name: r.scene.objects[k].name.clone(),
+                    class: a.class.name().to_owned(),
+                    translation: (
+                        a.translation.maintaining,
+                        a.translation.detaching,
+                        a.translation.constraining,
+                    ),
+                    rotation: (
+                        a.rotation.maintaining,
+                        a.rotation.detaching,
+                        a.rotation.constraining,
+                    ),
+                    contacts,
+                },
+                Err(_) => Body {
+                    name: r.scene.objects[k].name.clone(),
+                    class: "degenerate".to_owned(),
+                    translation: (0, 0, 0),
+                    rotation: (0, 0, 0),
+                    contacts,
+                },
+            };
+            bodies.push(body);
+        }
+        for (k, a) in r.scene.articulated.iter().enumerate() {
+            let state = s.articulated[k];
+            let analysis = joint_constraints(&a.joint, state).analyse();
+            let joint = match a.joint {
+                FixtureJoint::Prismatic { .. } => format!("open {state:.3} m"),
+                FixtureJoint::Revolute { .. } => format!("open {:.1} deg", state.to_degrees()),
+            };
+            bodies.push(Body {
+                name: a.name.clone(),
+                class: analysis.class.name().to_owned(),
+                translation: (
+                    analysis.translation.maintaining,
+                    analysis.translation.detaching,
+                    analysis.translation.constraining,
+                ),
+                rotation: (
+                    analysis.rotation.maintaining,
+                    analysis.rotation.detaching,
+                    analysis.rotation.constraining,
+                ),
+                contacts: vec![joint],
+            });
+        }
+        self.steps.push(Step { task, hand, bodies });
+    }
+
+    /// A fixed-width table: one block per step, one row per body.
+    pub fn to_text(&self) -> String {
+        let mut out = String::new();
+        out.push_str(&format!(
+            "{:<5} {:<5} {:<8} {:<22} {:<12} {:<6} {:<10} {:<10} {}\n",
+            "task", "line", "keyword", "hand", "body", "class", "trans mdc", "rot mdc", "contacts"
+        ));
+        for step in &self.steps {
+            let (index, line, keyword) = match &step.task {
+                Some((i, l, k)) => ((i + 1).to_string(), l.to_string(), k.clone()),
+                None => ("-".into(), "-".into(), "scene".into()),
+            };
+            for (row, b) in step.bodies.iter().enumerate() {
+                let (i, l, k, h) = if row == 0 {
+                    (
+                        index.as_str(),
+                        line.as_str(),
+                        keyword.as_str(),
+                        step.hand.as_str(),
+                    )
+                } else {
+                    ("", "", "", "")
+                };
+                let t = format!(
+                    "({},{},{})",
+                    b.translation.0, b.translation.1, b.translation.2
+                );
+                let rr = format!("({},{},{})", b.rotation.0, b.rotation.1, b.rotation.2);
+                let row = format!(
+                    "{:<5} {:<5} {:<8} {:<22} {:<12} {:<6} {:<10} {:<10} {}",
+                    i,
+                    l,
+                    k,
+                    h,
+                    b.name,
+                    b.class,
+                    t,
+                    rr,
+                    b.contacts.join(", ")
+                );
+                out.push_str(row.trim_end());
+                out.push('\n');
+            }
+            if step.bodies.is_empty() {
+                out.push_str(&format!(
+                    "{index:<5} {line:<5} {keyword:<8} {}\n",
+                    step.hand
+                ));
+            }
+        }
+        out
+    }
+}
