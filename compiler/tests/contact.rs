@@ -57,7 +57,13 @@ const NY: [f64; 3] = [0.0, -1.0, 0.0];
 
 #[test]
 fn all_ten_translation_classes_from_physical_situations() {
-    let cases: Vec<(&str, Vec<Contact>, &str, (usize, usize, usize))> = vec![
+    type Case = (
+        &'static str,
+        Vec<Contact>,
+        &'static str,
+        (usize, usize, usize),
+    );
+    let cases: Vec<Case> = vec![
         ("held in the hand", vec![], "3d-s", (3, 0, 0)),
         ("box on a table", faces(&[UP]), "3d-a", (2, 1, 0)),
         (
