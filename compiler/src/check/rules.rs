@@ -482,14 +482,18 @@ pub fn apply(effect: &Effect, cx: &TaskCx<'_>, r: &Resolved, s: &mut State) {
     }
 }
 
-/// Move the held object by `delta` (m): contacts the motion leaves are gone, contacts it slides
-/// along move with it.
+/// Move the held object by `delta` (m): contacts it slides along move with it, the others are
+/// gone.
 fn move_held(s: &mut State, id: ObjectId, delta: Vec3) {
     s.poses[id.0].translation.vector += delta;
     let length = delta.norm();
     if length > 0.0 {
         let d = delta / length;
-        s.touches[id.0].retain(|t| t.contact.normal.normalize().dot(&d) <= FEASIBILITY_TOLERANCE);
+        // Contacts the motion leaves are gone; so are those it would push into (an
+        // infeasible motion has been reported, and the rest of the program is checked as if
+        // the object had been freed from them as the author meant).
+        s.touches[id.0]
+            .retain(|t| t.contact.normal.normalize().dot(&d).abs() <= FEASIBILITY_TOLERANCE);
         for t in &mut s.touches[id.0] {
             t.contact.point += delta;
         }
