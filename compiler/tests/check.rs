@@ -67,7 +67,10 @@ fn snapshot_text(
 }
 
 fn read(path: &Path) -> String {
-    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    use lfoc::world::World;
+    lfoc::world::DiskWorld
+        .read(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 #[test]
