@@ -41,7 +41,7 @@ use crate::checked::{self, GraspType, Grasped, LabanDirection, TaskOrigin, Value
 use crate::diag::Diagnostic;
 use crate::geometry::Vec3;
 use crate::library::{Holds, Library, Requirement, SlotKind, TaskSignature};
-use crate::span::{line_col, Span};
+use crate::span::Span;
 use crate::syntax::ast;
 use explain::Trace;
 use problem::Problem;
@@ -82,6 +82,12 @@ pub fn check(source: &str, program: &ast::Program, library: &Library, options: O
     if let Some(t) = trace.as_mut() {
         t.record(None, &resolved, &mut state);
     }
+    // Line numbers by binary search over the line starts: `span::line_col` scans from the
+    // start of the text, which would make checking quadratic in the program length.
+    let line_starts: Vec<usize> = std::iter::once(0)
+        .chain(source.match_indices('\n').map(|(i, _)| i + 1))
+        .collect();
+    let line_of = |offset: usize| line_starts.partition_point(|&s| s <= offset);
     let mut tasks = Vec::with_capacity(program.tasks.len());
     for (index, task) in program.tasks.iter().enumerate() {
         let Some(signature) = library.task(&task.keyword.name) else {
@@ -109,7 +115,7 @@ pub fn check(source: &str, program: &ast::Program, library: &Library, options: O
                 }
             }
         }
-        let (line, _) = line_col(source, task.keyword.span.start);
+        let line = line_of(task.keyword.span.start);
         if let Some(t) = trace.as_mut() {
             t.record(
                 Some((index, line, task.keyword.name.clone())),
