@@ -91,4 +91,16 @@ pub enum ContactError {
     /// A prismatic or revolute fixture asked to be outside its range.
     #[error("the joint position {position:.4} is outside its range [0, {range:.4}]")]
     BeyondRange { position: f64, range: f64 },
+
+    /// A joint constraint whose position is not within its range (or whose range is empty).
+    #[error(
+        "semantic constraint {index}: the joint position {position:.4} is outside its range \
+         [{lower:.4}, {upper:.4}]"
+    )]
+    JointOutOfRange {
+        index: usize,
+        position: f64,
+        lower: f64,
+        upper: f64,
+    },
 }

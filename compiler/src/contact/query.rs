@@ -20,7 +20,9 @@ use super::index::{self, ConeMethod};
 use super::{ContactError, ContactSet, RowSource};
 use crate::geometry::{is_finite3, Unit, Vec3};
 
-const FEASIBILITY_TOL: f64 = 1e-6;
+/// A row rate within `FEASIBILITY_TOL ·` the size of the displacement of zero counts as zero
+/// (APO's 1e-6, relative; about 0.06° for unit vectors).
+pub const FEASIBILITY_TOL: f64 = 1e-6;
 
 /// A small rigid displacement `[ω; v]`: rotation vector (rad) and the displacement (m) of the
 /// body point at the world origin.
@@ -164,6 +166,28 @@ impl ContactSet {
     /// Keeps every contact (`N d = 0`): `d` lies in the maintaining subspace.
     pub fn keeps(&self, d: &Vec3) -> bool {
         self.translation_report(d).is_ok_and(|r| r.keeps())
+    }
+
+    /// The distinct unit normals (translation rows, semantic ones included) that the
+    /// translation `d` pushes into, in row order: empty iff `d` is feasible. For a message
+    /// such as "n · d < 0 for the contact with the table". A non-finite `d` violates nothing
+    /// (ask [`ContactSet::translation_report`] for the error).
+    pub fn violated_by(&self, d: &Vec3) -> Vec<Vec3> {
+        if !is_finite3(d) {
+            return Vec::new();
+        }
+        let tol = FEASIBILITY_TOL * d.norm();
+        self.normals
+            .iter()
+            .filter(|n| n.dot(d) < -tol)
+            .copied()
+            .collect()
+    }
+
+    /// The distinct unit normals of every row with a translation part (contacts first, then
+    /// semantic rows), merged by the duplicate rule of the module doc.
+    pub fn distinct_normals(&self) -> Vec<Vec3> {
+        self.normals.clone()
     }
 
     pub fn is_feasible_twist(&self, s: &Twist) -> bool {
