@@ -90,7 +90,7 @@ fn program(cycles: usize) -> Program {
         let mid = (from + to) / 2.0 + Vec3::new(0.0, 0.0, 0.15);
         push(
             "ptg12",
-            vec![("via", Value::Points(vec![mid, to + lift]))],
+            vec![("points", Value::Points(vec![mid, to + lift]))],
             &place(to + lift),
         );
         push("ptg13", vec![], &place(to));

@@ -389,9 +389,9 @@ fn drawer_slides_and_door_turns_with_the_hand() {
         .task(
             "ptg5",
             vec![
-                ("about", dir(0.0, 0.0, 1.0)),
-                ("at", Value::Position(Vec3::new(0.8, 0.75, 0.9))),
-                ("by", Value::Angle(angle)),
+                ("axis", dir(0.0, 0.0, 1.0)),
+                ("center", Value::Position(Vec3::new(0.8, 0.75, 0.9))),
+                ("angle", Value::Angle(angle)),
             ],
             handle(1),
             move |w| w.articulated[1] = angle,
@@ -450,10 +450,10 @@ fn wipe_keeps_the_sponge_on_the_table() {
         .task(
             "wipe",
             vec![
-                ("on", Value::Surface(SurfaceId(0))),
+                ("surface", Value::Surface(SurfaceId(0))),
                 // Points on the table's plane: the sponge's centre stays 1.5 cm above it.
                 (
-                    "via",
+                    "points",
                     points(&[[0.4, 0.0, 0.0], [0.4, 0.1, 0.0], [0.3, 0.1, 0.0]]),
                 ),
             ],
@@ -489,7 +489,7 @@ fn new_skill_from_data_only() {
             [skills.pour]
             doc = "Tilt the held object about an axis through a point."
             steps = [
-              { primitive = "rotate", axis = { param = "axis", default = [1.0, 0.0, 0.0] }, centre = { param = "at" }, angle = { param = "by" } },
+              { primitive = "rotate", axis = { param = "axis", default = [1.0, 0.0, 0.0] }, centre = { param = "center" }, angle = { param = "angle" } },
             ]
             "#,
         )
@@ -519,7 +519,10 @@ fn new_skill_from_data_only() {
         )
         .task(
             "pour",
-            vec![("at", Value::Position(centre)), ("by", Value::Angle(tilt))],
+            vec![
+                ("center", Value::Position(centre)),
+                ("angle", Value::Angle(tilt)),
+            ],
             cup,
             move |w| w.objects[CUP] = pose(centre, Quat::from_axis_angle(&Vec3::x_axis(), tilt)),
         )
@@ -546,7 +549,7 @@ fn guarded_place_shorter_than_two_centimetres() {
     let low = [0.05, 0.20, 0.075];
     program.tasks[2]
         .params
-        .insert("via".to_string(), points(&[low]));
+        .insert("points".to_string(), points(&[low]));
     set_position(&mut program.tasks[2].after, BOX, low);
     set_position(&mut program.tasks[3].before, BOX, low);
     let err = expand(&program, &standard(), &hand()).unwrap_err();

@@ -104,6 +104,44 @@ impl Primitive {
             Primitive::Wipe { .. } => "wipe",
         }
     }
+
+    /// The task parameters (signature slot names) this step reads, in field order: what must
+    /// agree with the task signatures of `stdlib/tasks.toml`.
+    pub fn params(&self) -> Vec<&str> {
+        fn of<T>(arg: &Arg<T>) -> Option<&str> {
+            match arg {
+                Arg::Param(r) => Some(r.param.as_str()),
+                Arg::Const(_) => None,
+            }
+        }
+        let refs = match self {
+            Primitive::Approach {
+                direction,
+                back,
+                grasp_type,
+            } => vec![of(direction), of(back), of(grasp_type)],
+            Primitive::Translate {
+                direction,
+                distance,
+            }
+            | Primitive::Depart {
+                direction,
+                distance,
+            } => vec![of(direction), of(distance)],
+            Primitive::Through { via } => vec![of(via)],
+            Primitive::GuardedPlace {
+                face, short, step, ..
+            } => vec![of(face), of(short), of(step)],
+            Primitive::Posture { .. } | Primitive::Slide {} => Vec::new(),
+            Primitive::Rotate {
+                axis,
+                centre,
+                angle,
+            } => vec![of(axis), of(centre), of(angle)],
+            Primitive::Wipe { on, via } => vec![Some(on.param.as_str()), of(via)],
+        };
+        refs.into_iter().flatten().collect()
+    }
 }
 
 /// A constant or a reference to a task parameter.

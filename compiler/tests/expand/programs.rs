@@ -172,15 +172,15 @@ pub fn place_on_plate() -> Program {
         )
         .task(
             "ptg12",
-            vec![("via", points(&[[0.0, 0.05, 0.20], [0.05, 0.20, 0.18]]))],
+            vec![("points", points(&[[0.0, 0.05, 0.20], [0.05, 0.20, 0.18]]))],
             the_box,
             |w| set_position(w, BOX, [0.05, 0.20, 0.18]),
         )
         .task(
             "ptg13",
             vec![
-                ("onto", Value::Object(Grasped::Object(ObjectId(PLATE)))),
-                ("surface", dir(0.0, 0.0, 1.0)),
+                ("surface", Value::Object(Grasped::Object(ObjectId(PLATE)))),
+                ("axis", dir(0.0, 0.0, 1.0)),
             ],
             the_box,
             // Plate top at 1.5 cm, box half height 5 cm.
@@ -233,7 +233,7 @@ pub fn shelf() -> Program {
     let cup = Some(Grasped::Object(ObjectId(CUP)));
     let stg12 = |p: [f64; 3]| {
         move |b: Builder| {
-            b.task("ptg12", vec![("via", points(&[p]))], cup, move |w| {
+            b.task("ptg12", vec![("points", points(&[p]))], cup, move |w| {
                 set_position(w, CUP, p)
             })
         }
@@ -264,7 +264,7 @@ pub fn shelf() -> Program {
     let mut program = b
         .task(
             "ptg13",
-            vec![("onto", Value::Surface(SurfaceId(1)))],
+            vec![("surface", Value::Surface(SurfaceId(1)))],
             cup,
             |w| set_position(w, CUP, [0.45, 0.0, 0.16]),
         )
