@@ -14,6 +14,7 @@ use crate::checked::{
     Articulated, ArticulatedId, Fixture, FixtureId, FixtureJoint, Hand, Laterality, Object,
     ObjectId, Scene, Shape, Support, Surface, SurfaceId,
 };
+use crate::contact::shapes::{self, BoxShape, CylinderShape, Plane, Solid};
 use crate::contact::Contact;
 use crate::geometry::{pose, Pose, Quat, Unit, Vec3};
 use crate::span::Span;
@@ -514,14 +515,76 @@ pub fn resting_contacts(
     let top = top_of(scene, support);
     let c = world_from_object.translation.vector;
     let gap = top.normal.dot(&c) - extent(shape, world_from_object, &top.normal) - top.offset;
-    let touches = footprint(shape, world_from_object, &top.normal)
-        .into_iter()
-        .map(|p| Touch {
-            with: support,
-            contact: Contact::new(p, top.normal),
-        })
-        .collect();
+    let touch = |contact| Touch {
+        with: support,
+        contact,
+    };
+    // Where `contact::shapes` models both solids (a yawed box or an upright cylinder on a plane
+    // or on the top of one), its contacts are used: the overlap of footprint and top. It judges
+    // neither poses it does not model nor an object off its support's top (`NoOverlap`); there,
+    // and for superquadrics, the footprint below is the contact set and the rules report the
+    // misplacement with their own numbers.
+    let modelled = solid_of(shape, world_from_object)
+        .zip(support_of(scene, support))
+        .and_then(|(solid, support)| shapes::resting_contacts(&solid, &support).ok())
+        .filter(|contacts| !contacts.is_empty());
+    let touches = match modelled {
+        Some(contacts) => contacts.into_iter().map(touch).collect(),
+        None => footprint(shape, world_from_object, &top.normal)
+            .into_iter()
+            .map(|p| touch(Contact::new(p, top.normal)))
+            .collect(),
+    };
     (touches, gap)
+}
+
+/// The yaw (rad) of a pose whose z axis is world +z, or `None` for a tilted one.
+fn yaw_of(world_from_body: &Pose) -> Option<f64> {
+    let r = world_from_body.rotation;
+    ((r * Vec3::z()).z > 1.0 - 1e-9).then(|| {
+        let x = r * Vec3::x();
+        x.y.atan2(x.x)
+    })
+}
+
+/// The body as a `contact::shapes` solid, when that module models it.
+fn solid_of(shape: &Shape, world_from_body: &Pose) -> Option<Solid> {
+    let yaw = yaw_of(world_from_body)?;
+    let centre = world_from_body.translation.vector;
+    match *shape {
+        Shape::Box { size } => Some(Solid::Box(BoxShape { size, centre, yaw })),
+        Shape::Cylinder { radius, height } => Some(Solid::Cylinder(CylinderShape {
+            radius,
+            height,
+            centre,
+        })),
+        Shape::Superquadric { .. } => None,
+    }
+}
+
+/// What an object rests on as a `contact::shapes` support, when that module models it.
+fn support_of(scene: &Scene, t: Toucher) -> Option<shapes::Support> {
+    let top = |solid| match solid {
+        Solid::Box(b) => shapes::Support::BoxTop(b),
+        Solid::Cylinder(c) => shapes::Support::CylinderTop(c),
+    };
+    match t {
+        Toucher::Surface(id) => {
+            let s = &scene.surfaces[id.0];
+            Some(shapes::Support::Plane(Plane {
+                point: s.normal.into_inner() * s.offset,
+                normal: s.normal,
+            }))
+        }
+        Toucher::Object(id) => {
+            let o = &scene.objects[id.0];
+            solid_of(&o.shape, &o.world_from_object).map(top)
+        }
+        Toucher::Fixture(id) => {
+            let f = &scene.fixtures[id.0];
+            solid_of(&Shape::Box { size: f.size }, &f.world_from_fixture).map(top)
+        }
+    }
 }
 
 fn initial_contacts(r: &Resolved, id: ObjectId, problems: &mut Vec<Problem>) -> Vec<Touch> {
