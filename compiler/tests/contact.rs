@@ -552,6 +552,115 @@ fn keep_upright_is_a_rotation_constraint() {
         .keeps());
 }
 
+/// The state of a body held only by a joint given as a semantic constraint.
+fn joint(constraint: SemanticConstraint) -> (ContactSet, ContactState) {
+    let set = ContactSet::with_semantic(&[], &[constraint]).unwrap();
+    let state = contact_state(&set).unwrap();
+    (set, state)
+}
+
+fn split(s: &ContactState) -> ((u8, u8, u8), (u8, u8, u8)) {
+    let (t, r) = (s.translation, s.rotation);
+    ((t.m, t.d, t.c), (r.r_m, r.r_d, r.r_c))
+}
+
+#[test]
+fn a_prismatic_joint_is_1d_between_its_stops_and_pulls_only_out_at_one() {
+    let prismatic = |position| {
+        joint(SemanticConstraint::Prismatic {
+            axis: -Vec3::x_axis(),
+            position,
+            travel: 0.3,
+        })
+    };
+    let (shut, state) = prismatic(0.0);
+    assert_eq!(state.class(), TranslationClass::D1a);
+    assert_eq!(split(&state).1, (0, 0, 3));
+    assert!(shut.is_feasible(&-Vec3::x()) && shut.detaches(&-Vec3::x()));
+    assert!(!shut.is_feasible(&Vec3::x()));
+    let (half, state) = prismatic(0.1);
+    assert_eq!(split(&state), ((1, 0, 2), (0, 0, 3)));
+    assert!(half.keeps(&Vec3::x()) && half.keeps(&-Vec3::x()));
+    assert!(!half.is_feasible(&Vec3::y()));
+    assert_eq!(prismatic(0.3).1.class(), TranslationClass::D1a);
+    assert!(prismatic(0.3).0.is_feasible(&Vec3::x()));
+    // The same classes as the drawer's solids in their rails.
+    let rails = |opening| crate::state(&drawer_in_rails(&drawer(opening)).unwrap());
+    assert_eq!(rails(0.0).class(), prismatic(0.0).1.class());
+    assert_eq!(rails(0.1).class(), prismatic(0.1).1.class());
+}
+
+#[test]
+fn a_revolute_joint_keeps_only_the_hinge_twist() {
+    let axis = Vec3::z_axis();
+    let origin = v(0.8, 0.75, 0.9);
+    let door = |angle| {
+        joint(SemanticConstraint::Revolute {
+            axis,
+            origin,
+            angle,
+            lower: 0.0,
+            upper: 1.6,
+        })
+    };
+    let (half_open, state) = door(0.5);
+    assert_eq!(split(&state), ((0, 0, 3), (1, 0, 2)));
+    let swing = Twist::rotation_about(&axis, &origin, 0.1);
+    assert!(half_open.report(&swing).unwrap().keeps());
+    let off_hinge = Twist::rotation_about(&axis, &v(0.0, 0.0, 0.0), 0.1);
+    assert!(!half_open.is_feasible_twist(&off_hinge));
+    let (shut, state) = door(0.0);
+    assert_eq!(split(&state).1, (0, 1, 2));
+    assert!(shut.is_feasible_twist(&swing));
+    assert!(!shut.is_feasible_twist(&Twist::rotation_about(&axis, &origin, -0.1)));
+    assert_eq!(split(&door(1.6).1).1, (0, 1, 2));
+}
+
+#[test]
+fn a_joint_outside_its_range_is_an_error_with_the_numbers() {
+    let beyond = SemanticConstraint::Prismatic {
+        axis: Vec3::x_axis(),
+        position: 0.35,
+        travel: 0.3,
+    };
+    let err = ContactSet::with_semantic(&[], &[beyond]).unwrap_err();
+    assert_eq!(
+        err,
+        ContactError::JointOutOfRange {
+            index: 0,
+            position: 0.35,
+            lower: 0.0,
+            upper: 0.3
+        }
+    );
+    assert!(err.to_string().contains("0.3500") && err.to_string().contains("[0.0000, 0.3000]"));
+    let empty = SemanticConstraint::Revolute {
+        axis: Vec3::z_axis(),
+        origin: v(0.0, 0.0, 0.0),
+        angle: 0.0,
+        lower: 1.0,
+        upper: -1.0,
+    };
+    assert!(matches!(
+        ContactSet::with_semantic(&[], &[empty]),
+        Err(ContactError::JointOutOfRange { .. })
+    ));
+}
+
+#[test]
+fn violated_by_lists_the_distinct_normals_pushed_into() {
+    let table = ContactSet::new(&box_on_table()).unwrap();
+    assert_eq!(table.violated_by(&v(0.0, 0.0, -0.2)), vec![Vec3::z()]);
+    assert!(table.violated_by(&v(0.0, 0.0, 0.2)).is_empty());
+    assert!(table.violated_by(&v(0.3, 0.0, 0.0)).is_empty());
+    let corner = ContactSet::new(&room_corner()).unwrap();
+    let mut into = corner.violated_by(&v(-1.0, -1.0, -1.0));
+    into.sort_by(|a, b| a.as_slice().partial_cmp(b.as_slice()).unwrap());
+    assert_eq!(into, vec![Vec3::z(), Vec3::y(), Vec3::x()]);
+    assert_eq!(corner.distinct_normals().len(), 3);
+    assert!(corner.violated_by(&v(f64::NAN, 0.0, 0.0)).is_empty());
+}
+
 #[test]
 fn staying_on_the_surface_while_wiping_forbids_lifting() {
     let table = box_on_table();

@@ -68,8 +68,8 @@ pub mod shapes;
 pub use class::{ContactState, RotationIndex, TranslationClass, TranslationIndex, UnknownClass};
 pub use error::ContactError;
 pub use index::{contact_state, contact_state_with, rotation_index, translation_index, ConeMethod};
-pub use query::{DisplacementReport, Effect, RowEffect, Twist};
-pub use semantic::SemanticConstraint;
+pub use query::{DisplacementReport, Effect, RowEffect, Twist, FEASIBILITY_TOL};
+pub use semantic::{SemanticConstraint, JOINT_STOP_TOL};
 
 use crate::geometry::{is_finite3, Unit, Vec3, Vector6};
 use cone::V;
