@@ -43,15 +43,7 @@ const LEGS: [([f64; 3], bool); 5] = [
 
 fn main() {
     for robot in ["fetch", "nextage"] {
-        let mut t = Target::bundled(robot).expect("bundled").expect("loads");
-        // Nextage's primitive model overlaps itself at its own home pose (see tests/collision.rs
-        // and the report): leave out the pairs that overlap there, as the tests do.
-        let home = RobotModel::new(&t)
-            .expect("model")
-            .overlapping_pairs(&start(robot));
-        for (a, b, _) in home {
-            t.ignored_pairs.insert(if a <= b { (a, b) } else { (b, a) });
-        }
+        let t = Target::bundled(robot).expect("bundled").expect("loads");
         let sign = if robot == "fetch" { -1.0 } else { 1.0 };
         let q0 = start(robot);
         let p0 = t.world_from_tool(&q0);

@@ -30,18 +30,7 @@ use programs::*;
 const ROBOTS: [&str; 2] = ["fetch", "nextage"];
 
 fn target(name: &str) -> Target {
-    let mut t = Target::bundled(name).expect("bundled").expect("loads");
-    // Nextage's primitive model overlaps itself at the vendor's home pose (goInitial), where the
-    // real robot certainly rests: the WAIST box (the mesh's bounding box, 0.59 m wide) contains
-    // the hanging upper arm, and the chest box the shoulder. Those pairs are model defects, not
-    // motions; the environment tests leave them out, computed rather than listed, and the
-    // `nextage_home_pose_overlaps` test records them until the robot data is fixed.
-    if name == "nextage" {
-        for (a, b, _) in home_overlaps(&t) {
-            t.ignored_pairs.insert(if a <= b { (a, b) } else { (b, a) });
-        }
-    }
-    t
+    Target::bundled(name).expect("bundled").expect("loads")
 }
 
 fn home_overlaps(t: &Target) -> Vec<(String, String, f64)> {
@@ -372,19 +361,13 @@ fn folding_the_fetch_arm_down_into_its_base_is_a_self_collision() {
 }
 
 #[test]
-fn fetch_home_pose_is_free_and_nextage_home_pose_overlaps_in_its_primitive_model() {
-    let fetch = Target::bundled("fetch").unwrap().unwrap();
-    assert_eq!(home_overlaps(&fetch), vec![]);
-    let nextage = Target::bundled("nextage").unwrap().unwrap();
-    let overlaps = home_overlaps(&nextage);
-    for (a, b, depth) in &overlaps {
-        println!("nextage goInitial: {a} / {b} overlap {depth:.4} m");
+fn neither_robot_overlaps_itself_at_its_home_pose() {
+    // The start configuration is Fetch's ready pose and Nextage's goInitial, where the real
+    // robots rest: any overlap there is a defect of the primitive model in robots/.
+    for name in ROBOTS {
+        let t = target(name);
+        assert_eq!(home_overlaps(&t), vec![], "{name}");
     }
-    // A known defect of robots/nextage (reported): when it is fixed this list becomes empty and
-    // this assertion should flip to `is_empty()`.
-    assert!(overlaps
-        .iter()
-        .any(|(a, b, _)| a == "WAIST" && b == "RARM_JOINT1_Link"));
 }
 
 // ---------------------------------------------------------------------------------------------

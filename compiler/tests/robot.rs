@@ -502,6 +502,18 @@ fn unknown_target_names_the_bundled_ones() {
 /// Damped least-squares IK on position + approach axis (rotation about the approach is free),
 /// numerical Jacobian, random restarts. A check of reachability only, not the compiler's IK.
 fn reach(t: &Target, world_point: Vec3, world_approach: Vec3, rng: &mut Rng) -> Option<Vec<f64>> {
+    reach_from(t, world_point, world_approach, None, rng)
+}
+
+/// As `reach`; with a `seed`, the first attempt starts there and the restarts within ±0.3 of it
+/// (rad or m), so the solution stays in the seed's branch.
+fn reach_from(
+    t: &Target,
+    world_point: Vec3,
+    world_approach: Vec3,
+    seed: Option<&[f64]>,
+    rng: &mut Rng,
+) -> Option<Vec<f64>> {
     let base_from_world = t.world_from_base().inverse();
     let (p_goal, z_goal) = (
         base_from_world * nalgebra::Point3::from(world_point),
@@ -517,7 +529,21 @@ fn reach(t: &Target, world_point: Vec3, world_approach: Vec3, rng: &mut Rng) -> 
     };
     let n = t.dof();
     for attempt in 0..40 {
-        let mut q: Vec<f64> = if attempt == 0 {
+        let mut q: Vec<f64> = if let Some(seed) = seed {
+            t.chain
+                .joints
+                .iter()
+                .zip(seed)
+                .map(|(j, s)| {
+                    let d = if attempt == 0 {
+                        0.0
+                    } else {
+                        rng.uniform(-0.3, 0.3)
+                    };
+                    (s + d).clamp(j.lower, j.upper)
+                })
+                .collect()
+        } else if attempt == 0 {
             t.chain
                 .joints
                 .iter()
@@ -746,4 +772,285 @@ fn laban_ranges_keep_the_arm_in_its_cells() {
         Some((fwd, fwd))
     );
     assert!(fetch.laban_ranges().get(fwd, fwd).is_some());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Self-collision of the primitive collision models (robots/*/*.urdf, `[self_collision]`).
+
+/// Poses the real robots rest in, so their primitive models must not overlap there: Fetch's
+/// ready pose (arm in front, elbow bent, hand down; the collision tests start from it) and its
+/// zero pose (arm straight ahead, where the old torso box came within 3.5 mm of the shoulder);
+/// Nextage's goInitial (`right_arm_initial_pose` of NextageOpen.srdf) and `init_rtm_factory`.
+fn home_poses(name: &str) -> Vec<(&'static str, Vec<f64>)> {
+    match name {
+        "fetch" => vec![
+            ("ready", vec![0.35, 0.0, -0.3, 0.0, 1.2, 0.0, 0.67, 0.0]),
+            ("zero", vec![0.0; 8]),
+        ],
+        _ => vec![
+            (
+                "goInitial",
+                vec![-0.010472, 0.0, -1.74533, 0.26529, 0.164061, 0.055851],
+            ),
+            ("init_rtm_factory", vec![0.0, 0.0, -2.268928, 0.0, 0.0, 0.0]),
+        ],
+    }
+}
+
+/// The target with no manifest-disabled pairs: only adjacent links (on the same or neighbouring
+/// chain frames) are left out of the checks.
+fn with_every_pair_checked(name: &str) -> Target {
+    let mut t = target(name);
+    t.ignored_pairs.clear();
+    t
+}
+
+fn self_overlaps(t: &Target, q: &[f64]) -> Vec<(String, String, f64)> {
+    lfoc::collision::RobotModel::new(t)
+        .expect("collision model")
+        .overlapping_pairs(q)
+}
+
+fn sorted_pair(a: &str, b: &str) -> (String, String) {
+    if a <= b {
+        (a.to_string(), b.to_string())
+    } else {
+        (b.to_string(), a.to_string())
+    }
+}
+
+#[test]
+fn no_self_overlap_at_the_home_poses() {
+    // With the manifest's list and without it: a pair in collision at a rest pose is a model
+    // defect, not a pair to disable.
+    for name in ["fetch", "nextage"] {
+        for t in [target(name), with_every_pair_checked(name)] {
+            for (pose, q) in home_poses(name) {
+                assert_eq!(self_overlaps(&t, &q), vec![], "{name} at {pose}");
+            }
+        }
+    }
+}
+
+#[test]
+fn no_self_overlap_at_ik_solutions_in_the_workspace() {
+    // Tool positions spread over the example workspace (table-top frame, m), each top-down and
+    // from the side. The IK here knows nothing of collisions (the compiler's planner rejects a
+    // colliding solution and tries another), so the property is that the model leaves a
+    // self-collision-free solution near the home pose: seeds are the home pose, then the home
+    // pose perturbed by up to ±0.3 per joint; the first solution from the home pose itself is
+    // free for most poses, and none may need more than a few seeds.
+    let points = [
+        [0.0, -0.05, 0.10],
+        [0.15, -0.25, 0.02],
+        [0.15, 0.20, 0.02],
+        [-0.10, 0.0, 0.35],
+        [0.10, 0.15, 0.20],
+        [-0.05, -0.20, 0.05],
+    ];
+    let mut rng = Rng(5);
+    for name in ["fetch", "nextage"] {
+        let t = target(name);
+        let home = home_poses(name).remove(0).1;
+        let (mut first_free, mut blocked) = (0, Vec::new());
+        for p in points {
+            for (label, approach) in [("top-down", -Vec3::z()), ("side", Vec3::x())] {
+                let point = Vec3::new(p[0], p[1], p[2]);
+                let mut found = None;
+                for k in 0..8 {
+                    let seed: Vec<f64> = t
+                        .chain
+                        .joints
+                        .iter()
+                        .zip(&home)
+                        .map(|(j, h)| {
+                            let d = if k == 0 { 0.0 } else { rng.uniform(-0.3, 0.3) };
+                            (h + d).clamp(j.lower, j.upper)
+                        })
+                        .collect();
+                    let Some(q) = reach_from(&t, point, approach, Some(&seed), &mut rng) else {
+                        continue;
+                    };
+                    let overlaps = self_overlaps(&t, &q);
+                    if overlaps.is_empty() {
+                        found = Some(k);
+                        break;
+                    }
+                    println!("{name} {p:?} {label}: seed {k} gives {overlaps:?}");
+                }
+                match found {
+                    Some(k) => first_free += usize::from(k == 0),
+                    None => blocked.push(format!("{p:?} {label}")),
+                }
+            }
+        }
+        println!(
+            "{name}: {first_free} of 12 poses free at the first solution; blocked: {blocked:?}"
+        );
+        // Measured: Fetch 10 of 12, Nextage 5 of 12 (its arm folds close in front of its body
+        // for the near and high poses). Hold the line.
+        let least = if name == "nextage" { 5 } else { 10 };
+        assert!(
+            first_free >= least,
+            "{name}: only {first_free} of 12 first solutions free"
+        );
+        // Known shortfall (docs/targets.md, "Collision models"): Nextage's right arm reaching
+        // across the body to the far-left edge from the side passes in front of the waist
+        // column, whose depth the published bounds do not give (the model keeps it at the
+        // chest's depth), and the low right-hand pose top-down turns the upper arm's shoulder
+        // housing into the chest's trunk box. Every other pose must have a free solution.
+        let allowed: &[&str] = if name == "nextage" {
+            &["[0.15, 0.2, 0.02] side", "[-0.05, -0.2, 0.05] top-down"]
+        } else {
+            &[]
+        };
+        assert!(
+            blocked.iter().all(|b| allowed.contains(&b.as_str())),
+            "{name}: no self-collision-free IK solution for {blocked:?}"
+        );
+    }
+}
+
+#[test]
+fn disabled_pairs_are_adjacent_or_never_collide() {
+    // docs/targets.md "Self-collision pairs": a listed pair is adjacent (the model leaves it out
+    // anyway) or one that never overlaps; re-checked here on random configurations other than
+    // the 10,000 of the survey that derived the list.
+    for name in ["fetch", "nextage"] {
+        let t = target(name);
+        let open = with_every_pair_checked(name);
+        let model = lfoc::collision::RobotModel::new(&open).expect("model");
+        let index = |n: &str| model.body_index(n).expect("listed link exists");
+        let never: Vec<(String, String)> = t
+            .ignored_pairs
+            .iter()
+            .filter(|(a, b)| model.checks_pair(index(a), index(b)))
+            .cloned()
+            .collect();
+        for (a, b) in &never {
+            assert!(
+                a != "hand" && b != "hand",
+                "{name}: ({a}, {b}) is not adjacent, and pairs with the swappable hand stay checked"
+            );
+        }
+        let mut rng = Rng(23);
+        for _ in 0..1000 {
+            let q = rng.configuration(&t.chain);
+            for (a, b, depth) in model.overlapping_pairs(&q) {
+                let pair = sorted_pair(&a, &b);
+                assert!(
+                    !never.contains(&pair),
+                    "{name}: disabled pair {pair:?} overlaps by {depth:.4} m at {q:?}"
+                );
+            }
+        }
+    }
+}
+
+/// Signed distance (m) between two placed primitive shapes (negative: penetration depth), for the
+/// survey below; the compiler's own measure is `collision::RobotModel`.
+fn shape_distance(
+    a: &lfoc::robot::target::PlacedShape,
+    b: &lfoc::robot::target::PlacedShape,
+) -> f64 {
+    use parry3d_f64::na;
+    use parry3d_f64::shape::SharedShape;
+    let placed = |s: &lfoc::robot::target::PlacedShape| -> (SharedShape, na::Isometry3<f64>) {
+        let (shape, turn) = match s.shape {
+            Shape::Box { size } => (
+                SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
+                false,
+            ),
+            Shape::Cylinder { radius, length } => {
+                (SharedShape::cylinder(length / 2.0, *radius), true)
+            }
+            Shape::Capsule { radius, length } => {
+                (SharedShape::capsule_z(length / 2.0, *radius), false)
+            }
+            Shape::Sphere { radius } => (SharedShape::ball(*radius), false),
+            Shape::Mesh { .. } => panic!("the bundled robots have no meshes"),
+        };
+        let mut pose = s.base_from_shape;
+        if turn {
+            // parry's cylinders run along y, ours along z.
+            pose *= Pose::from_parts(
+                nalgebra::Translation3::identity(),
+                Quat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::FRAC_PI_2),
+            );
+        }
+        let (t, q) = (pose.translation.vector, pose.rotation.coords);
+        let iso = na::Isometry3::from_parts(
+            na::Translation3::new(t.x, t.y, t.z),
+            na::UnitQuaternion::new_unchecked(na::Quaternion::new(q.w, q.x, q.y, q.z)),
+        );
+        (shape, iso)
+    };
+    let ((sa, pa), (sb, pb)) = (placed(a), placed(b));
+    let d = parry3d_f64::query::distance(&pa, sa.as_ref(), &pb, sb.as_ref()).expect("supported");
+    if d > 0.0 {
+        return d;
+    }
+    parry3d_f64::query::contact(&pa, sa.as_ref(), &pb, sb.as_ref(), 0.0)
+        .expect("supported")
+        .map_or(0.0, |c| c.dist)
+}
+
+/// The survey that derives the "never" pairs of `[self_collision] ignore` (docs/targets.md):
+/// 10,000 random in-limit configurations per robot; per non-adjacent pair, how many overlap
+/// (deeper than the contact tolerance) and the smallest distance. A pair is "never" when none
+/// overlaps and the smallest distance is at least 0.01 m, and it has no hand in it. Run with
+/// `cargo test -p lfoc --test robot -- --ignored self_collision_survey --nocapture`; it fails
+/// when the manifest's list differs from what it derives.
+#[test]
+#[ignore = "a survey (about a minute in a debug build); run by hand after editing a robot model"]
+fn self_collision_survey() {
+    const SAMPLES: usize = 10_000;
+    const MARGIN: f64 = 0.01;
+    for name in ["fetch", "nextage"] {
+        let t = target(name);
+        let model =
+            lfoc::collision::RobotModel::new(&with_every_pair_checked(name)).expect("model");
+        let index = |n: &str| model.body_index(n).expect("body");
+        let mut stats: BTreeMap<(String, String), (usize, f64)> = BTreeMap::new();
+        let mut rng = Rng(2026);
+        for _ in 0..SAMPLES {
+            let q = rng.configuration(&t.chain);
+            let shapes = t.collision_shapes(&q);
+            let mut nearest: BTreeMap<(String, String), f64> = BTreeMap::new();
+            for (i, a) in shapes.iter().enumerate() {
+                for b in &shapes[i + 1..] {
+                    if !model.checks_pair(index(a.body), index(b.body)) {
+                        continue;
+                    }
+                    let d = shape_distance(a, b);
+                    let e = nearest.entry(sorted_pair(a.body, b.body)).or_insert(d);
+                    *e = e.min(d);
+                }
+            }
+            for (pair, d) in nearest {
+                let e = stats.entry(pair).or_insert((0, f64::INFINITY));
+                e.0 += usize::from(d < -lfoc::collision::CONTACT_TOLERANCE);
+                e.1 = e.1.min(d);
+            }
+        }
+        println!("{name}: {SAMPLES} configurations; pair, overlapping, smallest distance (m)");
+        let mut derived = Vec::new();
+        for ((a, b), (count, d)) in &stats {
+            let never = *count == 0 && *d >= MARGIN && a != "hand" && b != "hand";
+            println!(
+                "  {a:<20} {b:<20} {count:>5} {d:+.4}{}",
+                if never { "  never" } else { "" }
+            );
+            if never {
+                derived.push((a.clone(), b.clone()));
+            }
+        }
+        let listed: Vec<(String, String)> = t
+            .ignored_pairs
+            .iter()
+            .filter(|(a, b)| model.checks_pair(index(a), index(b)))
+            .cloned()
+            .collect();
+        assert_eq!(listed, derived, "{name}: the manifest's never-pairs");
+    }
 }

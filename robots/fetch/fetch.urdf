@@ -46,9 +46,19 @@
     <limit lower="0" upper="0.38615" effort="450.0" velocity="0.1"/>
   </joint>
   <link name="torso_lift_link">
+    <!-- Torso. Its mesh bounds (x -0.1852 ... 0.1716, y +-0.1708, z 0.0285 ... 0.603) reach
+         past the shoulder-pan axis (x 0.1195), into the circle the shoulder_lift capsule sweeps
+         when the shoulder pans (its inner edge 0.117 - 0.06 = 0.057 from the pan axis): one box
+         of them is 3.5 mm from that capsule at q = 0 and inside it at any pan. The box here keeps
+         the full y and z bounds and ends at x = 0.05 in front, 0.0695 from the pan axis, 12.5 mm
+         outside the swept circle. What the bounds have in front of that is not a column: the
+         upstream tuck pose (torso 0.05, arm [1.32, 1.40, -0.2, 1.72, 0, 1.66, 0]), where the real
+         arm rests, folds the elbow and forearm through x 0.05 ... 0.17 down to the torso's
+         bottom, so the front reach of the mesh can only be the shoulder-pan mount, which the
+         shoulder_pan_link box (x -0.052 ... 0.1775 about the pan axis) already covers. -->
     <collision>
-      <origin xyz="-0.007 0 0.316" rpy="0 0 0"/>
-      <geometry><box size="0.36 0.34 0.575"/></geometry>
+      <origin xyz="-0.0676 0 0.31575" rpy="0 0 0"/>
+      <geometry><box size="0.2352 0.3416 0.5745"/></geometry>
     </collision>
   </link>
 

@@ -17,10 +17,22 @@
 -->
 <robot name="nextage">
   <link name="WAIST">
-    <!-- Waist with its stand, down to the floor at z = -0.97. -->
+    <!-- Waist with its stand, down to the floor at z = -0.97. The mesh bounds (x -0.4766 ... 0.1108,
+         y +-0.2939, z -0.97 ... 0.2296) are the stand's; one box of them contains the right upper
+         arm hanging at goInitial, where the real robot rests, so the waist is two boxes:
+         - the stand below z = -0.25 (0.10 m below the table top of the bundled placement): the
+           full mesh bounds, conservative;
+         - the waist column from z = -0.25 up to the chest (z 0.2296), in the chest's x range
+           (-0.1868 ... 0.0849) and y +-0.09: at goInitial the upper arm's inner face comes down to
+           y = -0.11 and the elbow to y = -0.11, so the real column is narrower than that; 0.09 is
+           the widest half-width that keeps 1 cm from the hanging arm (tests/robot.rs measures it). -->
     <collision>
-      <origin xyz="-0.183 0 -0.37" rpy="0 0 0"/>
-      <geometry><box size="0.59 0.59 1.2"/></geometry>
+      <origin xyz="-0.1829 0 -0.61" rpy="0 0 0"/>
+      <geometry><box size="0.5874 0.5878 0.72"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.05095 0 -0.0102" rpy="0 0 0"/>
+      <geometry><box size="0.2717 0.18 0.4796"/></geometry>
     </collision>
   </link>
 
@@ -32,9 +44,21 @@
     <limit lower="-2.84489" upper="2.84489" effort="100" velocity="1.9199"/>
   </joint>
   <link name="CHEST_JOINT0_Link">
+    <!-- Chest. Its mesh bounds (x -0.1868 ... 0.0849, y +-0.2217, z 0.2296 ... 0.5539) reach out
+         over the shoulders (RARM_JOINT0 at y -0.145): one box of them contains the top of the
+         upper arm at every configuration. Two boxes instead:
+         - the trunk, y +-0.105 (the inner edge of the shoulder-joint mesh, y -0.1047), the full
+           x and z bounds;
+         - the shoulder band on top, y +-0.18, z 0.48 ... 0.5539: above the shoulder-joint mesh
+           (top at z 0.465) and inside the inner face of the upper arm (y -0.19 at the shoulder),
+           which no arm motion crosses. -->
     <collision>
-      <origin xyz="-0.051 0 0.392" rpy="0 0 0"/>
-      <geometry><box size="0.27 0.44 0.32"/></geometry>
+      <origin xyz="-0.05095 0 0.39175" rpy="0 0 0"/>
+      <geometry><box size="0.2717 0.21 0.3243"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="-0.05095 0 0.51695" rpy="0 0 0"/>
+      <geometry><box size="0.2717 0.36 0.0739"/></geometry>
     </collision>
   </link>
 
@@ -113,9 +137,15 @@
     <limit lower="-2.87979" upper="1.8326" effort="100" velocity="4.6077"/>
   </joint>
   <link name="RARM_JOINT3_Link">
-    <collision name="capsule">
-      <origin xyz="0 -0.0133 -0.1997" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0546" length="0.0718"/></geometry>
+    <!-- Forearm: its mesh bounds as a box (x +-0.036, y -0.063 ... 0.0365, z -0.2582 ... -0.14),
+         cut at z -0.2106, 0.0244 above the wrist-pitch axis (J4 at z -0.235): below that the mesh
+         is the fork around the pitch housing, whose mesh (RARM_JOINT4_Link, up to 0.0244 above
+         its axis) covers it; every point of the cut-off part is within 0.043 of the pitch axis,
+         inside the RARM_JOINT4_Link capsule's cap at any pitch. The fitted capsule's lower cap
+         reached z -0.290, into the wrist roll part whenever the wrist pitched. -->
+    <collision>
+      <origin xyz="0 -0.01325 -0.1753" rpy="0 0 0"/>
+      <geometry><box size="0.0719 0.0995 0.0706"/></geometry>
     </collision>
   </link>
 
