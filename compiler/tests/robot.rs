@@ -915,7 +915,7 @@ fn no_self_overlap_at_ik_solutions_in_the_workspace() {
 fn disabled_pairs_are_adjacent_or_never_collide() {
     // docs/targets.md "Self-collision pairs": a listed pair is adjacent (the model leaves it out
     // anyway) or one that never overlaps; re-checked here on random configurations other than
-    // the 10,000 of the survey that derived the list.
+    // the 100,000 of the survey that derived the list.
     for name in ["fetch", "nextage"] {
         let t = target(name);
         let open = with_every_pair_checked(name);
@@ -996,15 +996,16 @@ fn shape_distance(
 }
 
 /// The survey that derives the "never" pairs of `[self_collision] ignore` (docs/targets.md):
-/// 10,000 random in-limit configurations per robot; per non-adjacent pair, how many overlap
+/// 100,000 random in-limit configurations per robot (10,000 missed the closest approach of
+/// two near-miss pairs by 1–2 cm); per non-adjacent pair, how many overlap
 /// (deeper than the contact tolerance) and the smallest distance. A pair is "never" when none
 /// overlaps and the smallest distance is at least 0.01 m, and it has no hand in it. Run with
 /// `cargo test -p lfoc --test robot -- --ignored self_collision_survey --nocapture`; it fails
 /// when the manifest's list differs from what it derives.
 #[test]
-#[ignore = "a survey (about a minute in a debug build); run by hand after editing a robot model"]
+#[ignore = "a survey (about 45 s in a debug build); run by hand after editing a robot model"]
 fn self_collision_survey() {
-    const SAMPLES: usize = 10_000;
+    const SAMPLES: usize = 100_000;
     const MARGIN: f64 = 0.01;
     for name in ["fetch", "nextage"] {
         let t = target(name);
