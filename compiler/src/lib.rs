@@ -10,4 +10,6 @@ pub mod geometry;
 pub mod plan;
 pub mod robot;
 pub mod span;
+pub mod timing;
+pub mod trajectory;
 pub mod world;
