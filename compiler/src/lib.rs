@@ -5,10 +5,12 @@
 pub mod checked;
 pub mod cli;
 pub mod diag;
+pub mod emit;
 pub mod expand;
 pub mod geometry;
 pub mod library;
 pub mod plan;
+pub mod retarget;
 pub mod robot;
 pub mod span;
 pub mod syntax;

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod check;
+pub mod compile;
 mod fmt;
 mod ik;
 pub mod render;
@@ -45,6 +46,8 @@ pub enum Command {
     Check(check::Args),
     /// Print task programs in canonical form.
     Fmt(fmt::Args),
+    /// Lower a task program to a timed joint trajectory for one robot.
+    Compile(compile::Args),
     /// List the robot targets lfoc knows.
     Targets(robot::TargetsArgs),
     /// Forward kinematics of a target at a joint configuration.
@@ -86,6 +89,7 @@ pub fn main() -> ExitCode {
     let outcome = match &cli.command {
         Command::Check(args) => check::run(args, cli.format),
         Command::Fmt(args) => fmt::run(args, cli.format),
+        Command::Compile(args) => compile::run(args, cli.format),
         Command::Targets(args) => robot::targets(args, cli.format),
         Command::Fk(args) => robot::fk(args, cli.format),
         Command::Ik(args) => ik::run(args, cli.format),

@@ -1,0 +1,730 @@
+//! `lfoc compile --target NAME FILE`: the whole pipeline, parse → check → expand → retarget →
+//! time → emit, and the library functions behind it.
+//!
+//! The pure part is [`lower`] (from a `checked::Program` to the output text, through the named
+//! stage functions [`expand_stage`], [`retarget_stage`], [`time_stage`], [`interval_deviations`]
+//! and [`emit_stage`], which the benchmark times one by one) and [`compile`] (from source
+//! text). The command itself reads the files, writes `-o` atomically (a temporary file in the
+//! same directory, renamed over the target only when everything succeeded) and renders
+//! diagnostics.
+//!
+//! `--scene FILE` replaces object poses with execution-time estimates (docs/output.md, "Scene
+//! estimates"): `{"format": "lfoc.scene/1", "objects": {"box": {"position": [x, y, z],
+//! "orientation": [x, y, z, w]}}}`, applied to the parsed program before checking, so the
+//! checker and every later stage see the estimated scene.
+
+use std::path::{Path, PathBuf};
+
+use super::{render, Format as DiagFormat, Outcome};
+use crate::checked;
+use crate::diag::Diagnostic;
+use crate::emit::{self, Format, Joints, Lowered};
+use crate::expand::{self, HandSpec, SkillLibrary};
+use crate::geometry::{pose, Pose, Quat, Vec3};
+use crate::library::Library;
+use crate::plan::{HandPlan, JointPath};
+use crate::retarget::{
+    path_pose, RetargetError, RetargetErrorKind, Retargeter, MAX_DEVIATION_ORIENTATION,
+    MAX_DEVIATION_POSITION,
+};
+use crate::robot;
+use crate::robot::target::Target;
+use crate::syntax::{self, ast};
+use crate::timing::{self, JointLimits, Waypoint};
+use crate::trajectory::Trajectory;
+use crate::world::{DiskWorld, World};
+
+/// Finger joints have no acceleration limit in the hand files: they may reach full speed in
+/// 1/5 s (acceleration = 5 s⁻¹ × velocity limit).
+pub const FINGER_ACCELERATION_PER_VELOCITY: f64 = 5.0;
+/// Quaternions in a scene file must have a norm within this of 1.
+const UNIT_TOLERANCE: f64 = 1e-6;
+/// Tilt (rad) of an estimated object orientation from a pure yaw that a scene file may carry:
+/// the language places objects by position and yaw, so a tilted estimate cannot be represented.
+const MAX_TILT: f64 = 0.017_453_292_519_943_295;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Target robot: a bundled name (`lfoc targets`) or a directory with manifest.toml.
+    #[arg(long)]
+    pub target: String,
+    /// Task program.
+    pub file: PathBuf,
+    /// Execution-time object pose estimates (JSON, docs/output.md).
+    #[arg(long, value_name = "FILE")]
+    pub scene: Option<PathBuf>,
+    /// Robot base placement in the world, replacing the manifest's: x,y,z (m), yaw (rad).
+    #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,yaw")]
+    pub base: Option<String>,
+    /// Output form (`--format` chooses how diagnostics are printed, for every command).
+    #[arg(long, value_enum, default_value_t = OutputFormat::Json)]
+    pub to: OutputFormat,
+    /// What to print: the timed trajectory, or the robot-agnostic hand plan.
+    #[arg(long, value_enum, default_value_t = EmitKind::Trajectory)]
+    pub emit: EmitKind,
+    /// Joints of the ROS and CSV forms (a ROS controller drives one group).
+    #[arg(long, value_enum, default_value_t = JointGroup::All)]
+    pub joints: JointGroup,
+    /// Write the output here (atomically) instead of stdout.
+    #[arg(short = 'o', long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum OutputFormat {
+    /// lfoc.trajectory/1 (docs/output.md).
+    Json,
+    /// ROS 2 trajectory_msgs/JointTrajectory as JSON.
+    Ros,
+    /// ROS 2 trajectory_msgs/JointTrajectory as YAML.
+    RosYaml,
+    /// time,<joint>…,<joint>.vel…,<joint>.acc…,segment
+    Csv,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum EmitKind {
+    HandPlan,
+    Trajectory,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum JointGroup {
+    All,
+    Arm,
+    Hand,
+}
+
+/// What `compile` and `lower` need besides the program.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    pub format: Format,
+    pub emit: EmitKind,
+    pub joints: Joints,
+    /// Execution-time object poses (already parsed).
+    pub scene: Option<SceneEstimates>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            format: Format::Json,
+            emit: EmitKind::Trajectory,
+            joints: Joints::All,
+            scene: None,
+        }
+    }
+}
+
+/// The result of lowering one program.
+#[derive(Clone, Debug)]
+pub struct Output {
+    pub text: String,
+    pub plan: HandPlan,
+    /// `None` with `--emit hand-plan`.
+    pub path: Option<JointPath>,
+    pub trajectory: Option<Trajectory>,
+    /// Largest deviation (m, rad) of the timed tool motion from the Cartesian path.
+    pub deviation: (f64, f64),
+}
+
+// ---------------------------------------------------------------------------------------------
+// The pipeline.
+
+/// Source text to output: parse, apply scene estimates, check, then [`lower`].
+pub fn compile(
+    source: &str,
+    retargeter: &mut Retargeter,
+    options: &Options,
+) -> Result<Output, Vec<Diagnostic>> {
+    let library = Library::standard();
+    let (mut program, diagnostics) = syntax::parse(source, &library);
+    if crate::diag::has_errors(&diagnostics) {
+        return Err(diagnostics);
+    }
+    if let Some(scene) = &options.scene {
+        scene.apply(&mut program).map_err(|d| vec![d])?;
+    }
+    let checked = check(&program)?;
+    lower(&checked, retargeter, options)
+}
+
+/// The type checker's call site. The checker (`check::check`) is built on another branch; until
+/// it is merged this reports that checking is unavailable, and the pipeline from a
+/// `checked::Program` onward ([`lower`]) is what the tests and the benchmark drive.
+fn check(_program: &ast::Program) -> Result<checked::Program, Vec<Diagnostic>> {
+    Err(vec![Diagnostic::error(
+        "lfoc::compile::no-checker",
+        "this build of lfoc has no type checker yet, so a program cannot be lowered from source",
+    )
+    .with_help("lower a checked program through lfoc::cli::compile::lower, or use a build with the checker merged")])
+}
+
+/// A checked program to the output text: expand → retarget → time → emit.
+pub fn lower(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    options: &Options,
+) -> Result<Output, Vec<Diagnostic>> {
+    let plan = expand_stage(program, retargeter.target())?;
+    if options.emit == EmitKind::HandPlan {
+        return Ok(Output {
+            text: plan.to_text(),
+            plan,
+            path: None,
+            trajectory: None,
+            deviation: (0.0, 0.0),
+        });
+    }
+    let (path, trajectory, deviation) = retarget_and_time(program, retargeter, &plan)?;
+    let text = emit_stage(
+        retargeter.target(),
+        &plan,
+        &path,
+        &trajectory,
+        deviation,
+        options,
+    );
+    Ok(Output {
+        text,
+        plan,
+        path: Some(path),
+        trajectory: Some(trajectory),
+        deviation,
+    })
+}
+
+/// The hand's posture names as expansion needs them, from the target's hand file.
+pub fn hand_spec(target: &Target) -> HandSpec {
+    let mut spec = HandSpec::with_standard_names(target.hand.name.clone());
+    let name = |g: robot::hand::GraspType, fallback: &str| {
+        target
+            .hand
+            .grasps
+            .get(&g)
+            .cloned()
+            .unwrap_or_else(|| fallback.to_string())
+    };
+    spec.power = name(robot::hand::GraspType::Passive, &spec.power);
+    spec.precision = name(robot::hand::GraspType::Active, &spec.precision);
+    spec.hook = name(robot::hand::GraspType::Lazy, &spec.hook);
+    spec
+}
+
+/// Skill expansion with the standard skills and the target's hand.
+pub fn expand_stage(
+    program: &checked::Program,
+    target: &Target,
+) -> Result<HandPlan, Vec<Diagnostic>> {
+    let skills = SkillLibrary::standard()
+        .map_err(|e| vec![Diagnostic::error("lfoc::stdlib::skills", e.to_string())])?;
+    expand::expand(program, &skills, &hand_spec(target)).map_err(|e| vec![e.to_diagnostic()])
+}
+
+pub fn retarget_stage(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+) -> Result<JointPath, Vec<Diagnostic>> {
+    retargeter.retarget(plan).map_err(|e| {
+        let help = parameter_help(program, &e, &retargeter.target().name);
+        vec![e.to_diagnostic(help)]
+    })
+}
+
+/// Which task parameter to change, for a retargeting error.
+fn parameter_help(program: &checked::Program, e: &RetargetError, target: &str) -> Option<String> {
+    let task = program.tasks.get(e.task?.index)?;
+    let params: Vec<String> = task
+        .params
+        .keys()
+        .filter(|k| !matches!(k.as_str(), "laban" | "start" | "end" | "hand"))
+        .map(|k| format!("`{k}`"))
+        .collect();
+    let what = if params.is_empty() {
+        "the poses of the objects it acts on".to_string()
+    } else {
+        format!("its {}", params.join(", "))
+    };
+    Some(match &*e.kind {
+        RetargetErrorKind::Unreachable { at_limit: Some((joint, ..)), .. } => format!(
+            "this {} asks for more travel of `{joint}` than {target} has: change {what} so the motion needs less (or split it into shorter tasks)",
+            task.spelling
+        ),
+        RetargetErrorKind::Unreachable { .. } => format!(
+            "move this {} within {target}'s reach: change {what}, or place the robot with --base",
+            task.spelling
+        ),
+        RetargetErrorKind::JointFlip { .. } | RetargetErrorKind::Deviation { .. } => format!(
+            "the path of this {} passes a singularity of {target}: change {what} so it passes further from it",
+            task.spelling
+        ),
+        RetargetErrorKind::HandMismatch { .. } | RetargetErrorKind::UnknownPosture { .. } => {
+            "declare the hand the target carries (`lfoc targets` lists them)".to_string()
+        }
+        RetargetErrorKind::Ik(_) => return None,
+    })
+}
+
+/// The joint limits of the timed path: the arm's from the manifest, the fingers' from the
+/// hand file (acceleration `FINGER_ACCELERATION_PER_VELOCITY` × velocity).
+pub fn joint_limits(target: &Target) -> Vec<JointLimits> {
+    let mut limits: Vec<JointLimits> = target
+        .joint_names()
+        .iter()
+        .zip(
+            target
+                .velocity_limits()
+                .iter()
+                .zip(target.acceleration_limits()),
+        )
+        .map(|(name, (&v, &a))| JointLimits {
+            name: name.to_string(),
+            velocity: v,
+            acceleration: a,
+        })
+        .collect();
+    limits.extend(target.hand.joints.iter().map(|j| JointLimits {
+        name: j.name.clone(),
+        velocity: j.velocity,
+        acceleration: FINGER_ACCELERATION_PER_VELOCITY * j.velocity,
+    }));
+    limits
+}
+
+pub fn time_stage(
+    program: &checked::Program,
+    target: &Target,
+    plan: &HandPlan,
+    path: &JointPath,
+) -> Result<Trajectory, Vec<Diagnostic>> {
+    let waypoints: Vec<Waypoint> = path
+        .points
+        .iter()
+        .map(|p| Waypoint {
+            q: p.q.clone(),
+            stop: p.stop,
+        })
+        .collect();
+    timing::parameterise(&waypoints, &joint_limits(target)).map_err(|e| {
+        let waypoint = match &e {
+            timing::TimingError::LengthMismatch { waypoint, .. }
+            | timing::TimingError::NonFinite { waypoint, .. } => Some(*waypoint),
+            _ => None,
+        };
+        let segment = waypoint.and_then(|w| path.points.get(w)).map(|p| p.segment);
+        let mut d = Diagnostic::error(
+            "lfoc::timing",
+            format!("time parameterisation on {} failed: {e}", target.name),
+        );
+        if let Some(seg) = segment.and_then(|s| plan.segments.get(s)) {
+            d = d.with_label(
+                seg.origin.span,
+                format!("while timing this {}", seg.task_kind),
+            );
+        }
+        let _ = program;
+        vec![d]
+    })
+}
+
+/// How often the pipeline refines the joint path where the timed motion leaves the Cartesian
+/// path by more than the bounds, before it reports the deviation as an error.
+pub const MAX_REFINEMENTS: usize = 4;
+
+/// Retarget, time, and refine until the timed tool motion stays within the deviation bounds:
+/// the joint path, its trajectory and the largest deviation (m, rad) measured on it.
+pub fn retarget_and_time(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+) -> Result<(JointPath, Trajectory, (f64, f64)), Vec<Diagnostic>> {
+    let mut path = retarget_stage(program, retargeter, plan)?;
+    let mut round = 0;
+    loop {
+        let trajectory = time_stage(program, retargeter.target(), plan, &path)?;
+        let deviations = interval_deviations(retargeter, plan, &path, &trajectory);
+        let worst = deviations
+            .iter()
+            .fold((0.0_f64, 0.0_f64), |w, d| (w.0.max(d.1), w.1.max(d.2)));
+        let over: Vec<usize> = deviations
+            .iter()
+            .filter(|d| d.1 > MAX_DEVIATION_POSITION || d.2 > MAX_DEVIATION_ORIENTATION)
+            .map(|d| d.0)
+            .collect();
+        if over.is_empty() {
+            return Ok((path, trajectory, worst));
+        }
+        if round == MAX_REFINEMENTS {
+            let k = over[0];
+            let seg = &plan.segments[path.points[k + 1].segment];
+            return Err(vec![Diagnostic::error(
+                "lfoc::retarget::deviation",
+                format!(
+                    "{} ({} step): the timed motion leaves the Cartesian path by {:.4} m and {:.2}° (bounds {} m, {:.1}°) after {MAX_REFINEMENTS} refinements",
+                    seg.task_kind, seg.step, worst.0, worst.1.to_degrees(), MAX_DEVIATION_POSITION, MAX_DEVIATION_ORIENTATION.to_degrees()
+                ),
+            )
+            .with_label(seg.origin.span, "in this task")]);
+        }
+        path = retargeter.refine(plan, &path, &over).map_err(|e| {
+            let help = parameter_help(program, &e, &retargeter.target().name);
+            vec![e.to_diagnostic(help)]
+        })?;
+        round += 1;
+    }
+}
+
+/// Deviation (m, rad) of the timed tool motion from the Cartesian path per interval
+/// `k → k + 1` of neighbouring path points in a Cartesian or guarded segment: the tool pose at
+/// a quarter, half and three quarters of the time between them against the nearest of nine
+/// samples of the path between their parameters.
+pub fn interval_deviations(
+    retargeter: &Retargeter,
+    plan: &HandPlan,
+    path: &JointPath,
+    trajectory: &Trajectory,
+) -> Vec<(usize, f64, f64)> {
+    let times = trajectory.waypoint_times();
+    let dof = path.arm_dof;
+    let mut out = Vec::new();
+    for k in 0..path.points.len().saturating_sub(1) {
+        let next = &path.points[k + 1];
+        let motion = &plan.segments[next.segment].motion;
+        if path_pose(motion, 0.0).is_none() {
+            continue;
+        }
+        let sa = if path.points[k].segment == next.segment {
+            path.points[k].s
+        } else {
+            0.0
+        };
+        let samples: Vec<Pose> = (0..=8)
+            .filter_map(|j| path_pose(motion, sa + (next.s - sa) * j as f64 / 8.0))
+            .collect();
+        let (ta, tb) = (times[k], times[k + 1]);
+        let mut worst = (0.0_f64, 0.0_f64);
+        for f in [0.25, 0.5, 0.75] {
+            let (q, _, _) = trajectory.sample(ta + f * (tb - ta));
+            let got = retargeter.world_from_tool(&q[..dof]);
+            let nearest = samples
+                .iter()
+                .map(|p| ((p.translation.vector - got.translation.vector).norm(), p))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            if let Some((d, p)) = nearest {
+                worst.0 = worst.0.max(d);
+                worst.1 = worst.1.max(p.rotation.angle_to(&got.rotation));
+            }
+        }
+        out.push((k, worst.0, worst.1));
+    }
+    out
+}
+
+pub fn emit_stage(
+    target: &Target,
+    plan: &HandPlan,
+    path: &JointPath,
+    trajectory: &Trajectory,
+    deviation: (f64, f64),
+    options: &Options,
+) -> String {
+    let contact: Vec<String> = target
+        .hand
+        .contact_joints()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let lowered = Lowered {
+        plan,
+        path,
+        trajectory,
+        deviation,
+        contact_joints: &contact,
+        base_frame: &target.chain.base_link,
+    };
+    emit::emit(&lowered, options.format, options.joints)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scene estimates.
+
+/// Execution-time object poses by object name (world frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneEstimates {
+    /// Name → (position, orientation if given), in name order.
+    pub objects: std::collections::BTreeMap<String, (Vec3, Option<Quat>)>,
+    /// File name, for messages.
+    pub file: String,
+}
+
+impl SceneEstimates {
+    /// Parse and validate a scene file's text (finite numbers, unit quaternions).
+    pub fn parse(text: &str, file: &str) -> Result<SceneEstimates, Diagnostic> {
+        let bad = |message: String| {
+            Diagnostic::error("lfoc::scene::invalid", format!("{file}: {message}"))
+                .with_help("docs/output.md, \"Scene estimates\", shows the format")
+        };
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+            bad(format!(
+                "not valid JSON ({e}); JSON has no NaN or infinity, so every number must be finite"
+            ))
+        })?;
+        match value.get("format").and_then(|f| f.as_str()) {
+            Some("lfoc.scene/1") => {}
+            Some(other) => {
+                return Err(bad(format!(
+                    "format is \"{other}\", expected \"lfoc.scene/1\""
+                )))
+            }
+            None => return Err(bad("missing \"format\": \"lfoc.scene/1\"".to_string())),
+        }
+        let Some(objects) = value.get("objects").and_then(|o| o.as_object()) else {
+            return Err(bad(
+                "missing \"objects\": an object of name → pose".to_string()
+            ));
+        };
+        let mut out = std::collections::BTreeMap::new();
+        for (name, entry) in objects {
+            let numbers = |key: &str, n: usize| -> Result<Option<Vec<f64>>, Diagnostic> {
+                let Some(v) = entry.get(key) else {
+                    return Ok(None);
+                };
+                let items = v.as_array().filter(|a| a.len() == n).ok_or_else(|| {
+                    bad(format!(
+                        "objects.{name}.{key} must be an array of {n} numbers"
+                    ))
+                })?;
+                let mut values = Vec::with_capacity(n);
+                for (i, item) in items.iter().enumerate() {
+                    match item.as_f64() {
+                        Some(x) if x.is_finite() => values.push(x),
+                        _ => {
+                            return Err(bad(format!(
+                                "objects.{name}.{key}[{i}] is {item}, not a finite number"
+                            )))
+                        }
+                    }
+                }
+                Ok(Some(values))
+            };
+            let position = numbers("position", 3)?
+                .ok_or_else(|| bad(format!("objects.{name} has no \"position\": [x, y, z] (m)")))?;
+            let orientation = match numbers("orientation", 4)? {
+                None => None,
+                Some(q) => {
+                    let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+                    if (norm - 1.0).abs() > UNIT_TOLERANCE {
+                        return Err(bad(format!(
+                            "objects.{name}.orientation [x, y, z, w] has norm {norm:.6}, not a unit quaternion (within {UNIT_TOLERANCE:e})"
+                        )));
+                    }
+                    Some(Quat::from_quaternion(nalgebra::Quaternion::new(
+                        q[3], q[0], q[1], q[2],
+                    )))
+                }
+            };
+            out.insert(
+                name.clone(),
+                (
+                    Vec3::new(position[0], position[1], position[2]),
+                    orientation,
+                ),
+            );
+        }
+        Ok(SceneEstimates {
+            objects: out,
+            file: file.to_string(),
+        })
+    }
+
+    /// Replace the poses of the named objects in a parsed program. Every name must be an object
+    /// of the program's scene, and an orientation must be a turn about the world z axis (the
+    /// language places objects by position and yaw).
+    pub fn apply(&self, program: &mut ast::Program) -> Result<(), Diagnostic> {
+        let Some(scene) = program.scene.as_mut() else {
+            return Err(Diagnostic::error(
+                "lfoc::scene::unknown-object",
+                format!("{}: the program has no scene block to estimate", self.file),
+            ));
+        };
+        for (name, (position, orientation)) in &self.objects {
+            let known: Vec<String> = scene_objects(&program_names(&scene.items));
+            let item = scene.items.iter_mut().find(|i| i.name.name == *name);
+            let Some(item) = item else {
+                return Err(Diagnostic::error(
+                    "lfoc::scene::unknown-object",
+                    format!("{}: the scene has no object `{name}`", self.file),
+                )
+                .with_help(format!("objects of the program: {}", known.join(", "))));
+            };
+            let ast::SceneItemKind::Object(object) = &mut item.kind else {
+                return Err(Diagnostic::error(
+                    "lfoc::scene::unknown-object",
+                    format!("{}: `{name}` is not an object (only objects move between demonstration and execution)", self.file),
+                )
+                .with_label(item.name.span, "declared here"));
+            };
+            for (c, v) in object.at.components.iter_mut().zip(position.iter()) {
+                c.value = *v;
+            }
+            object.at.unit = None;
+            if let Some(q) = orientation {
+                let up = q * Vec3::z();
+                let tilt = up.z.clamp(-1.0, 1.0).acos();
+                if tilt > MAX_TILT {
+                    return Err(Diagnostic::error(
+                        "lfoc::scene::tilted",
+                        format!(
+                            "{}: the estimate of `{name}` tilts it by {:.2}° from upright; objects are placed by position and yaw only",
+                            self.file,
+                            tilt.to_degrees()
+                        ),
+                    )
+                    .with_label(item.name.span, "declared here"));
+                }
+                let forward = q * Vec3::x();
+                let yaw = forward.y.atan2(forward.x);
+                object.yaw = Some(ast::Quantity {
+                    value: yaw,
+                    unit: Some(ast::Unit::Rad),
+                    span: object.at.span,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+fn program_names(items: &[ast::SceneItem]) -> Vec<(&str, bool)> {
+    items
+        .iter()
+        .map(|i| {
+            (
+                i.name.name.as_str(),
+                matches!(i.kind, ast::SceneItemKind::Object(_)),
+            )
+        })
+        .collect()
+}
+
+fn scene_objects(names: &[(&str, bool)]) -> Vec<String> {
+    names
+        .iter()
+        .filter(|(_, o)| *o)
+        .map(|(n, _)| format!("`{n}`"))
+        .collect()
+}
+
+/// `x,y,z,yaw` to `world_from_base`.
+pub fn parse_base(text: &str) -> Result<Pose, String> {
+    let values: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse::<f64>()).collect();
+    match values {
+        Ok(v) if v.len() == 4 && v.iter().all(|x| x.is_finite()) => Ok(pose(
+            Vec3::new(v[0], v[1], v[2]),
+            Quat::from_axis_angle(&Vec3::z_axis(), v[3]),
+        )),
+        _ => Err(format!(
+            "--base {text}: expected four finite numbers x,y,z,yaw (m, m, m, rad)"
+        )),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The command.
+
+pub fn run(args: &Args, format: DiagFormat) -> Outcome {
+    let source = match DiskWorld.read(&args.file) {
+        Ok(text) => text,
+        Err(e) => return super::usage_error(e),
+    };
+    let report = |diagnostics: &[Diagnostic]| -> Outcome {
+        match format {
+            DiagFormat::Human => eprint!("{}", render::human(&args.file, &source, diagnostics)),
+            DiagFormat::Json => println!("{}", render::json(&args.file, &source, diagnostics)),
+        }
+        Outcome::Diagnostics
+    };
+    let mut target = match Target::load(&DiskWorld, &args.target) {
+        Ok(t) => t,
+        Err(e) => return report(&[e.to_diagnostic()]),
+    };
+    if let Some(base) = &args.base {
+        match parse_base(base) {
+            Ok(p) => target.world_from_base = p,
+            Err(m) => return super::usage_error(m),
+        }
+    }
+    let scene = match &args.scene {
+        None => None,
+        Some(path) => {
+            let text = match DiskWorld.read(path) {
+                Ok(t) => t,
+                Err(e) => return super::usage_error(e),
+            };
+            match SceneEstimates::parse(&text, &path.display().to_string()) {
+                Ok(s) => Some(s),
+                Err(d) => return report(&[d]),
+            }
+        }
+    };
+    let options = Options {
+        format: match args.to {
+            OutputFormat::Json => Format::Json,
+            OutputFormat::Ros => Format::Ros,
+            OutputFormat::RosYaml => Format::RosYaml,
+            OutputFormat::Csv => Format::Csv,
+        },
+        emit: args.emit,
+        joints: match args.joints {
+            JointGroup::All => Joints::All,
+            JointGroup::Arm => Joints::Arm,
+            JointGroup::Hand => Joints::Hand,
+        },
+        scene,
+    };
+    let mut retargeter = match Retargeter::new(target) {
+        Ok(r) => r,
+        Err(e) => return report(&[e.to_diagnostic(None)]),
+    };
+    let output = match compile(&source, &mut retargeter, &options) {
+        Ok(o) => o,
+        Err(d) => return report(&d),
+    };
+    match &args.output {
+        None => {
+            print!("{}", output.text);
+            Outcome::Ok
+        }
+        Some(path) => match write_atomically(path, &output.text) {
+            Ok(()) => Outcome::Ok,
+            Err(message) => {
+                eprintln!("error: {message}");
+                Outcome::Diagnostics
+            }
+        },
+    }
+}
+
+/// Write `text` to `path` through a temporary file in the same directory and a rename, so the
+/// file is either the old one or the complete new one; the temporary is removed on failure.
+#[allow(clippy::disallowed_methods)]
+pub fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .ok_or_else(|| format!("-o {}: not a file name", path.display()))?;
+    let temp = dir.join(format!(
+        ".{}.lfoc-{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = std::fs::write(&temp, text).and_then(|()| std::fs::rename(&temp, path));
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        format!("-o {}: cannot write: {e}", path.display())
+    })
+}

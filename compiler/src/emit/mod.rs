@@ -1,0 +1,138 @@
+//! Emitting is the only stage that knows output formats: it turns the lowered program (hand
+//! plan, joint path, timed trajectory) into text, through its own serialisable mirror types
+//! (`model.rs`; the internal IRs do not derive `Serialize`).
+//!
+//! Formats (the schemas are in docs/output.md):
+//! - `Json`: `lfoc.trajectory/1`, the full record: joints, densely sampled points, segments
+//!   mapping back to the tasks and their source spans, hand posture events, guarded segments
+//!   with their precomputed goals and stop condition, and a summary.
+//! - `Ros` / `RosYaml`: a ROS 2 `trajectory_msgs/JointTrajectory` as JSON or YAML, within what
+//!   `joint_trajectory_controller` accepts: strictly increasing `time_from_start` {sec,
+//!   nanosec}, final velocities zero, positions/velocities/accelerations for every point, no
+//!   effort.
+//! - `Csv`: `time,<j>…,<j>.vel…,<j>.acc…,segment`, one row per point.
+//!
+//! **Sampling.** Points are the trajectory's knots every `SAMPLE_DT` (20 ms) plus every joint
+//! path waypoint and the end (`Trajectory::knots`). Each piece of the trajectory is a degree-6
+//! polynomial over at most a few hundred milliseconds; a controller's quintic interpolation
+//! through position, velocity and acceleration at 20 ms spacing reproduces it to well under a
+//! microradian, so its interpolated motion stays within the limits the trajectory holds.
+//!
+//! **Determinism.** Numbers are rounded to a fixed resolution (`1e-9` for times, positions and
+//! their derivatives; `1e-6` for Cartesian summaries), negative zero is printed as zero, keys
+//! come in the declaration order of the mirror types, and nothing depends on the clock or on
+//! hash order: the same input gives byte-identical output.
+
+mod model;
+mod text;
+
+use crate::plan::{HandPlan, JointPath, Motion};
+use crate::trajectory::Trajectory;
+
+pub use model::{round, FORMAT};
+
+/// Spacing of the emitted points (s); waypoints and the end are added.
+pub const SAMPLE_DT: f64 = 0.02;
+
+/// Everything the emitter prints from.
+#[derive(Clone, Copy, Debug)]
+pub struct Lowered<'a> {
+    pub plan: &'a HandPlan,
+    pub path: &'a JointPath,
+    pub trajectory: &'a Trajectory,
+    /// Largest deviation (m, rad) of the timed trajectory's tool pose from the Cartesian path.
+    pub deviation: (f64, f64),
+    /// Contact-sensing finger joints of the hand (for the guarded stop condition).
+    pub contact_joints: &'a [String],
+    /// The robot's base frame name (ROS `header.frame_id`).
+    pub base_frame: &'a str,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Json,
+    Ros,
+    RosYaml,
+    Csv,
+}
+
+/// Which joints the ROS and CSV forms carry (the JSON form always has all).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Joints {
+    All,
+    Arm,
+    Hand,
+}
+
+/// The output text in `format`.
+pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
+    let knots = lowered.trajectory.knots(SAMPLE_DT);
+    let columns = columns(lowered.path, joints);
+    match format {
+        Format::Json => {
+            let doc = model::document(lowered, &knots);
+            let mut text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+            text.push('\n');
+            text
+        }
+        Format::Ros => {
+            let msg = model::ros(lowered, &knots, &columns);
+            let mut text = serde_json::to_string_pretty(&msg).unwrap_or_default();
+            text.push('\n');
+            text
+        }
+        Format::RosYaml => text::ros_yaml(&model::ros(lowered, &knots, &columns)),
+        Format::Csv => text::csv(lowered, &knots, &columns),
+    }
+}
+
+/// Indices into the joint vector of the selected joints.
+fn columns(path: &JointPath, joints: Joints) -> Vec<usize> {
+    let n = path.joint_names.len();
+    match joints {
+        Joints::All => (0..n).collect(),
+        Joints::Arm => (0..path.arm_dof).collect(),
+        Joints::Hand => (path.arm_dof..n).collect(),
+    }
+}
+
+/// Start and end time of plan segment `i`.
+fn segment_times(lowered: &Lowered, i: usize) -> (f64, f64) {
+    let times = lowered.trajectory.waypoint_times();
+    let seg = lowered.path.segments[i];
+    (times[seg.first], times[seg.last])
+}
+
+/// The plan segment a knot at time `t` belongs to: the last whose start is at or before `t`
+/// (and that has non-zero duration, unless it is the only choice).
+fn segment_at(lowered: &Lowered, t: f64) -> usize {
+    let n = lowered.path.segments.len();
+    let mut found = 0;
+    for i in 0..n {
+        let (start, end) = segment_times(lowered, i);
+        if start <= t && (end > start || i == 0) {
+            found = i;
+        }
+    }
+    found
+}
+
+/// `<index>:<task kind>/<step>`, the CSV segment label.
+fn segment_label(plan: &HandPlan, i: usize) -> String {
+    plan.segments
+        .get(i)
+        .map_or(String::new(), |s| format!("{i}:{}/{}", s.task_kind, s.step))
+}
+
+fn motion_kind(m: &Motion) -> &'static str {
+    match m {
+        Motion::Cartesian(_) => "cartesian",
+        Motion::Posture(_) => "posture",
+        Motion::Guarded(_) => "guarded",
+    }
+}
+
+/// A knot's values restricted to `columns`.
+fn pick(values: &[f64], columns: &[usize]) -> Vec<f64> {
+    columns.iter().map(|&c| values[c]).collect()
+}
