@@ -509,8 +509,8 @@ pub struct JointPath {
     pub guarded: Vec<GuardedJoints>,
     /// Largest deviation (m, rad) of joint-space interpolation from the Cartesian path.
     pub max_deviation: (f64, f64),
-    /// True when the first configuration was solved inside the Labanotation ranges of the
-    /// demonstration (false when there was no hint, or the ranges admitted no solution).
+    /// True when the first configuration's upper arm and forearm classify into the
+    /// demonstration's Labanotation cells (false when there was no hint).
     pub laban_respected: bool,
 }
 

@@ -349,7 +349,7 @@ pub fn retarget_and_time(
             .fold((0.0_f64, 0.0_f64), |w, d| (w.0.max(d.1), w.1.max(d.2)));
         let over: Vec<usize> = deviations
             .iter()
-            .filter(|d| d.1 > MAX_DEVIATION_POSITION || d.2 > MAX_DEVIATION_ORIENTATION)
+            .filter(|d| d.1 > MAX_DEVIATION_POSITION || d.2 > MAX_DEVIATION_ORIENTATION || d.3)
             .map(|d| d.0)
             .collect();
         if over.is_empty() {
@@ -378,13 +378,15 @@ pub fn retarget_and_time(
 /// Deviation (m, rad) of the timed tool motion from the Cartesian path per interval
 /// `k → k + 1` of neighbouring path points in a Cartesian or guarded segment: the tool pose at
 /// a quarter, half and three quarters of the time between them against the nearest of nine
-/// samples of the path between their parameters.
+/// samples of the path between their parameters; and whether an arm joint left its position
+/// limits at one of those instants (the splines through points near a limit can overshoot it).
 pub fn interval_deviations(
     retargeter: &Retargeter,
     plan: &HandPlan,
     path: &JointPath,
     trajectory: &Trajectory,
-) -> Vec<(usize, f64, f64)> {
+) -> Vec<(usize, f64, f64, bool)> {
+    let chain = retargeter.tool_chain();
     let times = trajectory.waypoint_times();
     let dof = path.arm_dof;
     let mut out = Vec::new();
@@ -404,8 +406,10 @@ pub fn interval_deviations(
             .collect();
         let (ta, tb) = (times[k], times[k + 1]);
         let mut worst = (0.0_f64, 0.0_f64);
+        let mut beyond = false;
         for f in [0.25, 0.5, 0.75] {
             let (q, _, _) = trajectory.sample(ta + f * (tb - ta));
+            beyond |= !chain.within_limits(&q[..dof], 0.0);
             let got = retargeter.world_from_tool(&q[..dof]);
             let nearest = samples
                 .iter()
@@ -416,7 +420,7 @@ pub fn interval_deviations(
                 worst.1 = worst.1.max(p.rotation.angle_to(&got.rotation));
             }
         }
-        out.push((k, worst.0, worst.1));
+        out.push((k, worst.0, worst.1, beyond));
     }
     out
 }

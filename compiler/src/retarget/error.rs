@@ -71,7 +71,7 @@ impl RetargetError {
             } => {
                 let limit = match at_limit {
                     Some((joint, value, lo, hi)) => format!(
-                        "; following the path, joint `{joint}` stops at {value:.4} (limits [{lo:.4}, {hi:.4}])"
+                        "; following the path, joint `{joint}` stops at its limit ({value:.4}; limits [{lo:.4}, {hi:.4}])"
                     ),
                     None => String::new(),
                 };

@@ -11,8 +11,11 @@
 //!    from the box's centre: the body-role division (lfo_theory.md §4) in its simplest form —
 //!    the shoulder and elbow imitate the demonstration, the positional joints (Fetch's torso)
 //!    and the orientational ones (the wrist) are left free to meet the task's position and hand
-//!    orientation. If the box admits no solution the solve is repeated without it and
-//!    `JointPath::laban_respected` says so. Without a hint the solve starts mid-range.
+//!    orientation. The boxes are narrow (a tenth of a radian or two per joint), so with four of
+//!    Fetch's eight joints held in one the remaining four rarely meet a 6-D pose; then the solve
+//!    is repeated without the box from its centre, which keeps the arm near the demonstrated
+//!    posture, and `JointPath::laban_respected` says whether the solution's limb directions
+//!    still classify into the demonstrated cells. Without a hint the solve starts mid-range.
 //! 2. **Cartesian segments** are cut into `n = max(⌈L / 5 cm⌉, ⌈θ / 10°⌉, 1)` equal pieces of
 //!    path parameter (`L` the tool-origin path length, `θ` the turn). Each piece end is solved
 //!    seeded from the previous solution. The piece is accepted when (a) no joint moves by more
@@ -63,6 +66,9 @@ pub const PLANNING_FRACTION: f64 = 0.5;
 pub const MAX_JOINT_STEP: f64 = 0.35;
 /// The same bound for prismatic joints (m).
 pub const MAX_PRISMATIC_STEP: f64 = 0.05;
+/// IK keeps every limited joint this far inside its limits (rad or m), so that the splines
+/// through the points cannot overshoot a limit the points sit on.
+pub const LIMIT_MARGIN: f64 = 1e-3;
 /// Halvings of a piece before it is declared a flip or a deviation (5 cm / 2¹⁰ ≈ 0.05 mm).
 pub const MAX_DEPTH: u32 = 10;
 /// Restarts allowed when solving a path point from its neighbour: a restart lands on a random
@@ -82,6 +88,8 @@ pub struct Retargeter {
     solver: IkSolver,
     base_from_world: Pose,
     laban: Option<LabanRanges>,
+    /// The joint limits shrunk by `LIMIT_MARGIN` (continuous joints unbounded).
+    inner: Vec<(f64, f64)>,
 }
 
 /// The state of one retargeting run.
@@ -97,7 +105,21 @@ impl Retargeter {
         let mut chain = target.chain.clone();
         chain.last_from_tip *= target.tip_from_tool();
         let solver = IkSolver::new(&chain).map_err(|e| whole_target(e.to_string()))?;
+        let inner = chain
+            .joints
+            .iter()
+            .map(|j| {
+                if !j.is_limited() {
+                    (f64::NEG_INFINITY, f64::INFINITY)
+                } else if j.upper - j.lower > 4.0 * LIMIT_MARGIN {
+                    (j.lower + LIMIT_MARGIN, j.upper - LIMIT_MARGIN)
+                } else {
+                    (j.lower, j.upper)
+                }
+            })
+            .collect();
         Ok(Retargeter {
+            inner,
             base_from_world: target.world_from_base.inverse(),
             target,
             chain,
@@ -308,20 +330,30 @@ impl Retargeter {
                         bounds[j] = (lo, hi);
                     }
                 }
+                for (b, inner) in bounds.iter_mut().zip(&self.inner) {
+                    *b = (b.0.max(inner.0), b.1.min(inner.1));
+                }
                 let centre = joint_box.centre.clone();
                 let mut request = IkRequest::new(base_from_tool, &centre);
                 request.ranges = Some(&bounds);
                 if let Ok(solution) = self.solver.solve(&request) {
                     return Ok((solution.q, true));
                 }
-                let request = IkRequest::new(base_from_tool, &centre);
+                let mut request = IkRequest::new(base_from_tool, &centre);
+                request.ranges = Some(&self.inner);
                 return match self.solver.solve(&request) {
-                    Ok(solution) => Ok((solution.q, false)),
+                    Ok(solution) => {
+                        let kept =
+                            self.target.arm.classify(&self.target.chain, &solution.q) == Some(cell);
+                        Ok((solution.q, kept))
+                    }
                     Err(e) => Err(fail(e, plan)),
                 };
             }
         }
-        match self.solver.solve(&IkRequest::new(base_from_tool, &mid)) {
+        let mut request = IkRequest::new(base_from_tool, &mid);
+        request.ranges = Some(&self.inner);
+        match self.solver.solve(&request) {
             Ok(solution) => Ok((solution.q, false)),
             Err(e) => Err(fail(e, plan)),
         }
@@ -456,6 +488,7 @@ impl Retargeter {
     /// IK for a world tool pose seeded from `seed`, with continuous joints unwrapped against it.
     fn solve_from(&mut self, seed: &[f64], world_from_tool: &Pose) -> Result<Vec<f64>, IkError> {
         let mut request = IkRequest::new(self.base_from_world * world_from_tool, seed);
+        request.ranges = Some(&self.inner);
         request.budget = IkBudget {
             max_restarts: PATH_RESTARTS,
             ..IkBudget::default()
@@ -477,6 +510,7 @@ impl Retargeter {
         world_from_tool: &Pose,
     ) -> Option<(String, f64, f64, f64)> {
         let mut request = IkRequest::new(self.base_from_world * world_from_tool, seed);
+        request.ranges = Some(&self.inner);
         request.budget = IkBudget {
             max_restarts: 0,
             ..IkBudget::default()
@@ -489,9 +523,11 @@ impl Retargeter {
             .joints
             .iter()
             .zip(&best)
-            .find(|(j, &q)| {
-                j.is_limited() && ((q - j.lower).abs() < 1e-6 || (q - j.upper).abs() < 1e-6)
+            .zip(&self.inner)
+            .find(|((j, &q), &(lo, hi))| {
+                j.is_limited() && ((q - lo).abs() < 1e-6 || (q - hi).abs() < 1e-6)
             })
+            .map(|((j, q), _)| (j, q))
             .map(|(j, &q)| (j.name.clone(), q, j.lower, j.upper))
     }
 
