@@ -726,6 +726,7 @@ fn nothing_is_written_on_error() {
         env!("CARGO_MANIFEST_DIR"),
         "/../examples/place_on_plate.lfo"
     );
+    let shelf_lfo = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/shelf.lfo");
     for args in [
         vec!["compile", "--target", "no_such_robot", example, "-o"],
         vec![
@@ -737,8 +738,8 @@ fn nothing_is_written_on_error() {
             example,
             "-o",
         ],
-        // Until the checker is merged, compiling from source stops with a diagnostic.
-        vec!["compile", "--target", "fetch", example, "-o"],
+        // The shelf example as written does not lower (its guarded place is too short).
+        vec!["compile", "--target", "fetch", shelf_lfo, "-o"],
     ] {
         let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_lfoc"));
         command.args(&args).arg(&out);

@@ -16,6 +16,7 @@
 use std::path::{Path, PathBuf};
 
 use super::{render, Format as DiagFormat, Outcome};
+use crate::check;
 use crate::checked;
 use crate::diag::Diagnostic;
 use crate::emit::{self, Format, Joints, Lowered};
@@ -145,19 +146,11 @@ pub fn compile(
     if let Some(scene) = &options.scene {
         scene.apply(&mut program).map_err(|d| vec![d])?;
     }
-    let checked = check(&program)?;
-    lower(&checked, retargeter, options)
-}
-
-/// The type checker's call site. The checker (`check::check`) is built on another branch; until
-/// it is merged this reports that checking is unavailable, and the pipeline from a
-/// `checked::Program` onward ([`lower`]) is what the tests and the benchmark drive.
-fn check(_program: &ast::Program) -> Result<checked::Program, Vec<Diagnostic>> {
-    Err(vec![Diagnostic::error(
-        "lfoc::compile::no-checker",
-        "this build of lfoc has no type checker yet, so a program cannot be lowered from source",
-    )
-    .with_help("lower a checked program through lfoc::cli::compile::lower, or use a build with the checker merged")])
+    let checked = check::check(source, &program, &library, check::Options::default());
+    match checked.program {
+        Some(p) if !crate::diag::has_errors(&checked.diagnostics) => lower(&p, retargeter, options),
+        _ => Err(checked.diagnostics),
+    }
 }
 
 /// A checked program to the output text: expand → retarget → time → emit.

@@ -6,8 +6,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-mod check;
+pub mod check;
 pub mod compile;
+mod explain;
 mod fmt;
 mod ik;
 pub mod render;
