@@ -296,11 +296,10 @@ fn demonstrations_compile_and_snapshot() {
                 <= 0.005
         );
         insta::assert_json_snapshot!(format!("{name}_{target}_json"), condensed(doc));
-        for (format, suffix) in [
-            (Format::Ros, "ros"),
-            (Format::Csv, "csv"),
-            (Format::RosYaml, "ros_yaml"),
-        ] {
+        let ros: serde_json::Value =
+            serde_json::from_str(&lowered(&program, target, Format::Ros).text).expect("JSON");
+        insta::assert_json_snapshot!(format!("{name}_{target}_ros"), condensed(ros));
+        for (format, suffix) in [(Format::Csv, "csv"), (Format::RosYaml, "ros_yaml")] {
             let text = lowered(&program, target, format).text;
             let head: Vec<&str> = text.lines().take(3).collect();
             let tail: Vec<&str> = text.lines().rev().take(2).collect();

@@ -18,6 +18,10 @@
 //! through position, velocity and acceleration at 20 ms spacing reproduces it to well under a
 //! microradian, so its interpolated motion stays within the limits the trajectory holds.
 //!
+//! **Layout.** The JSON forms are compact (one line and a final newline): a trajectory has
+//! thousands of numbers, and pretty-printing one per line made the output three times larger
+//! and its printing the slowest stage. `jq .` shows it indented.
+//!
 //! **Determinism.** Numbers are rounded to a fixed resolution (`1e-9` for times, positions and
 //! their derivatives; `1e-6` for Cartesian summaries), negative zero is printed as zero, keys
 //! come in the declaration order of the mirror types, and nothing depends on the clock or on
@@ -71,13 +75,13 @@ pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
     match format {
         Format::Json => {
             let doc = model::document(lowered, &knots);
-            let mut text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+            let mut text = serde_json::to_string(&doc).unwrap_or_default();
             text.push('\n');
             text
         }
         Format::Ros => {
             let msg = model::ros(lowered, &knots, &columns);
-            let mut text = serde_json::to_string_pretty(&msg).unwrap_or_default();
+            let mut text = serde_json::to_string(&msg).unwrap_or_default();
             text.push('\n');
             text
         }

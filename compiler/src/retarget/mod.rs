@@ -71,6 +71,9 @@ pub const MAX_PRISMATIC_STEP: f64 = 0.05;
 pub const LIMIT_MARGIN: f64 = 1e-3;
 /// Halvings of a piece before it is declared a flip or a deviation (5 cm / 2¹⁰ ≈ 0.05 mm).
 pub const MAX_DEPTH: u32 = 10;
+/// Budget of the first solve inside the Labanotation box (iterations, restarts).
+const LABAN_BOX_ITERATIONS: usize = 400;
+const LABAN_BOX_RESTARTS: usize = 8;
 /// Restarts allowed when solving a path point from its neighbour: a restart lands on a random
 /// branch, which the step bound rejects, so many are useless.
 const PATH_RESTARTS: usize = 20;
@@ -336,6 +339,12 @@ impl Retargeter {
                 let centre = joint_box.centre.clone();
                 let mut request = IkRequest::new(base_from_tool, &centre);
                 request.ranges = Some(&bounds);
+                // The box is small: if a few attempts inside it fail, more rarely succeed.
+                request.budget = IkBudget {
+                    max_iterations: LABAN_BOX_ITERATIONS,
+                    max_restarts: LABAN_BOX_RESTARTS,
+                    ..IkBudget::default()
+                };
                 if let Ok(solution) = self.solver.solve(&request) {
                     return Ok((solution.q, true));
                 }
