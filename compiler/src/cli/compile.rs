@@ -690,7 +690,9 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     };
     match &args.output {
         None => {
-            print!("{}", output.text);
+            use std::io::Write as _;
+            // A closed pipe (`| head`) is the reader's choice, not an error of ours.
+            let _ = std::io::stdout().lock().write_all(output.text.as_bytes());
             Outcome::Ok
         }
         Some(path) => match write_atomically(path, &output.text) {
