@@ -111,7 +111,7 @@ fn run_once(
     let mut round = 0;
     let (trajectory, deviation) = loop {
         let clock = Instant::now();
-        let trajectory = time_stage(&program, r.target(), &plan, &path).expect("times");
+        let trajectory = time_stage(r.target(), &plan, &path).expect("times");
         t[4] += clock.elapsed();
         let clock = Instant::now();
         let d = interval_deviations(r, &plan, &path, &trajectory);

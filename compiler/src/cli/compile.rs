@@ -286,7 +286,6 @@ pub fn joint_limits(target: &Target) -> Vec<JointLimits> {
 }
 
 pub fn time_stage(
-    program: &checked::Program,
     target: &Target,
     plan: &HandPlan,
     path: &JointPath,
@@ -316,7 +315,6 @@ pub fn time_stage(
                 format!("while timing this {}", seg.task_kind),
             );
         }
-        let _ = program;
         vec![d]
     })
 }
@@ -335,7 +333,7 @@ pub fn retarget_and_time(
     let mut path = retarget_stage(program, retargeter, plan)?;
     let mut round = 0;
     loop {
-        let trajectory = time_stage(program, retargeter.target(), plan, &path)?;
+        let trajectory = time_stage(retargeter.target(), plan, &path)?;
         let deviations = interval_deviations(retargeter, plan, &path, &trajectory);
         let worst = deviations
             .iter()
