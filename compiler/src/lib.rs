@@ -8,6 +8,7 @@ pub mod contact;
 pub mod diag;
 pub mod expand;
 pub mod geometry;
+pub mod import;
 pub mod library;
 pub mod plan;
 pub mod robot;

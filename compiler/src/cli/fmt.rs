@@ -113,7 +113,7 @@ pub fn run(args: &Args, format: Format) -> Outcome {
 
 /// Write `text` to a temporary file beside `path`, then rename it over `path`.
 #[allow(clippy::disallowed_methods)] // the CLI may touch the file system
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+pub(super) fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
     use std::io::Write as _;
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
     let name = path

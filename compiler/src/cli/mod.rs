@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 mod check;
 mod fmt;
 mod ik;
+mod import;
 pub mod render;
 mod robot;
 
@@ -51,6 +52,8 @@ pub enum Command {
     Fk(robot::FkArgs),
     /// Inverse kinematics of a target for a tool pose (or a CSV of poses).
     Ik(ik::IkArgs),
+    /// Turn a task plan from another LfO system (ChatGPT, GPT-4V, ITES) into a program.
+    Import(import::Args),
 }
 
 /// How a subcommand ended; `main` turns it into the process exit code.
@@ -89,6 +92,7 @@ pub fn main() -> ExitCode {
         Command::Targets(args) => robot::targets(args, cli.format),
         Command::Fk(args) => robot::fk(args, cli.format),
         Command::Ik(args) => ik::run(args, cli.format),
+        Command::Import(args) => import::run(args, cli.format),
     };
     outcome.into()
 }

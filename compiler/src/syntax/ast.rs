@@ -418,12 +418,16 @@ pub enum Value {
     Points(PointList),
     Laban(Laban),
     Shape(Shape),
+    /// `hole(NAME)`: a value the program's author (or an importer) has not supplied yet. It
+    /// binds in any slot; the checker reports each hole by name, so a program with holes
+    /// parses and formats but does not check.
+    Hole(Ident),
 }
 
 impl Value {
     pub fn span(&self) -> Span {
         match self {
-            Value::Name(i) | Value::Word(i) => i.span,
+            Value::Name(i) | Value::Word(i) | Value::Hole(i) => i.span,
             Value::Direction(d) => d.span,
             Value::Quantity(q) => q.span,
             Value::Position(v) => v.span,

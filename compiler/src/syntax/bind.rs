@@ -254,6 +254,16 @@ impl<'a> Binder<'a, '_> {
             None
         };
         match (&slot.kind, atom) {
+            // `hole(NAME)` stands for any value (an importer's missing geometry).
+            (_, Atom::Call { name, args, .. }) if name.name == "hole" => match args.as_slice() {
+                [Arg {
+                    label: None, atoms, ..
+                }] => match atoms.as_slice() {
+                    [Atom::Word(w)] => Some(Value::Hole(w.clone())),
+                    _ => wrong(self.errors),
+                },
+                _ => wrong(self.errors),
+            },
             (SlotKind::Object | SlotKind::Surface, Atom::Word(w)) => Some(Value::Name(w.clone())),
             (SlotKind::Enum(options), Atom::Word(w)) => {
                 if options.contains(&w.name) {

@@ -314,6 +314,7 @@ fn value(v: &Value) -> String {
         }
         Value::Laban(l) => format!("laban(upper: {}, fore: {})", l.upper.symbol, l.fore.symbol),
         Value::Shape(s) => shape(s),
+        Value::Hole(i) => format!("hole({})", i.name),
     }
 }
 

@@ -1,0 +1,127 @@
+//! `lfoc import --from chatgpt|gpt4v|ites FILE [--scene SCENE] [-o OUT.lfo]`: turn a task
+//! plan another LfO system wrote into a formatted lfoc program (`import::import`). The
+//! program goes to stdout, or with `-o` to a file written atomically; nothing is written when
+//! the plan or the scene has an error. Warnings (holes left in the program, plan states the
+//! scene cannot take) go to stderr and do not fail the import.
+
+use std::path::{Path, PathBuf};
+
+use super::check::{read_source, Source};
+use super::{render, Format, Outcome};
+use crate::diag::{has_errors, Diagnostic};
+use crate::import::{self, Imported};
+use crate::library::Library;
+use crate::syntax;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum From {
+    /// ChatGPT task decompositions (`task_cohesion.task_sequence` of `move_hand()`, ...).
+    Chatgpt,
+    /// GPT-4V plans (`Grab(<can>)`, `MoveHand("...")`, `Put(<a>, <b>)`, ...).
+    Gpt4v,
+    /// ITES task models (`task_models.json` or a single-task template).
+    Ites,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Which system wrote the plan.
+    #[arg(long, value_enum)]
+    pub from: From,
+    /// The plan file (JSON).
+    pub file: PathBuf,
+    /// A scene file (`scene { ... }`) with the geometry the plan lacks.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Write the program here instead of stdout.
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+}
+
+pub fn run(args: &Args, format: Format) -> Outcome {
+    let library = Library::standard();
+    let plan = match read_text(&args.file, format) {
+        Ok(text) => text,
+        Err(outcome) => return outcome,
+    };
+    let scene_text = match &args.scene {
+        Some(path) => match read_text(path, format) {
+            Ok(text) => Some((path, text)),
+            Err(outcome) => return outcome,
+        },
+        None => None,
+    };
+    let scene = match &scene_text {
+        Some((path, text)) => match scene_of(text, &library) {
+            Ok(scene) => Some(scene),
+            Err(diagnostics) => {
+                report(format, path, text, &diagnostics);
+                return Outcome::Diagnostics;
+            }
+        },
+        None => None,
+    };
+    let from = match args.from {
+        From::Chatgpt => import::Format::ChatGpt,
+        From::Gpt4v => import::Format::Gpt4v,
+        From::Ites => import::Format::Ites,
+    };
+    let name = args.file.display().to_string();
+    match import::import(from, &name, &plan, scene.as_ref(), &library) {
+        Ok(imported) => finish(args, format, &plan, imported),
+        Err(diagnostics) => {
+            report(format, &args.file, &plan, &diagnostics);
+            eprintln!("lfoc import: nothing was written");
+            Outcome::Diagnostics
+        }
+    }
+}
+
+fn finish(args: &Args, format: Format, plan: &str, imported: Imported) -> Outcome {
+    if !imported.warnings.is_empty() {
+        report(format, &args.file, plan, &imported.warnings);
+    }
+    match &args.output {
+        Some(out) => match super::fmt::write_atomically(out, &imported.text) {
+            Ok(()) => Outcome::Ok,
+            Err(e) => super::usage_error(format!("{}: cannot write: {e}", out.display())),
+        },
+        None => {
+            print!("{}", imported.text);
+            Outcome::Ok
+        }
+    }
+}
+
+/// The scene of a scene file: a program whose only statement is `scene { ... }`.
+fn scene_of(text: &str, library: &Library) -> Result<syntax::ast::Scene, Vec<Diagnostic>> {
+    let (program, diagnostics) = syntax::parse(text, library);
+    if has_errors(&diagnostics) {
+        return Err(diagnostics);
+    }
+    program.scene.ok_or_else(|| {
+        vec![Diagnostic::error(
+            "lfoc::import::no-scene",
+            "the scene file has no `scene { ... }` block",
+        )
+        .with_help("a scene file is `scene { table = surface plane +z 0 m; ... }`")]
+    })
+}
+
+fn read_text(path: &Path, format: Format) -> Result<String, Outcome> {
+    match read_source(path) {
+        Ok(Source::Text(text)) => Ok(text),
+        Ok(Source::Unreadable { lossy, diagnostic }) => {
+            report(format, path, &lossy, &[diagnostic]);
+            Err(Outcome::Diagnostics)
+        }
+        Err(message) => Err(super::usage_error(message)),
+    }
+}
+
+fn report(format: Format, path: &Path, source: &str, diagnostics: &[Diagnostic]) {
+    match format {
+        Format::Human => eprint!("{}", render::human(path, source, diagnostics)),
+        Format::Json => eprintln!("{}", render::json(path, source, diagnostics)),
+    }
+}
