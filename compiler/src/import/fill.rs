@@ -4,7 +4,8 @@
 //! The filler walks the plan with a small state: what each hand holds and with which
 //! approach, where each object's centre is and what it rests on, how far each drawer or door
 //! is open. Rules (docs/import.md lists them with their constants):
-//! - grasp: type by what is grasped (object → passive, drawer → lazy, door → active);
+//! - grasp: type by what is grasped (object → passive, drawer → lazy, door → active; without
+//!   a scene, by what the hand does next: a slide → lazy, a turn → active);
 //!   approach +x (from the robot, which stands on the -x side).
 //! - ptg11: along the normal of the object's support, [`LIFT`] far.
 //! - a run of bring tasks: one path from the lifted object to [`CLEARANCE`] above its landing
@@ -313,10 +314,15 @@ impl<'a> Walk<'a> {
                     Some(Given::Name(n)) => self.item(n).map(|i| &i.kind),
                     _ => None,
                 };
+                // Without a scene, what the plan does next with the grasp tells the kind.
+                let next = rest
+                    .iter()
+                    .find(|n| n.hand == t.hand && n.kind != Kind::Bring)
+                    .map(|n| n.kind);
                 Filled::Given(Given::Word(
-                    match kind {
-                        Some(ItemKind::Drawer { .. }) => "lazy",
-                        Some(ItemKind::Door { .. }) => "active",
+                    match (kind, next) {
+                        (Some(ItemKind::Drawer { .. }), _) | (None, Some(Kind::Slide)) => "lazy",
+                        (Some(ItemKind::Door { .. }), _) | (None, Some(Kind::Rotate)) => "active",
                         _ => "passive",
                     }
                     .to_owned(),
@@ -336,7 +342,10 @@ impl<'a> Walk<'a> {
                 ),
             },
             (Kind::Lift, "distance") => Filled::Given(Given::Length(LIFT)),
-            (Kind::Place, "surface") => match self.landing(t.hand, std::slice::from_ref(t)) {
+            (Kind::Place, "surface") => match self
+                .landing(t.hand, std::slice::from_ref(t))
+                .or_else(|| self.support_below(t.hand))
+            {
                 Some(s) => Filled::Given(Given::Name(self.require(&s, step)?.unwrap_or_default())),
                 None => hole(
                     slot,
@@ -517,6 +526,26 @@ impl<'a> Walk<'a> {
             // A place sets the new support; any other motion leaves the object free.
             entry.1 = support.unwrap_or_default();
         }
+    }
+
+    /// The highest scene top under the held object (an item whose footprint holds the
+    /// object's centre, or a horizontal plane), for a place that names no surface (ITES).
+    fn support_below(&self, hand: Option<Laterality>) -> Option<String> {
+        let (object, _) = self.held(hand);
+        let object = object?;
+        let (p, _) = self.objects.get(&object)?;
+        let obj = self.item(&object)?;
+        let bottom = p.z - obj.half.z;
+        self.items?
+            .iter()
+            .filter(|i| i.name != object)
+            .filter(|i| {
+                !i.is_solid()
+                    || ((p.x - i.center.x).abs() <= i.half.x && (p.y - i.center.y).abs() <= i.half.y)
+            })
+            .filter_map(|i| i.top().filter(|top| *top <= bottom + 1e-6).map(|top| (top, i)))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, i)| i.name.clone())
     }
 
     /// Where the held object's centre ends when it rests on the centre of `support`'s top.

@@ -332,13 +332,15 @@ fn lift(step: Step, p: &Params) -> PlanTask {
 }
 
 fn bring(step: Step, p: &Params) -> PlanTask {
-    let mut t = PlanTask::new(Kind::Bring, step);
+    let mut t = p.common(PlanTask::new(Kind::Bring, step));
+    // The end of a bring is its via point; it is not repeated as `end`.
     match p.position("end_position") {
         Some(Given::Position(end)) => t.set("points", Given::Points(vec![end])),
         Some(other) => t.set("points", other),
         None => {}
     }
-    p.common(t)
+    t.given.retain(|(s, _)| s != "end");
+    t
 }
 
 fn place(step: Step, p: &Params) -> PlanTask {

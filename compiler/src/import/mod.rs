@@ -84,6 +84,28 @@ impl Imported {
     }
 }
 
+/// Lead diagnostics about the imported program back to the plan: each diagnostic whose
+/// primary span lies in a task gets a note naming the plan file and the task's step (index,
+/// JSON path, action, instruction). `diagnostics` are the checker's, on `imported.text`.
+pub fn trace_back(diagnostics: Vec<Diagnostic>, imported: &Imported, file: &str) -> Vec<Diagnostic> {
+    diagnostics
+        .into_iter()
+        .map(|d| {
+            let task = d.primary_span().and_then(|s| {
+                imported
+                    .program
+                    .tasks
+                    .iter()
+                    .position(|t| t.span.start <= s.start && s.start <= t.span.end)
+            });
+            match task.and_then(|i| imported.origins.get(i)) {
+                Some(step) => d.with_note(format!("from the plan {file}, {}", step.describe())),
+                None => d,
+            }
+        })
+        .collect()
+}
+
 /// Import a plan. `file` names the plan in the program's header comment. Diagnostics in the
 /// error are about the plan text (their spans are byte offsets into `text`).
 pub fn import(
