@@ -22,7 +22,7 @@
 use std::collections::BTreeMap;
 
 use super::error::{ImportError, HOLE};
-use super::plan::{after_support, Given, Intent, Kind, Plan, PlanTask, State, Step};
+use super::plan::{Given, Intent, Kind, Plan, PlanTask, State, Step};
 use super::scene::{resolve, Item, ItemKind};
 use crate::diag::Diagnostic;
 use crate::geometry::Vec3;
@@ -226,15 +226,23 @@ impl<'a> Walk<'a> {
             .unwrap_or((None, Vec3::x()))
     }
 
-    /// The support the held object should land on next: the next place task's surface, or
-    /// the object's support after the plan.
-    fn landing(&self, hand: Option<Laterality>, rest: &[PlanTask]) -> Option<String> {
-        let next = rest
+    /// The support the held object should land on next: the surface of the next place task
+    /// (`upcoming` starts at or before it), or, when that place is the object's last one in
+    /// the plan, the support the plan's final state names.
+    fn landing(&self, hand: Option<Laterality>, upcoming: &[PlanTask]) -> Option<String> {
+        let next = upcoming
             .iter()
             .take_while(|t| t.kind != Kind::Release && t.kind != Kind::Grasp)
-            .find(|t| t.kind == Kind::Place && t.hand == hand);
-        if let Some(Given::Name(s)) = next.and_then(|t| t.get("surface")) {
+            .position(|t| t.kind == Kind::Place && t.hand == hand);
+        if let Some(Given::Name(s)) = next.and_then(|i| upcoming[i].get("surface")) {
             return Some(s.clone());
+        }
+        let after_next = next.map_or(0, |i| i + 1);
+        let later_place = upcoming[after_next.min(upcoming.len())..]
+            .iter()
+            .any(|t| t.kind == Kind::Place && t.hand == hand);
+        if later_place {
+            return None;
         }
         let (object, _) = self.held(hand);
         let object = object?;
@@ -242,10 +250,9 @@ impl<'a> Walk<'a> {
             .after
             .iter()
             .rev()
-            .find(|(o, _)| self.item(o).is_some_and(|i| i.name == object) || *o == object)
+            .find(|(o, _)| *o == object || self.item(o).is_some_and(|i| i.name == object))
             .and_then(|(_, s)| s.support())
             .map(str::to_owned)
-            .or_else(|| after_support(self.plan, &object).map(str::to_owned))
     }
 
     fn task(&mut self, t: &PlanTask, rest: &[PlanTask]) -> Result<FilledTask, ImportError> {
@@ -343,7 +350,12 @@ impl<'a> Walk<'a> {
             },
             (Kind::Lift, "distance") => Filled::Given(Given::Length(LIFT)),
             (Kind::Place, "surface") => match self
-                .landing(t.hand, std::slice::from_ref(t))
+                .landing(
+                    t.hand,
+                    &std::iter::once(t.clone())
+                        .chain(rest.iter().cloned())
+                        .collect::<Vec<_>>(),
+                )
                 .or_else(|| self.support_below(t.hand))
             {
                 Some(s) => Filled::Given(Given::Name(self.require(&s, step)?.unwrap_or_default())),
@@ -361,10 +373,7 @@ impl<'a> Walk<'a> {
                 (Some(_), None) => hole(slot, step, "the held object rests on nothing to wipe"),
             },
             (Kind::Wipe, "points") => hole(slot, step, "a wipe plan carries no path"),
-            (Kind::Bring, "points") => {
-                let _ = rest;
-                hole(slot, step, "no path could be derived")
-            }
+            (Kind::Bring, "points") => hole(slot, step, "no path could be derived"),
             _ => hole(slot, step, "not derivable"),
         })
     }
@@ -541,9 +550,14 @@ impl<'a> Walk<'a> {
             .filter(|i| i.name != object)
             .filter(|i| {
                 !i.is_solid()
-                    || ((p.x - i.center.x).abs() <= i.half.x && (p.y - i.center.y).abs() <= i.half.y)
+                    || ((p.x - i.center.x).abs() <= i.half.x
+                        && (p.y - i.center.y).abs() <= i.half.y)
             })
-            .filter_map(|i| i.top().filter(|top| *top <= bottom + 1e-6).map(|top| (top, i)))
+            .filter_map(|i| {
+                i.top()
+                    .filter(|top| *top <= bottom + 1e-6)
+                    .map(|top| (top, i))
+            })
             .max_by(|a, b| a.0.total_cmp(&b.0))
             .map(|(_, i)| i.name.clone())
     }

@@ -87,7 +87,11 @@ impl Imported {
 /// Lead diagnostics about the imported program back to the plan: each diagnostic whose
 /// primary span lies in a task gets a note naming the plan file and the task's step (index,
 /// JSON path, action, instruction). `diagnostics` are the checker's, on `imported.text`.
-pub fn trace_back(diagnostics: Vec<Diagnostic>, imported: &Imported, file: &str) -> Vec<Diagnostic> {
+pub fn trace_back(
+    diagnostics: Vec<Diagnostic>,
+    imported: &Imported,
+    file: &str,
+) -> Vec<Diagnostic> {
     diagnostics
         .into_iter()
         .map(|d| {

@@ -189,12 +189,3 @@ pub fn parse_state(text: &str) -> Option<State> {
         _ => None,
     }
 }
-
-/// The states an object is in after the plan, newest last.
-pub fn after_support<'a>(plan: &'a Plan, object: &str) -> Option<&'a str> {
-    plan.after
-        .iter()
-        .rev()
-        .find(|(o, _)| o == object)
-        .and_then(|(_, s)| s.support())
-}
