@@ -80,6 +80,9 @@ struct Walk<'a> {
     plan: &'a Plan,
     /// Object → (centre, support).
     objects: BTreeMap<String, (Vec3, Option<String>)>,
+    /// Object → the last support it rested on (a pick-up after a carry that the checker
+    /// will reject still lifts away from it).
+    last_support: BTreeMap<String, String>,
     /// Articulated item → how far open (m or rad).
     opening: BTreeMap<String, f64>,
     /// Hand → (held scene name, approach).
@@ -95,6 +98,7 @@ pub fn fill(
         items,
         plan,
         objects: BTreeMap::new(),
+        last_support: BTreeMap::new(),
         opening: BTreeMap::new(),
         held: BTreeMap::new(),
     };
@@ -307,10 +311,12 @@ impl<'a> Walk<'a> {
         let step = &t.step;
         let (held, approach) = self.held(t.hand);
         let held_item = held.as_deref().and_then(|h| self.item(h));
-        let support = held
-            .as_ref()
-            .and_then(|h| self.objects.get(h))
-            .and_then(|(_, s)| s.clone());
+        let support = held.as_ref().and_then(|h| {
+            self.objects
+                .get(h)
+                .and_then(|(_, s)| s.clone())
+                .or_else(|| self.last_support.get(h).cloned())
+        });
         Ok(match (t.kind, slot) {
             (Kind::Grasp, "object") => {
                 hole(slot, step, "the plan does not name the grasped object")
@@ -531,6 +537,9 @@ impl<'a> Walk<'a> {
             return;
         };
         if let Some(entry) = self.objects.get_mut(&object) {
+            if let Some(s) = &entry.1 {
+                self.last_support.insert(object.clone(), s.clone());
+            }
             entry.0 = f(entry.0);
             // A place sets the new support; any other motion leaves the object free.
             entry.1 = support.unwrap_or_default();
