@@ -481,3 +481,75 @@ fn a_hole_binds_in_any_slot_and_formats_back() {
         assert_eq!(diagnostics.len(), 1, "{bad}: {diagnostics:#?}");
     }
 }
+
+/// SplitMix64, so the mutations are the same on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+#[test]
+fn mutated_plan_text_never_panics() {
+    let Some(dir) = external() else { return };
+    let mut files = Vec::new();
+    json_files(&dir, &mut files);
+    let scene = scene("tests/data/import/shelf_scene.lfo");
+    let pieces = [
+        ",", "\"", "}", "]", "(", ")", "<", "é", "null", "1e999", "\"x\": ", "\n",
+    ];
+    let mut rng = Rng(7);
+    let mut imported = 0;
+    for path in &files {
+        let text = read(path);
+        for _ in 0..40 {
+            let mut chars: Vec<char> = text.chars().collect();
+            for _ in 0..1 + rng.below(3) {
+                let at = rng.below(chars.len());
+                match rng.below(3) {
+                    0 => {
+                        let end = (at + 1 + rng.below(12)).min(chars.len());
+                        chars.drain(at..end);
+                    }
+                    1 => {
+                        let piece = pieces[rng.below(pieces.len())];
+                        for (k, c) in piece.chars().enumerate() {
+                            chars.insert((at + k).min(chars.len()), c);
+                        }
+                    }
+                    _ => {
+                        let end = (at + 1 + rng.below(40)).min(chars.len());
+                        let copy: Vec<char> = chars[at..end].to_vec();
+                        for (k, c) in copy.into_iter().enumerate() {
+                            chars.insert(end + k, c);
+                        }
+                    }
+                }
+            }
+            let mutated: String = chars.into_iter().collect();
+            for format in [Format::ChatGpt, Format::Gpt4v, Format::Ites] {
+                for scene in [None, Some(&scene)] {
+                    match import(format, "mutated.json", &mutated, scene) {
+                        Ok(i) => {
+                            imported += 1;
+                            let _ = render::human(Path::new("m.json"), &mutated, &i.warnings);
+                        }
+                        Err(d) => {
+                            let _ = render::human(Path::new("m.json"), &mutated, &d);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    println!("{imported} mutated imports succeeded");
+}

@@ -3,7 +3,9 @@
 //! This file reads the envelope into calls (`name(args)`) with their steps; the format
 //! modules give the calls meaning.
 
-use super::error::{line_col, locate, ImportError};
+use std::collections::BTreeMap;
+
+use super::error::{line_col, locate, occurrences, ImportError};
 use super::json::Json;
 use super::plan::{bare_name, parse_state, State, Step};
 
@@ -64,8 +66,9 @@ pub fn calls(text: &str, root: &Json, format: &'static str) -> Result<Vec<Call>,
     };
     let instructions = cohesion.get("step_instructions").and_then(Json::as_array);
     let mut out = Vec::new();
-    // The n-th occurrence of the same action text, so repeated steps point at their own line.
-    let mut seen: Vec<(String, usize)> = Vec::new();
+    // The n-th occurrence of the same action text, so repeated steps point at their own line;
+    // each distinct action's offsets are found once (a long plan repeats a few actions).
+    let mut seen: BTreeMap<String, (usize, Vec<usize>)> = BTreeMap::new();
     for (i, item) in items.iter().enumerate() {
         let path = format!("task_cohesion.task_sequence[{i}]");
         let Some(action) = item.as_str() else {
@@ -76,17 +79,11 @@ pub fn calls(text: &str, root: &Json, format: &'static str) -> Result<Vec<Call>,
                 item.kind(),
             ));
         };
-        let nth = match seen.iter_mut().find(|(a, _)| a == action) {
-            Some((_, n)) => {
-                *n += 1;
-                *n
-            }
-            None => {
-                seen.push((action.to_owned(), 0));
-                0
-            }
-        };
-        let offset = locate(text, action, nth);
+        let (nth, offsets) = seen
+            .entry(action.to_owned())
+            .or_insert_with(|| (0, occurrences(text, action)));
+        let offset = offsets.get(*nth).or(offsets.first()).copied().unwrap_or(0);
+        *nth += 1;
         let step = Step {
             index: i,
             path,

@@ -147,12 +147,20 @@ pub fn offset_of(text: &str, line: usize, column: usize) -> usize {
             None => return text.len(),
         }
     }
-    (start + column.saturating_sub(1)).min(text.len())
+    let mut offset = (start + column.saturating_sub(1)).min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    offset
 }
 
 /// 1-based line and column (bytes) of an offset.
 pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
     let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
     (line, col)
@@ -162,10 +170,14 @@ pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
 /// of `"needle"` in the text, or of the first one, or 0. serde_json keeps no positions; this is
 /// for pointing a diagnostic, not for reading.
 pub fn locate(text: &str, needle: &str, n: usize) -> usize {
-    let quoted = serde_quote(needle);
-    let mut found = text.match_indices(&quoted).map(|(i, _)| i);
-    let all: Vec<usize> = found.by_ref().collect();
+    let all = occurrences(text, needle);
     all.get(n).or(all.first()).copied().unwrap_or(0)
+}
+
+/// The offsets of every occurrence of the JSON string `"needle"` in the text.
+pub fn occurrences(text: &str, needle: &str) -> Vec<usize> {
+    let quoted = serde_quote(needle);
+    text.match_indices(&quoted).map(|(i, _)| i).collect()
 }
 
 /// The JSON spelling of a string (quotes and backslashes escaped).

@@ -80,6 +80,8 @@ struct Walk<'a> {
     plan: &'a Plan,
     /// Object → (centre, support).
     objects: BTreeMap<String, (Vec3, Option<String>)>,
+    /// Hand → the index of its last place task in the plan.
+    last_place: BTreeMap<u8, usize>,
     /// Object → the last support it rested on (a pick-up after a carry that the checker
     /// will reject still lifts away from it).
     last_support: BTreeMap<String, String>,
@@ -99,6 +101,13 @@ pub fn fill(
         plan,
         objects: BTreeMap::new(),
         last_support: BTreeMap::new(),
+        last_place: plan
+            .tasks
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| t.kind == Kind::Place)
+            .map(|(i, t)| (hand_key(t.hand), i))
+            .collect(),
         opening: BTreeMap::new(),
         held: BTreeMap::new(),
     };
@@ -241,10 +250,13 @@ impl<'a> Walk<'a> {
         if let Some(Given::Name(s)) = next.and_then(|i| upcoming[i].get("surface")) {
             return Some(s.clone());
         }
-        let after_next = next.map_or(0, |i| i + 1);
-        let later_place = upcoming[after_next.min(upcoming.len())..]
-            .iter()
-            .any(|t| t.kind == Kind::Place && t.hand == hand);
+        // `upcoming` is a tail of the plan's tasks: its first index tells where it starts.
+        let start = self.plan.tasks.len() - upcoming.len();
+        let after_next = start + next.map_or(0, |i| i + 1);
+        let later_place = self
+            .last_place
+            .get(&hand_key(hand))
+            .is_some_and(|&last| last >= after_next);
         if later_place {
             return None;
         }
@@ -358,9 +370,7 @@ impl<'a> Walk<'a> {
             (Kind::Place, "surface") => match self
                 .landing(
                     t.hand,
-                    &std::iter::once(t.clone())
-                        .chain(rest.iter().cloned())
-                        .collect::<Vec<_>>(),
+                    &self.plan.tasks[self.plan.tasks.len() - rest.len() - 1..],
                 )
                 .or_else(|| self.support_below(t.hand))
             {

@@ -12,7 +12,7 @@
 
 use std::collections::BTreeMap;
 
-use super::error::{line_col, locate, ImportError};
+use super::error::{line_col, locate, occurrences, ImportError};
 use super::json::Json;
 use super::plan::{Given, Kind, Plan, PlanTask, Step};
 use crate::geometry::Vec3;
@@ -71,7 +71,7 @@ pub fn read(text: &str, root: &Json) -> Result<Plan, ImportError> {
     };
     let mut plan = Plan::default();
     let mut previous: BTreeMap<String, Json> = BTreeMap::new();
-    let mut nth: BTreeMap<String, usize> = BTreeMap::new();
+    let mut nth: BTreeMap<String, (usize, Vec<usize>)> = BTreeMap::new();
     for (index, (path, model)) in models.into_iter().enumerate() {
         let Some(name) = model.get("_task").and_then(Json::as_str) else {
             return Err(not_format(
@@ -81,8 +81,10 @@ pub fn read(text: &str, root: &Json) -> Result<Plan, ImportError> {
                 model.get("_task").map_or("no such key", Json::kind),
             ));
         };
-        let n = nth.entry(name.to_owned()).or_insert(0);
-        let offset = locate(text, name, *n);
+        let (n, offsets) = nth
+            .entry(name.to_owned())
+            .or_insert_with(|| (0, occurrences(text, name)));
+        let offset = offsets.get(*n).or(offsets.first()).copied().unwrap_or(0);
         *n += 1;
         let step = Step {
             index,
