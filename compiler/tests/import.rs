@@ -553,3 +553,50 @@ fn mutated_plan_text_never_panics() {
     }
     println!("{imported} mutated imports succeeded");
 }
+
+#[test]
+fn drawer_plans_slide_by_what_remains_and_set_the_drawer_state() {
+    let Some(dir) = external() else { return };
+    let scene = scene("examples/drawer.lfo");
+    let base = "chatgpt_robot_manipulation_prompts/task_decomposition/drawer";
+    // (plan, the slide it becomes, the drawer's opening the plan's initial state sets)
+    let cases = [
+        ("0.json", "ptg3 -x 10 cm;", "open 0 cm"),
+        (
+            "1.json",
+            "ptg3 hole(direction_step2) hole(distance_step2);",
+            "open 10 cm",
+        ),
+        ("2.json", "ptg3 +x 10 cm;", "open 10 cm"),
+    ];
+    for (file, slide, opening) in cases {
+        let rel = format!("{base}/{file}");
+        let imported = import(Format::ChatGpt, &rel, &read(&dir.join(&rel)), Some(&scene))
+            .unwrap_or_else(|d| panic!("{rel}: {d:#?}"));
+        assert_well_formed(&imported, &rel);
+        assert!(imported.text.contains(slide), "{rel}:\n{}", imported.text);
+        assert!(imported.text.contains(opening), "{rel}:\n{}", imported.text);
+        assert!(imported.text.contains("grasp drawer lazy"), "{rel}");
+    }
+}
+
+#[test]
+fn the_gpt4v_plan_with_a_scene_carries_the_can_over_the_tray() {
+    let Some(dir) = external() else { return };
+    let rel = "gpt4v_robot_manipulation_prompts/sample_high-level_tasks.json";
+    let scene = scene("tests/data/import/can_tray_scene.lfo");
+    let imported = import(Format::Gpt4v, rel, &read(&dir.join(rel)), Some(&scene))
+        .unwrap_or_else(|d| panic!("{d:#?}"));
+    assert_well_formed(&imported, rel);
+    assert!(imported.holes().is_empty(), "{:?}", imported.holes());
+    // Tray top 0.02 + half the can 0.06 + 3 cm clearance, over the tray's centre.
+    assert!(
+        imported
+            .text
+            .contains("stg12 via [(0, -0.12, 0.11), (0.05, 0.1, 0.11)];"),
+        "{}",
+        imported.text
+    );
+    assert!(imported.text.contains("ptg13 onto tray;"));
+    insta::assert_snapshot!("gpt4v_with_scene", imported.text);
+}
