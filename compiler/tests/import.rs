@@ -589,11 +589,10 @@ fn the_gpt4v_plan_with_a_scene_carries_the_can_over_the_tray() {
         .unwrap_or_else(|d| panic!("{d:#?}"));
     assert_well_formed(&imported, rel);
     assert!(imported.holes().is_empty(), "{:?}", imported.holes());
-    // Tray top 0.02 + half the can 0.06 + 3 cm clearance, over the tray's centre.
+    // Tray top 0.02 + half the can 0.06 + 3 cm clearance = 0.11, over the tray's centre; the
+    // 5 cm lift (0.06 + 0.05) already reaches that height, so the path is one point.
     assert!(
-        imported
-            .text
-            .contains("stg12 via [(0, -0.12, 0.11), (0.05, 0.1, 0.11)];"),
+        imported.text.contains("stg12 via [(0.05, 0.1, 0.11)];"),
         "{}",
         imported.text
     );
