@@ -599,3 +599,29 @@ fn the_gpt4v_plan_with_a_scene_carries_the_can_over_the_tray() {
     assert!(imported.text.contains("ptg13 onto tray;"));
     insta::assert_snapshot!("gpt4v_with_scene", imported.text);
 }
+
+#[test]
+fn a_diagnostic_on_a_task_is_traced_back_to_its_plan_step() {
+    let rel = "tests/data/import/ites_place_on_plate.json";
+    let text = read(&PathBuf::from(ROOT).join(rel));
+    let imported = import(
+        Format::Ites,
+        rel,
+        &text,
+        Some(&scene("examples/place_on_plate.lfo")),
+    )
+    .unwrap_or_else(|d| panic!("{d:#?}"));
+    // A diagnostic on the third task (the STG12 of step 2), as the checker would give one.
+    let task = &imported.program.tasks[2];
+    let on_task = Diagnostic::error("lfoc::check::example", "something about this carry")
+        .with_label(task.span, "here");
+    let elsewhere = Diagnostic::error("lfoc::check::example", "no span");
+    let traced = import::trace_back(vec![on_task, elsewhere], &imported, rel);
+    assert_eq!(
+        traced[0].notes,
+        [format!(
+            "from the plan {rel}, step 2 (task_models[2]) STG12"
+        )]
+    );
+    assert!(traced[1].notes.is_empty());
+}
