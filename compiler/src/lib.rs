@@ -11,6 +11,7 @@ pub mod diag;
 pub mod emit;
 pub mod expand;
 pub mod geometry;
+pub mod import;
 pub mod library;
 pub mod observe;
 pub mod plan;

@@ -312,6 +312,14 @@ fn resolve_task<'a>(
                 None
             }
             ast::Value::Shape(_) => None,
+            ast::Value::Hole(name) => {
+                out.push(Problem::Hole {
+                    name: name.name.clone(),
+                    slot: p.name.clone(),
+                    span,
+                });
+                None
+            }
         };
         if let Some(v) = value {
             cx.params.insert(p.name.clone(), (v, span));

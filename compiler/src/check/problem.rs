@@ -65,6 +65,12 @@ pub enum Problem {
         what: &'static str,
         span: Span,
     },
+    /// A `hole(NAME)` an importer left where a plan lacked geometry.
+    Hole {
+        name: String,
+        slot: String,
+        span: Span,
+    },
     RangeOrder {
         lower: f64,
         upper: f64,
@@ -276,6 +282,10 @@ impl Problem {
             NotPositive { what, value, unit, span } => err("lfoc::check::not-positive", format!("{what} must be greater than zero, got {value:.4} {unit}"))
                 .with_label(*span, format!("{value:.4} {unit}"))
                 .with_help("give a positive size"),
+            Hole { name, slot, span } => err("lfoc::check::hole", format!("`{slot}` is missing: the plan left the hole `{name}`"))
+                .with_label(*span, "no value yet")
+                .with_note("importers leave `hole(NAME)` where the plan they read had no geometry and the scene gave none")
+                .with_help(format!("replace `hole({name})` with a value for `{slot}`, or import again with a `--scene` that provides it")),
             ZeroDirection { what, span } => err("lfoc::check::zero-direction", format!("{what} is a zero-length vector, which has no direction"))
                 .with_label(*span, "length 0")
                 .with_help("give a non-zero vector such as `(0, 0, 1)` or an axis such as `+z`"),

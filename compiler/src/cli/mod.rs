@@ -11,6 +11,7 @@ pub mod compile;
 mod explain;
 mod fmt;
 mod ik;
+mod import;
 mod observe;
 pub mod render;
 mod robot;
@@ -59,6 +60,8 @@ pub enum Command {
     Ik(ik::IkArgs),
     /// Observe a recorded demonstration and write its task program.
     Observe(observe::Args),
+    /// Turn a task plan from another LfO system (ChatGPT, GPT-4V, ITES) into a program.
+    Import(import::Args),
 }
 
 /// How a subcommand ended; `main` turns it into the process exit code.
@@ -99,6 +102,7 @@ pub fn main() -> ExitCode {
         Command::Fk(args) => robot::fk(args, cli.format),
         Command::Ik(args) => ik::run(args, cli.format),
         Command::Observe(args) => observe::run(args, cli.format),
+        Command::Import(args) => import::run(args, cli.format),
     };
     outcome.into()
 }
