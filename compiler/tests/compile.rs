@@ -79,7 +79,7 @@ fn place_on_plate_with(offset: [f64; 3], lift: [f64; 3], distance: f64) -> Progr
         .task(
             "ptg12",
             vec![(
-                "via",
+                "points",
                 points(&[o([0.0, -0.02, 0.16]), o([0.05, 0.1, 0.13])]),
             )],
             the_box,
@@ -88,8 +88,8 @@ fn place_on_plate_with(offset: [f64; 3], lift: [f64; 3], distance: f64) -> Progr
         .task(
             "ptg13",
             vec![
-                ("onto", Value::Object(Grasped::Object(ObjectId(1)))),
-                ("surface", dir(0.0, 0.0, 1.0)),
+                ("surface", Value::Object(Grasped::Object(ObjectId(1)))),
+                ("axis", dir(0.0, 0.0, 1.0)),
             ],
             the_box,
             // Plate top at 1.5 cm, box half height 5 cm.
@@ -147,7 +147,7 @@ fn shelf_with(last_z: f64) -> Program {
     };
     let cup = Some(Grasped::Object(ObjectId(0)));
     let bring = |b: Builder, p: [f64; 3]| {
-        b.task("ptg12", vec![("via", points(&[p]))], cup, move |w| {
+        b.task("ptg12", vec![("points", points(&[p]))], cup, move |w| {
             set_position(w, 0, p)
         })
     };
@@ -178,8 +178,8 @@ fn shelf_with(last_z: f64) -> Program {
         .task(
             "ptg13",
             vec![
-                ("onto", Value::Surface(SurfaceId(1))),
-                ("surface", dir(0.0, 0.0, 1.0)),
+                ("surface", Value::Surface(SurfaceId(1))),
+                ("axis", dir(0.0, 0.0, 1.0)),
             ],
             cup,
             |w| set_position(w, 0, [0.09, 0.08, 0.23]),
@@ -725,7 +725,13 @@ fn nothing_is_written_on_error() {
         env!("CARGO_MANIFEST_DIR"),
         "/../examples/place_on_plate.lfo"
     );
-    let shelf_lfo = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/shelf.lfo");
+    // Outside `dir`, which must stay empty.
+    let far_lfo = std::env::temp_dir().join(format!("lfoc-compile-far-{}.lfo", std::process::id()));
+    let far = std::fs::read_to_string(example)
+        .unwrap()
+        .replace("at (0, -0.1, 0.05)", "at (2.5, -0.1, 0.05)");
+    assert!(far.contains("(2.5, -0.1, 0.05)"), "the example's box moved");
+    std::fs::write(&far_lfo, far).unwrap();
     for args in [
         vec!["compile", "--target", "no_such_robot", example, "-o"],
         vec![
@@ -737,8 +743,14 @@ fn nothing_is_written_on_error() {
             example,
             "-o",
         ],
-        // The shelf example as written does not lower (its guarded place is too short).
-        vec!["compile", "--target", "fetch", shelf_lfo, "-o"],
+        // Type-checks but cannot be lowered: the box is 2.5 m away from the robot.
+        vec![
+            "compile",
+            "--target",
+            "fetch",
+            far_lfo.to_str().unwrap(),
+            "-o",
+        ],
     ] {
         let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_lfoc"));
         command.args(&args).arg(&out);
