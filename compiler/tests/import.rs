@@ -4,12 +4,16 @@
 //!   folder is absent);
 //! - the ChatGPT shelf plan with `tests/data/import/shelf_scene.lfo` imports with no hole,
 //!   every point inside the examples' workspace;
+//!   and checks clean (`import::check`), and the program compiles on Fetch;
 //! - mutated plans (steps swapped, dropped, doubled), generated here from the shelf plan,
-//!   still import, and the snapshot shows which step each task came from;
+//!   still import, the snapshot shows which step each task came from, and the checker rejects
+//!   each with the codes its physics calls for, every diagnostic noting its plan step (the
+//!   rendered diagnostics are snapshot);
 //! - bad input (not JSON, not the named format, an unknown action, an object absent from the
 //!   scene) is one diagnostic, rendered and snapshot with its source;
 //! - an ITES sequence written for this test (values, inheritance, a camera-frame value, END);
-//! - the `lfoc import` binary's exit codes and its `-o` file.
+//! - the `lfoc import` binary's exit codes and its `-o` file (a program with holes is written
+//!   and exits 1; one the checker rejects otherwise is not written).
 
 // A test harness reads its data files and writes scratch files directly; the pure-core rule is
 // for the library.
@@ -18,11 +22,14 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use lfoc::cli::render;
+use lfoc::cli::{compile, render};
 use lfoc::diag::Diagnostic;
 use lfoc::import::{self, error, Format, Imported};
 use lfoc::library::Library;
+use lfoc::retarget::Retargeter;
+use lfoc::robot::target::Target;
 use lfoc::syntax::{self, ast};
+use lfoc::world::DiskWorld;
 
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared");
@@ -219,14 +226,21 @@ fn mutated_shelf_plans_import_and_keep_their_steps() {
     // What each mutation does to the physics, for the checker: carrying before the pick-up
     // moves the juice while it rests on the board; without the place the release is in mid-air;
     // a doubled grasp grasps while holding.
-    let cases: [(&str, Edit, &str); 4] = [
-        ("swap_detach_and_move", |l| l.swap(2, 3), "stg12"),
+    // The checker's codes (deduplicated, sorted) for each.
+    let cases: [(&str, Edit, &str, &[&str]); 4] = [
+        (
+            "swap_detach_and_move",
+            |l| l.swap(2, 3),
+            "stg12",
+            &["lfoc::check::does-not-detach", "lfoc::check::not-free"],
+        ),
         (
             "drop_detach",
             |l| {
                 l.remove(2);
             },
             "stg12",
+            &["lfoc::check::not-free"],
         ),
         (
             "drop_attach",
@@ -234,6 +248,7 @@ fn mutated_shelf_plans_import_and_keep_their_steps() {
                 l.remove(6);
             },
             "release",
+            &["lfoc::check::would-fall"],
         ),
         (
             "double_grasp",
@@ -242,9 +257,11 @@ fn mutated_shelf_plans_import_and_keep_their_steps() {
                 l.insert(2, g);
             },
             "grasp",
+            &["lfoc::check::hand-not-empty"],
         ),
     ];
-    for (name, edit, changed) in cases {
+    let library = Library::standard();
+    for (name, edit, changed, codes) in cases {
         let plan = mutated(&text, edit);
         let imported = import(Format::ChatGpt, name, &plan, Some(&scene))
             .unwrap_or_else(|d| panic!("{name}: {d:#?}"));
@@ -258,7 +275,67 @@ fn mutated_shelf_plans_import_and_keep_their_steps() {
             "{name}"
         );
         insta::assert_snapshot!(format!("mutated__{name}"), imported.text);
+
+        let verdict = import::check(&imported, name, &library);
+        let mut found: Vec<&str> = verdict
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| d.code)
+            .collect();
+        found.sort_unstable();
+        found.dedup();
+        assert_eq!(found, codes, "{name}: {:#?}", verdict.diagnostics);
+        assert!(!verdict.is_clean() && !verdict.only_holes, "{name}");
+        // Every diagnostic on a task says which plan step it came from.
+        for d in &verdict.diagnostics {
+            assert!(
+                d.notes
+                    .iter()
+                    .any(|n| n.starts_with(&format!("from the plan {name}, step "))),
+                "{name}: no plan step on {d:#?}"
+            );
+        }
+        let rendered = render::human(
+            Path::new(&format!("{name}.lfo")),
+            &imported.text,
+            &verdict.diagnostics,
+        );
+        insta::assert_snapshot!(format!("mutated__{name}__checked"), rendered);
     }
+}
+
+#[test]
+fn the_shelf_plan_checks_clean_and_compiles_on_fetch() {
+    let Some(dir) = external() else { return };
+    let library = Library::standard();
+    let scene = scene("tests/data/import/shelf_scene.lfo");
+    let imported = import(
+        Format::ChatGpt,
+        SHELF,
+        &read(&dir.join(SHELF)),
+        Some(&scene),
+    )
+    .unwrap_or_else(|d| panic!("{d:#?}"));
+    let verdict = import::check(&imported, SHELF, &library);
+    assert!(verdict.diagnostics.is_empty(), "{:#?}", verdict.diagnostics);
+    assert!(verdict.is_clean() && verdict.only_holes);
+    let mut retargeter =
+        Retargeter::new(Target::load(&DiskWorld, "fetch").expect("the bundled fetch target loads"))
+            .expect("fetch's arm chain");
+    let output = compile::compile(
+        &imported.text,
+        &mut retargeter,
+        &compile::Options::default(),
+    )
+    .unwrap_or_else(|d| panic!("{d:#?}"));
+    let trajectory = output.trajectory.expect("a trajectory is emitted");
+    assert!(trajectory.waypoint_times().len() > 1 && trajectory.duration() > 0.0);
+    assert!(trajectory
+        .joint_names()
+        .iter()
+        .any(|j| j == "shoulder_pan_joint"));
+    assert!(output.text.starts_with("{\"format\":\"lfoc.trajectory/1\""));
 }
 
 /// Import text that must fail, and render the one diagnostic with its source.
@@ -378,7 +455,7 @@ fn lfoc(args: &[&str]) -> (i32, String, String) {
 }
 
 #[test]
-fn the_cli_writes_atomically_and_only_on_success() {
+fn the_cli_writes_atomically_and_only_on_success_or_holes() {
     let scratch = std::env::temp_dir().join(format!("lfoc-import-test-{}", std::process::id()));
     std::fs::create_dir_all(&scratch).expect("scratch dir");
     let fixture = "tests/data/import/ites_place_on_plate.json";
@@ -394,12 +471,19 @@ fn the_cli_writes_atomically_and_only_on_success() {
         "-o",
         &out_s,
     ]);
-    assert_eq!(code, 0, "{stderr}");
+    // Its only checker error is a hole: the program is written for the user to fill in, and
+    // the command exits 1 with the checker's hole diagnostic, traced back to the plan step.
+    assert_eq!(code, 1, "{stderr}");
     assert!(stdout.is_empty());
     assert!(
-        stderr.contains("end_step4"),
+        stderr.contains("lfoc::import::hole") && stderr.contains("lfoc::check::hole"),
         "the hole is reported: {stderr}"
     );
+    assert!(
+        stderr.contains(&format!("from the plan {fixture}, step 4")),
+        "{stderr}"
+    );
+    assert!(stderr.contains("1 hole to fill in"), "{stderr}");
     let written = read(&out);
     let library = Library::standard();
     let expected = import::import(
@@ -455,6 +539,39 @@ fn the_cli_writes_atomically_and_only_on_success() {
     ]);
     assert_eq!(code, 1);
     assert!(stderr.contains("scene.lfo"), "{stderr}");
+
+    if let Some(dir) = external() {
+        // The shelf plan checks clean: exit 0, the program on stdout.
+        let shelf = dir.join(SHELF).to_string_lossy().into_owned();
+        let scene = "tests/data/import/shelf_scene.lfo";
+        let (code, stdout, stderr) =
+            lfoc(&["import", "--from", "chatgpt", &shelf, "--scene", scene]);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(stderr.is_empty(), "{stderr}");
+        assert!(stdout.contains("ptg13 onto"), "{stdout}");
+        // Without its place it would drop the juice: the checker's error, nothing written.
+        let plan = scratch.join("no_place.json");
+        let text = mutated(&read(&dir.join(SHELF)), |l| {
+            l.remove(6);
+        });
+        std::fs::write(&plan, text).expect("write");
+        let never = scratch.join("no_place.lfo");
+        let (code, stdout, stderr) = lfoc(&[
+            "import",
+            "--from",
+            "chatgpt",
+            &plan.to_string_lossy(),
+            "--scene",
+            scene,
+            "-o",
+            &never.to_string_lossy(),
+        ]);
+        assert_eq!(code, 1, "{stderr}");
+        assert!(stdout.is_empty());
+        assert!(stderr.contains("lfoc::check::would-fall"), "{stderr}");
+        assert!(stderr.contains("nothing was written"), "{stderr}");
+        assert!(!never.exists());
+    }
     std::fs::remove_dir_all(&scratch).expect("clean up");
 }
 

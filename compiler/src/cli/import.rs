@@ -1,8 +1,12 @@
 //! `lfoc import --from chatgpt|gpt4v|ites FILE [--scene SCENE] [-o OUT.lfo]`: turn a task
 //! plan another LfO system wrote into a formatted lfoc program (`import::import`). The
-//! program goes to stdout, or with `-o` to a file written atomically; nothing is written when
-//! the plan or the scene has an error. Warnings (holes left in the program, plan states the
-//! scene cannot take) go to stderr and do not fail the import.
+//! program is type-checked (`import::check`: the checker, its diagnostics traced back to the
+//! plan steps) and goes to stdout, or with `-o` to a file written atomically. Nothing is
+//! written when the plan or the scene has an error or the checker finds an error other than a
+//! hole. A program whose only errors are holes is written (the user fills them in) and the
+//! command exits 1 with the hole diagnostics (docs/import.md, "Checking the program"). The
+//! importer's warnings (why each hole is there, plan states the scene cannot take) go to
+//! stderr.
 
 use std::path::{Path, PathBuf};
 
@@ -68,7 +72,7 @@ pub fn run(args: &Args, format: Format) -> Outcome {
     };
     let name = args.file.display().to_string();
     match import::import(from, &name, &plan, scene.as_ref(), &library) {
-        Ok(imported) => finish(args, format, &plan, imported),
+        Ok(imported) => finish(args, format, &plan, &name, &library, imported),
         Err(diagnostics) => {
             report(format, &args.file, &plan, &diagnostics);
             eprintln!("lfoc import: nothing was written");
@@ -77,19 +81,49 @@ pub fn run(args: &Args, format: Format) -> Outcome {
     }
 }
 
-fn finish(args: &Args, format: Format, plan: &str, imported: Imported) -> Outcome {
+fn finish(
+    args: &Args,
+    format: Format,
+    plan: &str,
+    name: &str,
+    library: &Library,
+    imported: Imported,
+) -> Outcome {
     if !imported.warnings.is_empty() {
         report(format, &args.file, plan, &imported.warnings);
     }
-    match &args.output {
+    let verdict = import::check(&imported, name, library);
+    // The checker's spans point into the program: name it as it will be known.
+    let program_path = match &args.output {
+        Some(out) => out.clone(),
+        None => PathBuf::from(format!("{name} (imported program)")),
+    };
+    if !verdict.diagnostics.is_empty() {
+        report(format, &program_path, &imported.text, &verdict.diagnostics);
+    }
+    if !verdict.is_clean() && !verdict.only_holes {
+        eprintln!("lfoc import: the imported program does not check; nothing was written");
+        return Outcome::Diagnostics;
+    }
+    let written = match &args.output {
         Some(out) => match super::fmt::write_atomically(out, &imported.text) {
             Ok(()) => Outcome::Ok,
-            Err(e) => super::usage_error(format!("{}: cannot write: {e}", out.display())),
+            Err(e) => return super::usage_error(format!("{}: cannot write: {e}", out.display())),
         },
         None => {
             print!("{}", imported.text);
             Outcome::Ok
         }
+    };
+    if verdict.is_clean() {
+        written
+    } else {
+        let holes = imported.holes().len();
+        eprintln!(
+            "lfoc import: the program was written with {holes} hole{} to fill in before it compiles",
+            if holes == 1 { "" } else { "s" }
+        );
+        Outcome::Diagnostics
     }
 }
 

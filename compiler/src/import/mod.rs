@@ -110,6 +110,47 @@ pub fn trace_back(
         .collect()
 }
 
+/// The checker's verdict on an imported program.
+#[derive(Clone, Debug)]
+pub struct Verdict {
+    /// Every checker diagnostic, traced back to its plan step ([`trace_back`]); spans point
+    /// into `Imported::text`.
+    pub diagnostics: Vec<Diagnostic>,
+    /// The program is for the user to finish: every error is a hole (`lfoc::check::hole`).
+    /// Such a program is still written (docs/import.md, "Checking the program").
+    pub only_holes: bool,
+}
+
+impl Verdict {
+    /// No checker error at all: the program can be compiled as it is.
+    pub fn is_clean(&self) -> bool {
+        !crate::diag::has_errors(&self.diagnostics)
+    }
+}
+
+/// Type-check an imported program (`check::check` on `imported.text`) and lead each
+/// diagnostic back to the plan step its task came from. `file` names the plan in the notes.
+pub fn check(imported: &Imported, file: &str, library: &Library) -> Verdict {
+    let checked = crate::check::check(
+        &imported.text,
+        &imported.program,
+        library,
+        crate::check::Options::default(),
+    );
+    let diagnostics = trace_back(checked.diagnostics, imported, file);
+    let only_holes = diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .all(|d| d.code == HOLE_IN_CHECK);
+    Verdict {
+        diagnostics,
+        only_holes,
+    }
+}
+
+/// The checker's code for a `hole(NAME)` value.
+pub const HOLE_IN_CHECK: &str = "lfoc::check::hole";
+
 /// Import a plan. `file` names the plan in the program's header comment. Diagnostics in the
 /// error are about the plan text (their spans are byte offsets into `text`).
 pub fn import(
