@@ -286,7 +286,7 @@ fn mutated_shelf_plans_import_and_keep_their_steps() {
         found.sort_unstable();
         found.dedup();
         assert_eq!(found, codes, "{name}: {:#?}", verdict.diagnostics);
-        assert!(!verdict.is_clean() && !verdict.only_holes, "{name}");
+        assert!(!verdict.is_clean() && !verdict.to_finish, "{name}");
         // Every diagnostic on a task says which plan step it came from.
         for d in &verdict.diagnostics {
             assert!(
@@ -319,7 +319,7 @@ fn the_shelf_plan_checks_clean_and_compiles_on_fetch() {
     .unwrap_or_else(|d| panic!("{d:#?}"));
     let verdict = import::check(&imported, SHELF, &library);
     assert!(verdict.diagnostics.is_empty(), "{:#?}", verdict.diagnostics);
-    assert!(verdict.is_clean() && verdict.only_holes);
+    assert!(verdict.is_clean() && verdict.to_finish);
     let mut retargeter =
         Retargeter::new(Target::load(&DiskWorld, "fetch").expect("the bundled fetch target loads"))
             .expect("fetch's arm chain");
@@ -522,6 +522,20 @@ fn the_cli_writes_atomically_and_only_on_success_or_holes() {
     assert_eq!(code, 2);
     let (code, _, _) = lfoc(&["import", "--from", "palm", fixture]);
     assert_eq!(code, 2);
+    // Without a scene every name is unknown: the program is a draft, written, and exit 1.
+    let draft = scratch.join("draft.lfo");
+    let (code, _, stderr) = lfoc(&[
+        "import",
+        "--from",
+        "ites",
+        fixture,
+        "-o",
+        &draft.to_string_lossy(),
+    ]);
+    assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("lfoc::check::no-scene"), "{stderr}");
+    assert!(stderr.contains("no scene (pass `--scene`)"), "{stderr}");
+    assert!(read(&draft).contains("grasp "));
     // A scene file with errors is reported against that file.
     let broken_scene = scratch.join("scene.lfo");
     std::fs::write(

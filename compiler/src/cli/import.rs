@@ -3,8 +3,8 @@
 //! program is type-checked (`import::check`: the checker, its diagnostics traced back to the
 //! plan steps) and goes to stdout, or with `-o` to a file written atomically. Nothing is
 //! written when the plan or the scene has an error or the checker finds an error other than a
-//! hole. A program whose only errors are holes is written (the user fills them in) and the
-//! command exits 1 with the hole diagnostics (docs/import.md, "Checking the program"). The
+//! hole. A program whose only errors are holes, or that has no scene, is written (the user
+//! fills it in) and the command exits 1 with the checker's diagnostics (docs/import.md, "Checking the program"). The
 //! importer's warnings (why each hole is there, plan states the scene cannot take) go to
 //! stderr.
 
@@ -101,7 +101,7 @@ fn finish(
     if !verdict.diagnostics.is_empty() {
         report(format, &program_path, &imported.text, &verdict.diagnostics);
     }
-    if !verdict.is_clean() && !verdict.only_holes {
+    if !verdict.is_clean() && !verdict.to_finish {
         eprintln!("lfoc import: the imported program does not check; nothing was written");
         return Outcome::Diagnostics;
     }
@@ -119,8 +119,13 @@ fn finish(
         written
     } else {
         let holes = imported.holes().len();
+        let scene = if imported.program.scene.is_none() {
+            " and no scene (pass `--scene`)"
+        } else {
+            ""
+        };
         eprintln!(
-            "lfoc import: the program was written with {holes} hole{} to fill in before it compiles",
+            "lfoc import: the program was written with {holes} hole{}{scene} to fill in before it compiles",
             if holes == 1 { "" } else { "s" }
         );
         Outcome::Diagnostics

@@ -13,6 +13,10 @@
 //! 4. [`build`] makes the `ast::Program` with one comment per task naming its step, prints it
 //!    with `syntax::format` and parses the text back.
 //!
+//! Afterwards [`check`] type-checks the program and [`trace_back`] notes on each checker
+//! diagnostic the plan step its task came from; the CLI writes the program only when it checks
+//! clean or is for the user to finish ([`Verdict::to_finish`]: only holes, or no scene).
+//!
 //! Accepted: ChatGPT's `["move_hand()", "grasp_object()", "detach_from_plane()",
 //! "move_object()", "attach_to_plane()", "release_object()"]` with a scene that has the
 //! object and its supports. Rejected: a step `fly_object()` (unknown action, listing the
@@ -116,9 +120,11 @@ pub struct Verdict {
     /// Every checker diagnostic, traced back to its plan step ([`trace_back`]); spans point
     /// into `Imported::text`.
     pub diagnostics: Vec<Diagnostic>,
-    /// The program is for the user to finish: every error is a hole (`lfoc::check::hole`).
-    /// Such a program is still written (docs/import.md, "Checking the program").
-    pub only_holes: bool,
+    /// The program is for the user to finish, and is still written (docs/import.md,
+    /// "Checking the program"): every error is a hole (`lfoc::check::hole`), or the program
+    /// has no scene (no `--scene`), so that every name is unknown and the checker cannot tell
+    /// a wrong plan from missing geometry.
+    pub to_finish: bool,
 }
 
 impl Verdict {
@@ -138,13 +144,14 @@ pub fn check(imported: &Imported, file: &str, library: &Library) -> Verdict {
         crate::check::Options::default(),
     );
     let diagnostics = trace_back(checked.diagnostics, imported, file);
-    let only_holes = diagnostics
-        .iter()
-        .filter(|d| d.is_error())
-        .all(|d| d.code == HOLE_IN_CHECK);
+    let to_finish = imported.program.scene.is_none()
+        || diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .all(|d| d.code == HOLE_IN_CHECK);
     Verdict {
         diagnostics,
-        only_holes,
+        to_finish,
     }
 }
 
