@@ -13,6 +13,10 @@
 //! 4. [`build`] makes the `ast::Program` with one comment per task naming its step, prints it
 //!    with `syntax::format` and parses the text back.
 //!
+//! Afterwards [`check`] type-checks the program and [`trace_back`] notes on each checker
+//! diagnostic the plan step its task came from; the CLI writes the program only when it checks
+//! clean or is for the user to finish ([`Verdict::to_finish`]: only holes, or no scene).
+//!
 //! Accepted: ChatGPT's `["move_hand()", "grasp_object()", "detach_from_plane()",
 //! "move_object()", "attach_to_plane()", "release_object()"]` with a scene that has the
 //! object and its supports. Rejected: a step `fly_object()` (unknown action, listing the
@@ -109,6 +113,50 @@ pub fn trace_back(
         })
         .collect()
 }
+
+/// The checker's verdict on an imported program.
+#[derive(Clone, Debug)]
+pub struct Verdict {
+    /// Every checker diagnostic, traced back to its plan step ([`trace_back`]); spans point
+    /// into `Imported::text`.
+    pub diagnostics: Vec<Diagnostic>,
+    /// The program is for the user to finish, and is still written (docs/import.md,
+    /// "Checking the program"): every error is a hole (`lfoc::check::hole`), or the program
+    /// has no scene (no `--scene`), so that every name is unknown and the checker cannot tell
+    /// a wrong plan from missing geometry.
+    pub to_finish: bool,
+}
+
+impl Verdict {
+    /// No checker error at all: the program can be compiled as it is.
+    pub fn is_clean(&self) -> bool {
+        !crate::diag::has_errors(&self.diagnostics)
+    }
+}
+
+/// Type-check an imported program (`check::check` on `imported.text`) and lead each
+/// diagnostic back to the plan step its task came from. `file` names the plan in the notes.
+pub fn check(imported: &Imported, file: &str, library: &Library) -> Verdict {
+    let checked = crate::check::check(
+        &imported.text,
+        &imported.program,
+        library,
+        crate::check::Options::default(),
+    );
+    let diagnostics = trace_back(checked.diagnostics, imported, file);
+    let to_finish = imported.program.scene.is_none()
+        || diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .all(|d| d.code == HOLE_IN_CHECK);
+    Verdict {
+        diagnostics,
+        to_finish,
+    }
+}
+
+/// The checker's code for a `hole(NAME)` value.
+pub const HOLE_IN_CHECK: &str = "lfoc::check::hole";
 
 /// Import a plan. `file` names the plan in the program's header comment. Diagnostics in the
 /// error are about the plan text (their spans are byte offsets into `text`).
