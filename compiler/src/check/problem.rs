@@ -336,7 +336,11 @@ impl Problem {
                 .with_help(format!("move along {} (away from `{support}`)", direction(suggestion))),
             DoesNotDetach { task, object, class, displacement, normals, span } => err("lfoc::check::does-not-detach", format!("`{task}` along {} does not detach `{object}` from anything", direction(displacement)))
                 .with_label(*span, "N d = 0: the object slides along its contacts")
-                .with_note(format!("`{object}` is in {class} with contact normals {}; a pick-up must break at least one contact (N d ≠ 0)", normals.iter().map(direction).collect::<Vec<_>>().join(", ")))
+                .with_note(if normals.is_empty() {
+                    format!("`{object}` is in {class}: it touches nothing, so there is no contact to break; a pick-up must break at least one (N d ≠ 0)")
+                } else {
+                    format!("`{object}` is in {class} with contact normals {}; a pick-up must break at least one contact (N d ≠ 0)", normals.iter().map(direction).collect::<Vec<_>>().join(", "))
+                })
                 .with_help(match normals.first() { Some(n) => format!("pick up along {}", direction(n)), None => "pick up along a contact normal".into() }),
             NotFree { task, object, class, contacts, span } => err("lfoc::check::not-free", format!("`{task}` needs `{object}` free (3d-s), but it is still in {class}"))
                 .with_label(*span, format!("`{object}` still touches {}", contacts.join(", ")))
