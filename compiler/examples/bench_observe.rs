@@ -41,6 +41,7 @@ fn task(
         direction: Unit::new_normalize(end - start),
         distance: (end - start).norm(),
         via,
+        held_offset: Some(Vec3::new(0.0, 0.0, -0.07)),
         grasp_type: None,
         surface: Some("plate".into()),
         rotation: None,

@@ -62,8 +62,17 @@ fn script(
     let mut tasks = Vec::new();
     let mut at = v(start);
     let mut arm = start_arm;
+    // The object's centre, from the scene: the offset from the hand is fixed at the grasp.
+    let centre = observe::scene::SceneIndex::parse(scene)
+        .unwrap()
+        .item(object)
+        .and_then(|i| i.position);
+    let mut held_offset = None;
     for s in steps {
         let end = v(s.end);
+        if s.kind == TaskKind::Grasp {
+            held_offset = centre.map(|c| c - end);
+        }
         let mut via: Vec<Vec3> = s.via.iter().map(|p| v(*p)).collect();
         if s.kind == TaskKind::Bring {
             via.push(end);
@@ -82,6 +91,7 @@ fn script(
             direction: Unit::new_normalize(end - at),
             distance: (end - at).norm(),
             via,
+            held_offset,
             grasp_type: s.grasp,
             surface: s.onto.map(str::to_owned),
             rotation: None,
@@ -90,6 +100,9 @@ fn script(
         });
         at = end;
         arm = s.arm;
+        if s.kind == TaskKind::Release {
+            held_offset = None;
+        }
     }
     Observation {
         scene_text: scene.trim_end().to_owned(),
@@ -260,6 +273,10 @@ fn assert_matches(got: &Observation, want: &Observation, motions: &[TimeRange]) 
         for (k, (gv, wv)) in g.via.iter().zip(&w.via).enumerate() {
             assert_close(&format!("{at} via {k}"), *gv, *wv);
         }
+        match (g.held_offset, w.held_offset) {
+            (Some(go), Some(wo)) => assert_close(&format!("{at} held offset"), go, wo),
+            (go, wo) => assert_eq!(go, wo, "{at} held offset"),
+        }
         assert_eq!(g.start_laban, w.start_laban, "{at} start laban");
         assert_eq!(g.end_laban, w.end_laban, "{at} end laban");
         assert_eq!(g.grasp_type, w.grasp_type, "{at} grasp type");
@@ -287,6 +304,21 @@ fn round_trip(want: &Observation, options: &synth::SynthOptions) -> (Observation
     assert!(diagnostics.is_empty(), "{diagnostics:?}\n{text}");
     assert_eq!(lfoc::syntax::format(&program, &library), text);
     assert_eq!(program.tasks.len(), want.tasks.len());
+    // The checker accepts it: no errors (warnings are listed).
+    let checked = lfoc::check::check(&text, &program, &library, lfoc::check::Options::default());
+    let errors: Vec<_> = checked
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .collect();
+    assert!(
+        errors.is_empty(),
+        "the checker rejects:\n{errors:#?}\n{text}"
+    );
+    for w in &checked.diagnostics {
+        eprintln!("check warning: {}: {}", w.code, w.message);
+    }
+    assert!(checked.program.is_some());
     (got, text)
 }
 
@@ -306,6 +338,29 @@ fn place_on_plate_round_trips() {
     assert!(text.contains("grasp box passive approach -z"), "{text}");
     assert!(text.contains("ptg11 +z 10 cm"), "{text}");
     assert!(text.contains("ptg13 onto plate"), "{text}");
+    // The via points are the box's centre: the hand path lowered by the 7 cm between the hand
+    // and the box's centre at the grasp (hand at z 0.12, box centre at z 0.05).
+    let bring = &got.tasks[2];
+    let offset = bring.held_offset.expect("the box is held");
+    assert_close("held offset", offset, Vec3::new(0.0, 0.0, -0.07));
+    assert_close(
+        "last via point of the box",
+        bring.via[bring.via.len() - 1] + offset,
+        Vec3::new(0.05, 0.1, 0.13),
+    );
+    // The written list ends at the box's centre, not at the hand.
+    let list = text.split("stg12 via [").nth(1).unwrap();
+    let last = list[..list.find(']').unwrap()].rsplit('(').next().unwrap();
+    let xyz: Vec<f64> = last
+        .trim_end_matches(')')
+        .split(',')
+        .map(|n| n.trim().parse().unwrap())
+        .collect();
+    assert_close(
+        "written last via point",
+        Vec3::new(xyz[0], xyz[1], xyz[2]),
+        Vec3::new(0.05, 0.1, 0.13),
+    );
     assert!(text.contains("release depart +z"), "{text}");
     assert_eq!(text.matches("// t = ").count(), 5, "{text}");
 }
@@ -339,7 +394,8 @@ fn drawer_round_trips() {
         },
     );
     assert!(text.contains("grasp drawer lazy approach +x"), "{text}");
-    assert!(text.contains("ptg3 -x 10"), "{text}");
+    // The pull overshoots the 10 cm travel by a millimetre or so: it is read as the full travel.
+    assert!(text.contains("ptg3 -x 10 cm start"), "{text}");
 }
 
 #[test]

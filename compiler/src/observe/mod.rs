@@ -171,7 +171,14 @@ pub struct ObservedTask {
     /// |end − start| (m).
     pub distance: f64,
     /// Bring: the corners of the simplified hand path after the start, ending with `end`.
+    /// These are hand positions; the program writes them as the held object's centre
+    /// (`via + held_offset`, docs/observe.md).
     pub via: Vec<Vec3>,
+    /// From the hand to the held object's centre (world, m), fixed at the grasp: the object's
+    /// scene position minus the hand position at the grasp's end. Set on the grasp and on every
+    /// task while the object is held (through the release); `None` when the scene gives the
+    /// object no position.
+    pub held_offset: Option<Vec3>,
     pub grasp_type: Option<GraspType>,
     /// Place: the surface or object named as the landing place.
     pub surface: Option<String>,

@@ -15,6 +15,12 @@
 //!   least-squares polyline fit to every sample, with both ends held at the stop positions
 //!   (`fit_polyline`). The via list is
 //!   the refined corners followed by the end position.
+//! - **Held object.** At a grasp the hand-to-object offset is fixed: the object's scene
+//!   position (its centre) minus the hand position at the grasp's end. It is carried unchanged
+//!   through every task until the release (the grasp is rigid), and the writer adds it to the
+//!   via points, which the language reads as positions of the held object's centre.
+//! - **Slide distance** (ptg3) is the chord, clamped to the drawer's `travel` when it overshoots
+//!   by at most [`TRAVEL_TOLERANCE`] (`within_travel`).
 //! - **Rotation** (ptg5). A circle is fitted (Kåsa's algebraic least squares) to the XY
 //!   projection of the path; the axis is vertical through its centre at the path's median
 //!   height, its sense the sense of the turn (right-hand rule), the angle the turn swept.
@@ -149,6 +155,7 @@ pub fn extract(
     let mut warnings = Vec::new();
     let mut problems = Vec::new();
     let mut held: Option<String> = None;
+    let mut held_offset: Option<Vec3> = None;
     for r in recognised {
         let time = r.segment.motion;
         let object = if r.kind == TaskKind::Grasp {
@@ -172,8 +179,20 @@ pub fn extract(
         let from = stop_skeleton(track, r.segment.from);
         let to = stop_skeleton(track, r.segment.to);
         let (start, end) = (from[hand], to[hand]);
+        if r.kind == TaskKind::Grasp {
+            held_offset = object
+                .as_deref()
+                .and_then(|n| scene.item(n)?.position)
+                .map(|p| p - end);
+        }
         let chord = end - start;
-        let distance = chord.norm();
+        let mut distance = chord.norm();
+        if r.kind == TaskKind::Slide {
+            distance = within_travel(
+                distance,
+                object.as_deref().and_then(|n| scene.item(n)?.travel),
+            );
+        }
         let direction = Unit::try_new(chord, 1e-9).unwrap_or(Vec3::z_axis());
         let (Some(start_laban), Some(end_laban)) = (
             super::laban::of_arm(&from, side),
@@ -213,8 +232,10 @@ pub fn extract(
                 time,
             ));
         }
+        let offset = held_offset;
         if r.kind == TaskKind::Release {
             held = None;
+            held_offset = None;
         }
         tasks.push(ObservedTask {
             kind: r.kind,
@@ -227,6 +248,7 @@ pub fn extract(
             direction,
             distance,
             via,
+            held_offset: offset,
             grasp_type: r.grasp_type,
             surface,
             rotation,
@@ -238,6 +260,21 @@ pub fn extract(
         Ok(Extracted { tasks, warnings })
     } else {
         Err(problems)
+    }
+}
+
+/// How far an observed slide may overshoot the drawer's travel and still be read as the full
+/// travel (m): the stop positions are known to a few millimetres, and a demonstrator who pulls a
+/// drawer open pulls it to its end stop.
+pub const TRAVEL_TOLERANCE: f64 = 0.015;
+
+/// A slide's distance, clamped to the fixture's `travel` when it overshoots by at most
+/// [`TRAVEL_TOLERANCE`]. A larger overshoot is kept as observed, so the checker reports it
+/// (`beyond-travel`): the recording and the scene disagree, and the user must decide which.
+pub fn within_travel(distance: f64, travel: Option<f64>) -> f64 {
+    match travel {
+        Some(t) if distance > t && distance - t <= TRAVEL_TOLERANCE => t,
+        _ => distance,
     }
 }
 

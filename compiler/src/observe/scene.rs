@@ -32,6 +32,8 @@ pub struct SceneItem {
     pub position: Option<Vec3>,
     /// The `handle` position of a drawer or door (world, m).
     pub handle: Option<Vec3>,
+    /// The `travel` of a drawer (m).
+    pub travel: Option<f64>,
 }
 
 impl SceneItem {
@@ -95,11 +97,15 @@ impl SceneIndex {
             let handle = vector_after(rest, "handle")
                 .transpose()
                 .map_err(|m| item_error(text, start, piece, &m))?;
+            let travel = length_after(rest, "travel")
+                .transpose()
+                .map_err(|m| item_error(text, start, piece, &m))?;
             items.push(SceneItem {
                 name,
                 kind,
                 position,
                 handle,
+                travel,
             });
         }
         let after = &code[close + 1..];
@@ -190,6 +196,18 @@ fn vector_after(rest: &str, keyword: &str) -> Option<Result<Vec3, String>> {
     None
 }
 
+/// The length `NUMBER UNIT` after the word `keyword`, converted to metres.
+fn length_after(rest: &str, keyword: &str) -> Option<Result<f64, String>> {
+    let mut words = rest.split_whitespace();
+    words.find(|w| *w == keyword)?;
+    let number = words.next()?;
+    let Ok(value) = number.parse::<f64>() else {
+        return Some(Err(format!("`{number}` after `{keyword}` is not a number")));
+    };
+    let scale = words.next().and_then(unit_scale).unwrap_or(1.0);
+    Some(Ok(value * scale))
+}
+
 fn parse_vector(text: &str) -> Result<Vec3, String> {
     let close = text.find(')').ok_or("a vector is missing its `)`")?;
     let inside = &text[1..close];
@@ -244,6 +262,8 @@ mod tests {
         let d = &s.items[2];
         assert!((d.position.unwrap() - Vec3::new(0.08, 0.0, 0.04)).norm() < 1e-12);
         assert_eq!(d.grasp_point(), Some(Vec3::new(0.0, 0.0, 0.05)));
+        assert!((d.travel.unwrap() - 0.1).abs() < 1e-12);
+        assert_eq!(s.items[1].travel, None);
         assert_eq!(s.hand_model, "parallel_gripper");
         assert!(s.block_text.ends_with('}'));
     }

@@ -91,7 +91,10 @@ pub fn task_text(task: &ObservedTask) -> String {
             ));
         }
         TaskKind::Bring => {
-            let points: Vec<String> = task.via.iter().map(|p| position(*p)).collect();
+            // Via points are the held object's centre: the hand path plus the offset fixed at
+            // the grasp.
+            let offset = task.held_offset.unwrap_or_else(Vec3::zeros);
+            let points: Vec<String> = task.via.iter().map(|p| position(*p + offset)).collect();
             s.push_str(&format!(" via [{}]", points.join(", ")));
         }
         TaskKind::Place => {
