@@ -216,7 +216,11 @@ pub fn observe(texts: &DemoTexts) -> Result<Observation, Vec<FileDiagnostic>> {
         transcript::parse(&texts.transcript).map_err(|d| vec![tag(texts, TRANSCRIPT_FILE, d)]);
     let world_from_camera =
         camera::parse(&texts.camera).map_err(|d| vec![tag(texts, CAMERA_FILE, d)]);
-    let scene = scene::SceneIndex::parse(&texts.scene).map_err(|d| vec![tag(texts, SCENE_FILE, d)]);
+    let scene = scene::SceneIndex::parse(&texts.scene).map_err(|ds| {
+        ds.into_iter()
+            .map(|d| tag(texts, SCENE_FILE, d))
+            .collect::<Vec<_>>()
+    });
     let (recording, utterances, world_from_camera, scene) =
         match (recording, utterances, world_from_camera, scene) {
             (Ok(r), Ok(u), Ok(c), Ok(s)) => (r, u, c, s),

@@ -1,15 +1,19 @@
 //! The scene of a demonstration, as an lfoc scene block (`scene.lfo`). Observation copies the
 //! block into the program it writes, verbatim, and reads from it only what recognition and
-//! parameter extraction need: every item's name and kind, the position after `at`, and the
-//! `handle` position of drawers and doors (the point a hand grasps), plus the hand model of an
-//! optional `hand LATERALITY MODEL;` line.
+//! parameter extraction need: every item's name and kind, its `at` position (an object's
+//! centre), the `handle` position of drawers and doors (the point a hand grasps), a drawer's
+//! remaining travel (`travel` minus `open`), plus the hand model of an optional
+//! `hand LATERALITY MODEL;` line.
 //!
-//! This index reads the items lexically (one `NAME = KIND …;` per item); the full meaning of a
-//! scene is the checker's business, which checks the written program as a whole.
+//! The file is read by the front end's parser (`syntax::parse`), so observation understands a
+//! scene exactly as `lfoc check` will: a scene the parser rejects is reported with the parser's
+//! own diagnostics (spans into `scene.lfo`), and nothing is observed.
 
 use crate::diag::Diagnostic;
 use crate::geometry::Vec3;
+use crate::library::Library;
 use crate::span::Span;
+use crate::syntax::{self, ast};
 
 /// The hand model written when `scene.lfo` has no `hand` line.
 pub const DEFAULT_HAND_MODEL: &str = "shadow_lite";
@@ -21,18 +25,17 @@ pub enum ItemKind {
     Fixture,
     Drawer,
     Door,
-    Other,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneItem {
     pub name: String,
     pub kind: ItemKind,
-    /// The position after `at` (world, m), if the item has one.
+    /// The position after `at` (world, m), if the item has one (surfaces have none).
     pub position: Option<Vec3>,
     /// The `handle` position of a drawer or door (world, m).
     pub handle: Option<Vec3>,
-    /// The `travel` of a drawer (m).
+    /// How much further a drawer can open (m): its `travel` minus its `open`.
     pub travel: Option<f64>,
 }
 
@@ -60,62 +63,30 @@ pub struct SceneIndex {
 }
 
 impl SceneIndex {
-    pub fn parse(text: &str) -> Result<SceneIndex, Diagnostic> {
-        let code = strip_comments(text);
-        let Some((open, close)) = scene_block(&code) else {
-            return Err(Diagnostic::error(
+    /// Parse `scene.lfo`. Every parse error is returned (warnings are left to `lfoc check`).
+    pub fn parse(text: &str) -> Result<SceneIndex, Vec<Diagnostic>> {
+        let library = Library::standard();
+        let (program, diagnostics) = syntax::parse(text, &library);
+        let errors: Vec<Diagnostic> = diagnostics.into_iter().filter(|d| d.is_error()).collect();
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        let Some(scene) = program.scene else {
+            return Err(vec![Diagnostic::error(
                 "lfoc::observe::scene",
                 "scene.lfo has no `scene { … }` block",
             )
             .with_label(Span::new(0, text.len().min(1)), "expected a scene block")
-            .with_help("write the demonstration's scene as in examples/place_on_plate.lfo"));
+            .with_help(
+                "write the demonstration's scene as in examples/place_on_plate.lfo",
+            )]);
         };
-        let mut items = Vec::new();
-        let mut at = open + 1;
-        for piece in code[open + 1..close].split(';') {
-            let start = at;
-            at += piece.len() + 1;
-            let Some((name, rest)) = piece.split_once('=') else {
-                if piece.trim().is_empty() {
-                    continue;
-                }
-                return Err(item_error(text, start, piece, "expected `NAME = KIND …;`"));
-            };
-            let name = name.trim().to_owned();
-            let mut words = rest.split_whitespace();
-            let kind = match words.next() {
-                Some("surface") => ItemKind::Surface,
-                Some("object") => ItemKind::Object,
-                Some("fixture") => ItemKind::Fixture,
-                Some("drawer") => ItemKind::Drawer,
-                Some("door") => ItemKind::Door,
-                _ => ItemKind::Other,
-            };
-            let position = vector_after(rest, "at")
-                .transpose()
-                .map_err(|m| item_error(text, start, piece, &m))?;
-            let handle = vector_after(rest, "handle")
-                .transpose()
-                .map_err(|m| item_error(text, start, piece, &m))?;
-            let travel = length_after(rest, "travel")
-                .transpose()
-                .map_err(|m| item_error(text, start, piece, &m))?;
-            items.push(SceneItem {
-                name,
-                kind,
-                position,
-                handle,
-                travel,
-            });
-        }
-        let after = &code[close + 1..];
-        let hand_model = after
-            .split(';')
-            .map(|s| s.split_whitespace().collect::<Vec<_>>())
-            .find(|w| w.len() == 3 && w[0] == "hand")
-            .map_or(DEFAULT_HAND_MODEL.to_owned(), |w| w[2].to_owned());
+        let items = scene.items.iter().map(item).collect();
+        let hand_model = program
+            .hand
+            .map_or(DEFAULT_HAND_MODEL.to_owned(), |h| h.model.name);
         Ok(SceneIndex {
-            block_text: text[..=close].to_owned(),
+            block_text: text[..scene.span.end.min(text.len())].to_owned(),
             hand_model,
             items,
         })
@@ -130,120 +101,28 @@ impl SceneIndex {
     }
 }
 
-fn item_error(text: &str, start: usize, piece: &str, why: &str) -> Diagnostic {
-    let lead = piece.len() - piece.trim_start().len();
-    let span = Span::new(
-        start + lead,
-        (start + piece.trim_end().len()).min(text.len()),
-    );
-    Diagnostic::error(
-        "lfoc::observe::scene",
-        format!("cannot read this scene item: {why}"),
-    )
-    .with_label(span, why)
-    .with_help("scene items are `NAME = KIND … at (x, y, z) …;`, as `lfoc fmt` prints them")
-}
-
-/// The text with every `//` comment blanked out (same length, so offsets still hold).
-fn strip_comments(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for line in text.split_inclusive('\n') {
-        match line.find("//") {
-            Some(i) => {
-                out.push_str(&line[..i]);
-                out.extend(
-                    line[i..]
-                        .chars()
-                        .map(|c| if c == '\n' { '\n' } else { ' ' }),
-                );
-            }
-            None => out.push_str(line),
+fn item(i: &ast::SceneItem) -> SceneItem {
+    let (kind, position, handle, travel) = match &i.kind {
+        ast::SceneItemKind::Surface(_) => (ItemKind::Surface, None, None, None),
+        ast::SceneItemKind::Object(o) => (ItemKind::Object, Some(o.at.si()), None, None),
+        ast::SceneItemKind::Fixture(f) => (ItemKind::Fixture, Some(f.at.si()), None, None),
+        ast::SceneItemKind::Drawer(d) => {
+            let open = d.open.as_ref().map_or(0.0, ast::Quantity::si);
+            (
+                ItemKind::Drawer,
+                Some(d.at.si()),
+                Some(d.handle.si()),
+                Some(d.travel.si() - open),
+            )
         }
-    }
-    out
-}
-
-/// Byte offsets of the scene block's `{` and its closing `}`.
-fn scene_block(code: &str) -> Option<(usize, usize)> {
-    let mut search = 0;
-    while let Some(i) = code[search..].find("scene") {
-        let kw = search + i;
-        let after = code[kw + 5..].trim_start();
-        let boundary = kw == 0 || !code[..kw].ends_with(|c: char| c.is_alphanumeric() || c == '_');
-        if boundary && after.starts_with('{') {
-            let open = code.len() - after.len();
-            let close = open + code[open..].find('}')?;
-            return Some((open, close));
-        }
-        search = kw + 5;
-    }
-    None
-}
-
-/// The vector `(x, y, z)` after the word `keyword`, converted to metres.
-fn vector_after(rest: &str, keyword: &str) -> Option<Result<Vec3, String>> {
-    let mut search = 0;
-    while let Some(i) = rest[search..].find(keyword) {
-        let at = search + i;
-        let before_ok = at == 0 || !rest[..at].ends_with(|c: char| c.is_alphanumeric() || c == '_');
-        let tail = &rest[at + keyword.len()..];
-        let trimmed = tail.trim_start();
-        if before_ok && trimmed.starts_with('(') && tail.len() > trimmed.len() {
-            return Some(parse_vector(trimmed));
-        }
-        search = at + keyword.len();
-    }
-    None
-}
-
-/// The length `NUMBER UNIT` after the word `keyword`, converted to metres.
-fn length_after(rest: &str, keyword: &str) -> Option<Result<f64, String>> {
-    let mut words = rest.split_whitespace();
-    words.find(|w| *w == keyword)?;
-    let number = words.next()?;
-    let Ok(value) = number.parse::<f64>() else {
-        return Some(Err(format!("`{number}` after `{keyword}` is not a number")));
+        ast::SceneItemKind::Door(d) => (ItemKind::Door, Some(d.at.si()), Some(d.handle.si()), None),
     };
-    let scale = words.next().and_then(unit_scale).unwrap_or(1.0);
-    Some(Ok(value * scale))
-}
-
-fn parse_vector(text: &str) -> Result<Vec3, String> {
-    let close = text.find(')').ok_or("a vector is missing its `)`")?;
-    let inside = &text[1..close];
-    let outer_unit = text[close + 1..]
-        .split_whitespace()
-        .next()
-        .and_then(unit_scale);
-    let mut values = Vec::new();
-    for component in inside.split(',') {
-        let mut words = component.split_whitespace();
-        let number = words.next().ok_or("an empty vector component")?;
-        let value: f64 = number
-            .parse()
-            .map_err(|_| format!("`{number}` is not a number"))?;
-        let scale = words
-            .next()
-            .and_then(unit_scale)
-            .or(outer_unit)
-            .unwrap_or(1.0);
-        values.push(value * scale);
-    }
-    match values[..] {
-        [x, y, z] => Ok(Vec3::new(x, y, z)),
-        _ => Err(format!(
-            "a position has 3 components, this one has {}",
-            values.len()
-        )),
-    }
-}
-
-fn unit_scale(word: &str) -> Option<f64> {
-    match word.trim_end_matches(|c: char| !c.is_alphanumeric()) {
-        "m" => Some(1.0),
-        "cm" => Some(0.01),
-        "mm" => Some(0.001),
-        _ => None,
+    SceneItem {
+        name: i.name.name.clone(),
+        kind,
+        position,
+        handle,
+        travel,
     }
 }
 
@@ -251,7 +130,7 @@ fn unit_scale(word: &str) -> Option<f64> {
 mod tests {
     use super::*;
 
-    const SCENE: &str = "// demo\nscene {\n  table = surface plane +z 0 m;\n  // at (9, 9, 9)\n  box = object box(6 cm, 4 cm, 10 cm) at (0, -0.1, 0.05) on table;\n  drawer = drawer box(14 cm, 30 cm, 8 cm) at (8 cm, 0 cm, 4 cm) rails -x travel 10 cm handle (0, 0, 0.05);\n}\nhand left parallel_gripper;\n";
+    const SCENE: &str = "// demo\nscene {\n  table = surface plane +z 0 m;\n  // at (9, 9, 9)\n  box = object box(6 cm, 4 cm, 10 cm) at (0, -0.1, 0.05) on table;\n  drawer = drawer box(14 cm, 30 cm, 8 cm) at (8, 0, 4) cm rails -x travel 10 cm handle (0, 0, 0.05);\n}\nhand left parallel_gripper;\n";
 
     #[test]
     fn indexes_items_and_hand_model() {
@@ -270,6 +149,27 @@ mod tests {
 
     #[test]
     fn missing_block_is_reported() {
-        assert!(SceneIndex::parse("hand right x;").is_err());
+        let e = SceneIndex::parse("").unwrap_err();
+        assert_eq!(e[0].code, "lfoc::observe::scene");
+    }
+
+    #[test]
+    fn a_scene_the_parser_rejects_gives_its_diagnostics() {
+        let e = SceneIndex::parse("scene {\n  box = object box(6 cm, 4 cm) at (0, 0, 0);\n}\n")
+            .unwrap_err();
+        assert!(!e.is_empty());
+        assert!(
+            e.iter().all(|d| d.is_error() && d.primary_span().is_some()),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn an_open_drawer_has_less_travel_left() {
+        let s = SceneIndex::parse(
+            "scene {\n  d = drawer box(14 cm, 30 cm, 8 cm) at (0.08, 0, 0.04) rails -x travel 10 cm open 4 cm handle (0, 0, 0.05);\n}\n",
+        )
+        .unwrap();
+        assert!((s.items[0].travel.unwrap() - 0.06).abs() < 1e-12);
     }
 }
