@@ -171,7 +171,14 @@ pub struct ObservedTask {
     /// |end − start| (m).
     pub distance: f64,
     /// Bring: the corners of the simplified hand path after the start, ending with `end`.
+    /// These are hand positions; the program writes them as the held object's centre
+    /// (`via + held_offset`, docs/observe.md).
     pub via: Vec<Vec3>,
+    /// From the hand to the held object's centre (world, m), fixed at the grasp: the object's
+    /// scene position minus the hand position at the grasp's end. Set on the grasp and on every
+    /// task while the object is held (through the release); `None` when the scene gives the
+    /// object no position.
+    pub held_offset: Option<Vec3>,
     pub grasp_type: Option<GraspType>,
     /// Place: the surface or object named as the landing place.
     pub surface: Option<String>,
@@ -209,7 +216,11 @@ pub fn observe(texts: &DemoTexts) -> Result<Observation, Vec<FileDiagnostic>> {
         transcript::parse(&texts.transcript).map_err(|d| vec![tag(texts, TRANSCRIPT_FILE, d)]);
     let world_from_camera =
         camera::parse(&texts.camera).map_err(|d| vec![tag(texts, CAMERA_FILE, d)]);
-    let scene = scene::SceneIndex::parse(&texts.scene).map_err(|d| vec![tag(texts, SCENE_FILE, d)]);
+    let scene = scene::SceneIndex::parse(&texts.scene).map_err(|ds| {
+        ds.into_iter()
+            .map(|d| tag(texts, SCENE_FILE, d))
+            .collect::<Vec<_>>()
+    });
     let (recording, utterances, world_from_camera, scene) =
         match (recording, utterances, world_from_camera, scene) {
             (Ok(r), Ok(u), Ok(c), Ok(s)) => (r, u, c, s),
