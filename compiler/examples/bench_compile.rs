@@ -6,7 +6,8 @@
 //! release shuttling a box between two spots) on Fetch, it reports the median over `RUNS`
 //! (default 50) of every stage: parse, check, expand, IK (retargeting, with the refinements
 //! the deviation check asks for), timing (every time parameterisation of the refinement loop)
-//! and the deviation check, and emit (JSON). Loading a target and deriving its Labanotation
+//! and the deviation check, the collision check (building the collision world, the timeline
+//! and checking the trajectory against the scene and the robot itself), and emit (JSON). Loading a target and deriving its Labanotation
 //! ranges happen once per target, outside the runs, and are reported separately.
 //!
 //! Two adaptations, each printed when used: the checker names the parameters by their slot in
@@ -20,8 +21,8 @@ use std::time::{Duration, Instant};
 use lfoc::check;
 use lfoc::checked::{Program, Value};
 use lfoc::cli::compile::{
-    emit_stage, expand_stage, interval_deviations, retarget_stage, time_stage, Options,
-    MAX_REFINEMENTS,
+    collision_stage, emit_stage, expand_stage, interval_deviations, retarget_stage, time_stage,
+    Options, MAX_REFINEMENTS,
 };
 use lfoc::library::Library;
 use lfoc::retarget::{Retargeter, MAX_DEVIATION_ORIENTATION, MAX_DEVIATION_POSITION};
@@ -29,13 +30,14 @@ use lfoc::robot::target::Target;
 use lfoc::syntax;
 use lfoc::world::DiskWorld;
 
-const STAGES: [&str; 7] = [
+const STAGES: [&str; 8] = [
     "parse",
     "check",
     "expand",
     "IK",
     "timing",
     "deviation",
+    "collision",
     "emit",
 ];
 
@@ -91,8 +93,8 @@ fn run_once(
     source: &str,
     library: &Library,
     r: &mut Retargeter,
-) -> Result<([Duration; 7], usize), String> {
-    let mut t = [Duration::ZERO; 7];
+) -> Result<([Duration; 8], usize), String> {
+    let mut t = [Duration::ZERO; 8];
     let clock = Instant::now();
     let (ast, diagnostics) = syntax::parse(source, library);
     t[0] = clock.elapsed();
@@ -133,15 +135,20 @@ fn run_once(
         round += 1;
     };
     let clock = Instant::now();
+    let clearance = collision_stage(&program, r.target(), &plan, &path, &trajectory)
+        .map_err(|d| d[0].message.clone())?;
+    t[6] = clock.elapsed();
+    let clock = Instant::now();
     let text = emit_stage(
         r.target(),
         &plan,
         &path,
         &trajectory,
         deviation,
+        &clearance,
         &Options::default(),
     );
-    t[6] = clock.elapsed();
+    t[7] = clock.elapsed();
     Ok((t, text.len()))
 }
 
@@ -187,7 +194,7 @@ fn main() {
             cases.push(("generated 200 tasks", big.as_str()));
         }
         for (name, source) in cases {
-            let mut per_stage: Vec<Vec<Duration>> = vec![Vec::new(); 7];
+            let mut per_stage: Vec<Vec<Duration>> = vec![Vec::new(); 8];
             let mut totals = Vec::new();
             let mut bytes = 0;
             let n = if name.starts_with("generated") {

@@ -79,7 +79,7 @@ fn place_on_plate_with(offset: [f64; 3], lift: [f64; 3], distance: f64) -> Progr
         .task(
             "ptg12",
             vec![(
-                "via",
+                "points",
                 points(&[o([0.0, -0.02, 0.16]), o([0.05, 0.1, 0.13])]),
             )],
             the_box,
@@ -88,8 +88,8 @@ fn place_on_plate_with(offset: [f64; 3], lift: [f64; 3], distance: f64) -> Progr
         .task(
             "ptg13",
             vec![
-                ("onto", Value::Object(Grasped::Object(ObjectId(1)))),
-                ("surface", dir(0.0, 0.0, 1.0)),
+                ("surface", Value::Object(Grasped::Object(ObjectId(1)))),
+                ("axis", dir(0.0, 0.0, 1.0)),
             ],
             the_box,
             // Plate top at 1.5 cm, box half height 5 cm.
@@ -147,7 +147,7 @@ fn shelf_with(last_z: f64) -> Program {
     };
     let cup = Some(Grasped::Object(ObjectId(0)));
     let bring = |b: Builder, p: [f64; 3]| {
-        b.task("ptg12", vec![("via", points(&[p]))], cup, move |w| {
+        b.task("ptg12", vec![("points", points(&[p]))], cup, move |w| {
             set_position(w, 0, p)
         })
     };
@@ -178,8 +178,8 @@ fn shelf_with(last_z: f64) -> Program {
         .task(
             "ptg13",
             vec![
-                ("onto", Value::Surface(SurfaceId(1))),
-                ("surface", dir(0.0, 0.0, 1.0)),
+                ("surface", Value::Surface(SurfaceId(1))),
+                ("axis", dir(0.0, 0.0, 1.0)),
             ],
             cup,
             |w| set_position(w, 0, [0.09, 0.08, 0.23]),
@@ -229,14 +229,59 @@ fn lowered(program: &Program, target: &str, format: Format) -> Output {
     }
 }
 
-/// The demonstrations and the robots they compile on. The shelf on Nextage is a known
-/// shortfall (see `shelf_on_nextage_is_out_of_reach`).
+/// The demonstrations and the robots they compile on collision-free. The shelf on Nextage is
+/// a known shortfall (see `shelf_on_nextage_is_out_of_reach`); the place on Nextage and the
+/// shelf on Fetch are reported collisions (see `known_collisions_are_reported`).
 fn cases() -> Vec<(&'static str, Program, &'static str)> {
-    vec![
-        ("place_on_plate", place_on_plate(), "fetch"),
-        ("place_on_plate", place_on_plate(), "nextage"),
-        ("shelf", shelf(), "fetch"),
-    ]
+    vec![("place_on_plate", place_on_plate(), "fetch")]
+}
+
+/// The bodies named by the collision diagnostics of `errors`, sorted and deduplicated.
+fn colliding(errors: &[lfoc::diag::Diagnostic]) -> Vec<String> {
+    let mut names: Vec<String> = errors
+        .iter()
+        .filter(|d| d.code == "lfoc::collision::contact")
+        .map(|d| d.message.split(" at t = ").next().unwrap_or("").to_string())
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
+#[test]
+fn known_collisions_are_reported() {
+    // Nextage's WAIST box overlaps the first shoulder links by about 1 cm whenever the right arm
+    // reaches forward and down to the table: a defect of the target's collision model (robots/),
+    // not of the program, and reported as such until the model is fixed.
+    let errors = lower(
+        &place_on_plate(),
+        &mut retargeter("nextage"),
+        &Options::default(),
+    )
+    .expect_err("self-collision");
+    let names = colliding(&errors);
+    assert!(names.iter().any(|n| n.contains("\"WAIST\"")), "{errors:#?}");
+    // examples/shelf.lfo on Fetch: the side grasp of the cup brings the forearm up from below
+    // the table top (the grasp frame rule's fingertips-up tie-break, the same cause as
+    // `shelf_on_nextage_is_out_of_reach`): a real collision with the table plane, reported on
+    // the grasp that causes it.
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/shelf.lfo"
+    ))
+    .unwrap();
+    let errors =
+        lfoc::cli::compile::compile(&source, &mut retargeter("fetch"), &Options::default())
+            .expect_err("collision");
+    let names = colliding(&errors);
+    assert!(
+        names
+            .iter()
+            .any(|n| n.starts_with("link \"forearm_roll_link\" collides with surface \"table\"")),
+        "{errors:#?}"
+    );
+    let grasp = source.find("grasp cup").unwrap();
+    assert_eq!(errors[0].primary_span().map(|s| s.start), Some(grasp));
 }
 
 fn rounded(x: f64, digits: i32) -> f64 {

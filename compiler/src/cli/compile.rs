@@ -1,9 +1,9 @@
 //! `lfoc compile --target NAME FILE`: the whole pipeline, parse → check → expand → retarget →
-//! time → emit, and the library functions behind it.
+//! time → collision check → emit, and the library functions behind it.
 //!
 //! The pure part is [`lower`] (from a `checked::Program` to the output text, through the named
-//! stage functions [`expand_stage`], [`retarget_stage`], [`time_stage`], [`interval_deviations`]
-//! and [`emit_stage`], which the benchmark times one by one) and [`compile`] (from source
+//! stage functions [`expand_stage`], [`retarget_stage`], [`time_stage`], [`interval_deviations`],
+//! [`collision_stage`] and [`emit_stage`], which the benchmark times one by one) and [`compile`] (from source
 //! text). The command itself reads the files, writes `-o` atomically (a temporary file in the
 //! same directory, renamed over the target only when everything succeeded) and renders
 //! diagnostics.
@@ -18,6 +18,9 @@ use std::path::{Path, PathBuf};
 use super::{render, Format as DiagFormat, Outcome};
 use crate::check;
 use crate::checked;
+use crate::collision::{
+    self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline,
+};
 use crate::diag::Diagnostic;
 use crate::emit::{self, Format, Joints, Lowered};
 use crate::expand::{self, HandSpec, SkillLibrary};
@@ -127,6 +130,8 @@ pub struct Output {
     pub trajectory: Option<Trajectory>,
     /// Largest deviation (m, rad) of the timed tool motion from the Cartesian path.
     pub deviation: (f64, f64),
+    /// The smallest clearance per segment; `None` with `--emit hand-plan`.
+    pub clearance: Option<ClearanceReport>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -153,7 +158,7 @@ pub fn compile(
     }
 }
 
-/// A checked program to the output text: expand → retarget → time → emit.
+/// A checked program to the output text: expand → retarget → time → collision check → emit.
 pub fn lower(
     program: &checked::Program,
     retargeter: &mut Retargeter,
@@ -167,15 +172,18 @@ pub fn lower(
             path: None,
             trajectory: None,
             deviation: (0.0, 0.0),
+            clearance: None,
         });
     }
     let (path, trajectory, deviation) = retarget_and_time(program, retargeter, &plan)?;
+    let clearance = collision_stage(program, retargeter.target(), &plan, &path, &trajectory)?;
     let text = emit_stage(
         retargeter.target(),
         &plan,
         &path,
         &trajectory,
         deviation,
+        &clearance,
         options,
     );
     Ok(Output {
@@ -184,6 +192,7 @@ pub fn lower(
         path: Some(path),
         trajectory: Some(trajectory),
         deviation,
+        clearance: Some(clearance),
     })
 }
 
@@ -416,12 +425,64 @@ pub fn interval_deviations(
     out
 }
 
+/// Check the timed trajectory against the program's scene and the robot itself
+/// (`collision::check`, over the timeline built from the plan and the instant each segment ends
+/// on the trajectory): the clearance summary, or every collision as a diagnostic on its task.
+pub fn collision_stage(
+    program: &checked::Program,
+    target: &Target,
+    plan: &HandPlan,
+    path: &JointPath,
+    trajectory: &Trajectory,
+) -> Result<ClearanceReport, Vec<Diagnostic>> {
+    let world = CollisionWorld::new(&program.scene)
+        .map_err(|e| CollisionError::Scene(e).to_diagnostics())?;
+    let waypoint_segments: Vec<usize> = path.points.iter().map(|p| p.segment).collect();
+    let ends = segment_end_times(
+        plan.segments.len(),
+        &waypoint_segments,
+        trajectory.waypoint_times(),
+    );
+    let timeline = Timeline::from_plan(program, plan, &ends, &world).map_err(|e| {
+        // The plan and the trajectory come from the same program: this is a compiler bug.
+        vec![Diagnostic::error(
+            "lfoc::collision::timeline",
+            format!("cannot build the collision timeline: {e}"),
+        )]
+    })?;
+    let arm = arm_trajectory(trajectory, path.arm_dof);
+    collision::check(&world, target, &arm, &timeline).map_err(|e| e.to_diagnostics())
+}
+
+/// The trajectory of the first `dof` joints (the arm chain): the collision model places the
+/// hand as one rigid body on the tip, so the finger joints do not move any collision element.
+fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
+    let pieces = trajectory
+        .pieces()
+        .iter()
+        .map(|p| crate::trajectory::Piece {
+            start: p.start,
+            duration: p.duration,
+            joints: p.joints[..dof].to_vec(),
+        })
+        .collect();
+    let (rest, _, _) = trajectory.sample(trajectory.duration());
+    Trajectory::new(
+        trajectory.joint_names()[..dof].to_vec(),
+        trajectory.waypoint_times().to_vec(),
+        pieces,
+        rest[..dof].to_vec(),
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
 pub fn emit_stage(
     target: &Target,
     plan: &HandPlan,
     path: &JointPath,
     trajectory: &Trajectory,
     deviation: (f64, f64),
+    clearance: &ClearanceReport,
     options: &Options,
 ) -> String {
     let contact: Vec<String> = target
@@ -435,6 +496,7 @@ pub fn emit_stage(
         path,
         trajectory,
         deviation,
+        clearance,
         contact_joints: &contact,
         base_frame: &target.chain.base_link,
     };

@@ -11,7 +11,13 @@
 //! - a held thing may touch what it rests on at either end of its task (`Task::before` and
 //!   `Task::after`, within the contact tolerance): the support it leaves in a pick, the one it
 //!   lands on in a place, the surface a wipe keeps it on. In a carry (ptg12) it rests on nothing
-//!   at either end, so no support contact is allowed.
+//!   at either end, so no support contact is allowed;
+//! - the hand may touch what a held thing lands on (`Task::after` of a holding segment: the
+//!   board or plate of a place) and, in a release, what the released thing rests on: the
+//!   hand's collision model (one box for palm and fingers) reaches below the base of an object
+//!   held from the side, so setting it down on a board presses that box onto the board (the
+//!   shelf demo's place on Fetch, 3 cm). Never the support an object is picked from, never in
+//!   a carry: the hand arriving at or leaving a support is still checked against it.
 //!
 //! Robot self-contacts (adjacent links, the manifest's disabled pairs) are the robot model's
 //! business (`robot.rs`), not the timeline's.
@@ -159,9 +165,18 @@ impl Timeline {
                         interval.allow(held.clone(), support);
                     }
                 }
+                for landing in world.touching(&held, &task.after) {
+                    interval.allow(Body::hand(), landing);
+                }
             }
             if let Some(t) = seg.touching {
-                interval.allow(Body::of_grasped(t), Body::hand());
+                let touched = Body::of_grasped(t);
+                interval.allow(touched.clone(), Body::hand());
+                if seg.task_kind == "release" {
+                    for support in world.touching(&touched, &task.before) {
+                        interval.allow(Body::hand(), support);
+                    }
+                }
             }
             intervals.push(interval);
             start = end;

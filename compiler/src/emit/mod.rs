@@ -5,7 +5,8 @@
 //! Formats (the schemas are in docs/output.md):
 //! - `Json`: `lfoc.trajectory/1`, the full record: joints, densely sampled points, segments
 //!   mapping back to the tasks and their source spans, hand posture events, guarded segments
-//!   with their precomputed goals and stop condition, and a summary.
+//!   with their precomputed goals and stop condition, the collision check's clearance per
+//!   segment, and a summary.
 //! - `Ros` / `RosYaml`: a ROS 2 `trajectory_msgs/JointTrajectory` as JSON or YAML, within what
 //!   `joint_trajectory_controller` accepts: strictly increasing `time_from_start` {sec,
 //!   nanosec}, final velocities zero, positions/velocities/accelerations for every point, no
@@ -30,6 +31,7 @@
 mod model;
 mod text;
 
+use crate::collision::ClearanceReport;
 use crate::plan::{HandPlan, JointPath, Motion};
 use crate::trajectory::Trajectory;
 
@@ -46,6 +48,8 @@ pub struct Lowered<'a> {
     pub trajectory: &'a Trajectory,
     /// Largest deviation (m, rad) of the timed trajectory's tool pose from the Cartesian path.
     pub deviation: (f64, f64),
+    /// The collision check's smallest clearance per segment (JSON form only).
+    pub clearance: &'a ClearanceReport,
     /// Contact-sensing finger joints of the hand (for the guarded stop condition).
     pub contact_joints: &'a [String],
     /// The robot's base frame name (ROS `header.frame_id`).

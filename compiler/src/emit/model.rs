@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use super::{motion_kind, pick, segment_times, Lowered};
+use crate::collision::Clearance;
 use crate::geometry::Pose;
 use crate::plan::Motion;
 use crate::trajectory::Knot;
@@ -51,7 +52,41 @@ pub struct Document {
     pub segments: Vec<SegmentOut>,
     pub hand_postures: Vec<PostureEvent>,
     pub guarded: Vec<GuardedOut>,
+    pub clearance: ClearanceOut,
     pub summary: Summary,
+}
+
+/// The collision check's result on a collision-free trajectory.
+#[derive(Serialize)]
+pub struct ClearanceOut {
+    /// The smallest clearance over all segments (`null` if nothing was checked).
+    pub minimum: Option<SegmentClearance>,
+    pub segments: Vec<SegmentClearance>,
+}
+
+#[derive(Serialize)]
+pub struct SegmentClearance {
+    pub segment: usize,
+    pub task: usize,
+    /// Signed distance (m) of the closest checked pair; `null` if no pair was checked.
+    pub distance: Option<f64>,
+    /// False when only a lower bound was computed (every pair stayed far apart).
+    pub exact: bool,
+    /// The two bodies, as `link "name"`, `fixture "name"`, `the hand`, ….
+    pub between: Option<[String; 2]>,
+    /// The instant (s) of that distance.
+    pub time: f64,
+}
+
+fn segment_clearance(c: &Clearance) -> SegmentClearance {
+    SegmentClearance {
+        segment: c.segment,
+        task: c.origin.index,
+        distance: c.distance.map(r6),
+        exact: c.exact,
+        between: c.pair.as_ref().map(|(a, b)| [a.to_string(), b.to_string()]),
+        time: r9(c.time),
+    }
 }
 
 #[derive(Serialize)]
@@ -250,6 +285,15 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
         segments,
         hand_postures,
         guarded,
+        clearance: ClearanceOut {
+            minimum: lowered.clearance.minimum().map(segment_clearance),
+            segments: lowered
+                .clearance
+                .segments
+                .iter()
+                .map(segment_clearance)
+                .collect(),
+        },
         summary: Summary {
             duration: r9(lowered.trajectory.duration()),
             points: knots.len(),
