@@ -800,3 +800,61 @@ fn nothing_is_written_on_error() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn format_chooses_the_output_form_and_to_is_its_alias() {
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/place_on_plate.lfo"
+    );
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_lfoc"))
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).to_string(),
+        )
+    };
+    let (code, csv) = run(&["compile", "--target", "fetch", "--format", "csv", example]);
+    assert_eq!(code, Some(0));
+    assert!(
+        csv.starts_with("time,torso_lift_joint,"),
+        "{}",
+        &csv[..80.min(csv.len())]
+    );
+    let (code, alias) = run(&["compile", "--target", "fetch", "--to", "csv", example]);
+    assert_eq!(code, Some(0));
+    assert_eq!(alias, csv);
+    let (code, yaml) = run(&[
+        "--format", "ros-yaml", "compile", "--target", "fetch", example,
+    ]);
+    assert_eq!(code, Some(0));
+    assert!(
+        yaml.starts_with("header:"),
+        "{}",
+        &yaml[..80.min(yaml.len())]
+    );
+    // Disagreeing forms, `human` as an output, and output forms elsewhere are usage errors.
+    let (code, _) = run(&[
+        "compile", "--target", "fetch", "--format", "ros", "--to", "csv", example,
+    ]);
+    assert_eq!(code, Some(2));
+    let (code, _) = run(&["compile", "--target", "fetch", "--format", "human", example]);
+    assert_eq!(code, Some(2));
+    let (code, _) = run(&["check", "--format", "csv", example]);
+    assert_eq!(code, Some(2));
+    // Diagnostics of compile as JSON.
+    let (code, json) = run(&[
+        "compile",
+        "--target",
+        "no_such_robot",
+        "--message-format",
+        "json",
+        example,
+    ]);
+    assert_eq!(code, Some(1));
+    let value: serde_json::Value = serde_json::from_str(&json).expect("JSON diagnostics");
+    assert!(json.contains("lfoc::target::unknown"), "{value}");
+}

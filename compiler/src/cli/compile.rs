@@ -15,7 +15,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{render, Format as DiagFormat, Outcome};
+use super::{render, Format as DiagFormat, FormatArg, Outcome};
 use crate::check;
 use crate::checked;
 use crate::collision::{
@@ -47,7 +47,7 @@ const UNIT_TOLERANCE: f64 = 1e-6;
 /// the language places objects by position and yaw, so a tilted estimate cannot be represented.
 const MAX_TILT: f64 = 0.017_453_292_519_943_295;
 
-#[derive(clap::Args, Debug)]
+#[derive(clap::Args, Clone, Debug)]
 pub struct Args {
     /// Target robot: a bundled name (`lfoc targets`) or a directory with manifest.toml.
     #[arg(long)]
@@ -60,9 +60,12 @@ pub struct Args {
     /// Robot base placement in the world, replacing the manifest's: x,y,z (m), yaw (rad).
     #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,yaw")]
     pub base: Option<String>,
-    /// Output form (`--format` chooses how diagnostics are printed, for every command).
-    #[arg(long, value_enum, default_value_t = OutputFormat::Json)]
-    pub to: OutputFormat,
+    /// Output form, the same as `--format json|ros|ros-yaml|csv` (default json).
+    #[arg(long, value_enum)]
+    pub to: Option<OutputFormat>,
+    /// How to print diagnostics (the `--format human|json` of the other commands).
+    #[arg(long, value_enum, default_value_t = DiagFormat::Human)]
+    pub message_format: DiagFormat,
     /// What to print: the timed trajectory, or the robot-agnostic hand plan.
     #[arg(long, value_enum, default_value_t = EmitKind::Trajectory)]
     pub emit: EmitKind,
@@ -690,6 +693,43 @@ pub fn parse_base(text: &str) -> Result<Pose, String> {
 // ---------------------------------------------------------------------------------------------
 // The command.
 
+/// `lfoc compile` from the command line: the global `--format` is the output form here
+/// (`--to` is its alias), `--message-format` the diagnostics' form.
+pub fn run_with(args: &Args, format: Option<FormatArg>) -> Outcome {
+    let from_format = match format {
+        None => None,
+        Some(FormatArg::Json) => Some(OutputFormat::Json),
+        Some(FormatArg::Ros) => Some(OutputFormat::Ros),
+        Some(FormatArg::RosYaml) => Some(OutputFormat::RosYaml),
+        Some(FormatArg::Csv) => Some(OutputFormat::Csv),
+        Some(FormatArg::Human) => return super::usage_error(
+            "--format human: compile's --format is the output form (json, ros, ros-yaml, csv); \
+                 use --message-format human|json for diagnostics",
+        ),
+    };
+    let to = match (from_format, args.to) {
+        (Some(a), Some(b)) if a != b => {
+            let name = |f: OutputFormat| {
+                clap::ValueEnum::to_possible_value(&f)
+                    .map_or(String::new(), |v| v.get_name().to_string())
+            };
+            return super::usage_error(format!(
+                "--format {} and --to {} disagree: give the output form once",
+                name(a),
+                name(b)
+            ));
+        }
+        (a, b) => a.or(b).unwrap_or(OutputFormat::Json),
+    };
+    run(
+        &Args {
+            to: Some(to),
+            ..args.clone()
+        },
+        args.message_format,
+    )
+}
+
 pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     let source = match DiskWorld.read(&args.file) {
         Ok(text) => text,
@@ -698,7 +738,12 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     let report = |diagnostics: &[Diagnostic]| -> Outcome {
         match format {
             DiagFormat::Human => eprint!("{}", render::human(&args.file, &source, diagnostics)),
-            DiagFormat::Json => println!("{}", render::json(&args.file, &source, diagnostics)),
+            DiagFormat::Json => {
+                use std::io::Write as _;
+                // A closed pipe (`| head`) is the reader's choice, not an error of ours.
+                let text = render::json(&args.file, &source, diagnostics);
+                let _ = writeln!(std::io::stdout().lock(), "{text}");
+            }
         }
         Outcome::Diagnostics
     };
@@ -726,7 +771,7 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         }
     };
     let options = Options {
-        format: match args.to {
+        format: match args.to.unwrap_or(OutputFormat::Json) {
             OutputFormat::Json => Format::Json,
             OutputFormat::Ros => Format::Ros,
             OutputFormat::RosYaml => Format::RosYaml,

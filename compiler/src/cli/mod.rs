@@ -29,9 +29,10 @@ Examples:
 #[derive(Parser, Debug)]
 #[command(name = "lfoc", version, about = "Compile Learning-from-Observation task programs into robot joint trajectories", after_help = EXAMPLES)]
 pub struct Cli {
-    /// How to print diagnostics and reports.
-    #[arg(long, global = true, value_enum, default_value_t = Format::Human)]
-    pub format: Format,
+    /// How to print diagnostics and reports (human, json). For `compile` it is the output form
+    /// (json, ros, ros-yaml, csv) and `--message-format` chooses how diagnostics are printed.
+    #[arg(long, global = true, value_enum, value_name = "FORMAT")]
+    pub format: Option<FormatArg>,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -42,6 +43,32 @@ pub enum Format {
     Human,
     /// One JSON document on stdout, for editors and tools.
     Json,
+}
+
+/// Every value of the global `--format`: the diagnostic forms of every command, and the output
+/// forms that only `compile` accepts (the spelling, `lfoc compile --format ros`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    Human,
+    Json,
+    Ros,
+    RosYaml,
+    Csv,
+}
+
+impl FormatArg {
+    /// The diagnostic form for commands other than `compile`: `ros`, `ros-yaml` and `csv` are
+    /// output forms of `compile` only, a usage error elsewhere.
+    pub fn diagnostics(format: Option<FormatArg>) -> Result<Format, Outcome> {
+        match format {
+            None | Some(FormatArg::Human) => Ok(Format::Human),
+            Some(FormatArg::Json) => Ok(Format::Json),
+            Some(other) => Err(usage_error(format!(
+                "--format {}: an output form of `lfoc compile` only; this command prints human or json",
+                other.to_possible_value().map_or(String::new(), |v| v.get_name().to_string())
+            ))),
+        }
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -94,15 +121,22 @@ pub fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    if let Command::Compile(args) = &cli.command {
+        return compile::run_with(args, cli.format).into();
+    }
+    let format = match FormatArg::diagnostics(cli.format) {
+        Ok(f) => f,
+        Err(outcome) => return outcome.into(),
+    };
     let outcome = match &cli.command {
-        Command::Check(args) => check::run(args, cli.format),
-        Command::Fmt(args) => fmt::run(args, cli.format),
-        Command::Compile(args) => compile::run(args, cli.format),
-        Command::Targets(args) => robot::targets(args, cli.format),
-        Command::Fk(args) => robot::fk(args, cli.format),
-        Command::Ik(args) => ik::run(args, cli.format),
-        Command::Observe(args) => observe::run(args, cli.format),
-        Command::Import(args) => import::run(args, cli.format),
+        Command::Check(args) => check::run(args, format),
+        Command::Fmt(args) => fmt::run(args, format),
+        Command::Compile(args) => compile::run(args, format),
+        Command::Targets(args) => robot::targets(args, format),
+        Command::Fk(args) => robot::fk(args, format),
+        Command::Ik(args) => ik::run(args, format),
+        Command::Observe(args) => observe::run(args, format),
+        Command::Import(args) => import::run(args, format),
     };
     outcome.into()
 }
