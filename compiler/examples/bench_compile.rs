@@ -10,16 +10,12 @@
 //! and checking the trajectory against the scene and the robot itself), and emit (JSON). Loading a target and deriving its Labanotation
 //! ranges happen once per target, outside the runs, and are reported separately.
 //!
-//! Two adaptations, each printed when used: the checker names the parameters by their slot in
-//! stdlib/tasks.toml (`points`, `axis`) while stdlib/skills.toml still names them by keyword
-//! (`via`, `surface`), so the checked program's parameters are renamed before expansion; and
-//! examples/shelf.lfo's last via point is 1 cm above its landing, shorter than the 2 cm the
+//! One adaptation, printed: examples/shelf.lfo's last via point is 1 cm above its landing, shorter than the 2 cm the
 //! guarded place needs, so the benchmark raises it to z 0.26.
 
 use std::time::{Duration, Instant};
 
 use lfoc::check;
-use lfoc::checked::{Program, Value};
 use lfoc::cli::compile::{
     collision_stage, emit_stage, expand_stage, interval_deviations, retarget_stage, time_stage,
     Options, MAX_REFINEMENTS,
@@ -48,27 +44,6 @@ fn median(mut xs: Vec<Duration>) -> Duration {
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
-}
-
-/// Slot names of the checker → parameter names of stdlib/skills.toml (see the module doc).
-fn adapt(program: &mut Program) {
-    for task in &mut program.tasks {
-        let rename = |task: &mut lfoc::checked::Task, from: &str, to: &str| {
-            if let Some(v) = task.params.remove(from) {
-                task.params.insert(to.to_string(), v);
-            }
-        };
-        match task.kind.as_str() {
-            "ptg12" => rename(task, "points", "via"),
-            "ptg13" => {
-                if !matches!(task.params.get("surface"), Some(Value::Direction(_))) {
-                    task.params.remove("surface");
-                }
-                rename(task, "axis", "surface");
-            }
-            _ => {}
-        }
-    }
 }
 
 fn generated(cycles: usize) -> String {
@@ -102,8 +77,7 @@ fn run_once(
     let clock = Instant::now();
     let checked = check::check(source, &ast, library, check::Options::default());
     t[1] = clock.elapsed();
-    let mut program = checked.program.expect("the program checks");
-    adapt(&mut program);
+    let program = checked.program.expect("the program checks");
     let clock = Instant::now();
     let plan = expand_stage(&program, r.target()).expect("expands");
     t[2] = clock.elapsed();
@@ -166,7 +140,7 @@ fn main() {
     let plate = read("place_on_plate.lfo");
     let shelf = read("shelf.lfo").replace("(0.09, 0.08, 0.24)", "(0.09, 0.08, 0.26)");
     let big = generated(40);
-    println!("adapted: checker slot names → skill parameter names; shelf's last via z 0.24 → 0.26");
+    println!("adapted: shelf's last via z 0.24 → 0.26");
     println!("{runs} runs per case, median ms per stage, one core\n");
     print!("{:<22}", "case");
     for s in STAGES {
