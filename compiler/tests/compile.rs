@@ -858,3 +858,22 @@ fn format_chooses_the_output_form_and_to_is_its_alias() {
     let value: serde_json::Value = serde_json::from_str(&json).expect("JSON diagnostics");
     assert!(json.contains("lfoc::target::unknown"), "{value}");
 }
+
+#[test]
+fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/data/compile/shelf_without_via.lfo"
+    ))
+    .unwrap();
+    let errors =
+        lfoc::cli::compile::compile(&source, &mut retargeter("fetch"), &Options::default())
+            .expect_err("collision");
+    let carry = source.find("stg12").unwrap();
+    assert!(
+        errors.iter().any(|d| d.code == "lfoc::collision::contact"
+            && d.message.contains("fixture \"shelf\"")
+            && d.primary_span().map(|s| s.start) == Some(carry)),
+        "{errors:#?}"
+    );
+}
