@@ -229,14 +229,59 @@ fn lowered(program: &Program, target: &str, format: Format) -> Output {
     }
 }
 
-/// The demonstrations and the robots they compile on. The shelf on Nextage is a known
-/// shortfall (see `shelf_on_nextage_is_out_of_reach`).
+/// The demonstrations and the robots they compile on collision-free. The shelf on Nextage is
+/// a known shortfall (see `shelf_on_nextage_is_out_of_reach`); the place on Nextage and the
+/// shelf on Fetch are reported collisions (see `known_collisions_are_reported`).
 fn cases() -> Vec<(&'static str, Program, &'static str)> {
-    vec![
-        ("place_on_plate", place_on_plate(), "fetch"),
-        ("place_on_plate", place_on_plate(), "nextage"),
-        ("shelf", shelf(), "fetch"),
-    ]
+    vec![("place_on_plate", place_on_plate(), "fetch")]
+}
+
+/// The bodies named by the collision diagnostics of `errors`, sorted and deduplicated.
+fn colliding(errors: &[lfoc::diag::Diagnostic]) -> Vec<String> {
+    let mut names: Vec<String> = errors
+        .iter()
+        .filter(|d| d.code == "lfoc::collision::contact")
+        .map(|d| d.message.split(" at t = ").next().unwrap_or("").to_string())
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
+#[test]
+fn known_collisions_are_reported() {
+    // Nextage's WAIST box overlaps the first shoulder links by about 1 cm whenever the right arm
+    // reaches forward and down to the table: a defect of the target's collision model (robots/),
+    // not of the program, and reported as such until the model is fixed.
+    let errors = lower(
+        &place_on_plate(),
+        &mut retargeter("nextage"),
+        &Options::default(),
+    )
+    .expect_err("self-collision");
+    let names = colliding(&errors);
+    assert!(names.iter().any(|n| n.contains("\"WAIST\"")), "{errors:#?}");
+    // examples/shelf.lfo on Fetch: the side grasp of the cup brings the forearm up from below
+    // the table top (the grasp frame rule's fingertips-up tie-break, the same cause as
+    // `shelf_on_nextage_is_out_of_reach`): a real collision with the table plane, reported on
+    // the grasp that causes it.
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/shelf.lfo"
+    ))
+    .unwrap();
+    let errors =
+        lfoc::cli::compile::compile(&source, &mut retargeter("fetch"), &Options::default())
+            .expect_err("collision");
+    let names = colliding(&errors);
+    assert!(
+        names
+            .iter()
+            .any(|n| n.starts_with("link \"forearm_roll_link\" collides with surface \"table\"")),
+        "{errors:#?}"
+    );
+    let grasp = source.find("grasp cup").unwrap();
+    assert_eq!(errors[0].primary_span().map(|s| s.start), Some(grasp));
 }
 
 fn rounded(x: f64, digits: i32) -> f64 {
@@ -766,4 +811,81 @@ fn nothing_is_written_on_error() {
         "no temporary file is left"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn format_chooses_the_output_form_and_to_is_its_alias() {
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/place_on_plate.lfo"
+    );
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_lfoc"))
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).to_string(),
+        )
+    };
+    let (code, csv) = run(&["compile", "--target", "fetch", "--format", "csv", example]);
+    assert_eq!(code, Some(0));
+    assert!(
+        csv.starts_with("time,torso_lift_joint,"),
+        "{}",
+        &csv[..80.min(csv.len())]
+    );
+    let (code, alias) = run(&["compile", "--target", "fetch", "--to", "csv", example]);
+    assert_eq!(code, Some(0));
+    assert_eq!(alias, csv);
+    let (code, yaml) = run(&[
+        "--format", "ros-yaml", "compile", "--target", "fetch", example,
+    ]);
+    assert_eq!(code, Some(0));
+    assert!(
+        yaml.starts_with("header:"),
+        "{}",
+        &yaml[..80.min(yaml.len())]
+    );
+    // Disagreeing forms, `human` as an output, and output forms elsewhere are usage errors.
+    let (code, _) = run(&[
+        "compile", "--target", "fetch", "--format", "ros", "--to", "csv", example,
+    ]);
+    assert_eq!(code, Some(2));
+    let (code, _) = run(&["compile", "--target", "fetch", "--format", "human", example]);
+    assert_eq!(code, Some(2));
+    let (code, _) = run(&["check", "--format", "csv", example]);
+    assert_eq!(code, Some(2));
+    // Diagnostics of compile as JSON.
+    let (code, json) = run(&[
+        "compile",
+        "--target",
+        "no_such_robot",
+        "--message-format",
+        "json",
+        example,
+    ]);
+    assert_eq!(code, Some(1));
+    let value: serde_json::Value = serde_json::from_str(&json).expect("JSON diagnostics");
+    assert!(json.contains("lfoc::target::unknown"), "{value}");
+}
+
+#[test]
+fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../tests/data/compile/shelf_without_via.lfo"
+    ))
+    .unwrap();
+    let errors =
+        lfoc::cli::compile::compile(&source, &mut retargeter("fetch"), &Options::default())
+            .expect_err("collision");
+    let carry = source.find("stg12").unwrap();
+    assert!(
+        errors.iter().any(|d| d.code == "lfoc::collision::contact"
+            && d.message.contains("fixture \"shelf\"")
+            && d.primary_span().map(|s| s.start) == Some(carry)),
+        "{errors:#?}"
+    );
 }

@@ -1,9 +1,9 @@
 //! `lfoc compile --target NAME FILE`: the whole pipeline, parse → check → expand → retarget →
-//! time → emit, and the library functions behind it.
+//! time → collision check → emit, and the library functions behind it.
 //!
 //! The pure part is [`lower`] (from a `checked::Program` to the output text, through the named
-//! stage functions [`expand_stage`], [`retarget_stage`], [`time_stage`], [`interval_deviations`]
-//! and [`emit_stage`], which the benchmark times one by one) and [`compile`] (from source
+//! stage functions [`expand_stage`], [`retarget_stage`], [`time_stage`], [`interval_deviations`],
+//! [`collision_stage`] and [`emit_stage`], which the benchmark times one by one) and [`compile`] (from source
 //! text). The command itself reads the files, writes `-o` atomically (a temporary file in the
 //! same directory, renamed over the target only when everything succeeded) and renders
 //! diagnostics.
@@ -15,9 +15,12 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{render, Format as DiagFormat, Outcome};
+use super::{render, Format as DiagFormat, FormatArg, Outcome};
 use crate::check;
 use crate::checked;
+use crate::collision::{
+    self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline,
+};
 use crate::diag::Diagnostic;
 use crate::emit::{self, Format, Joints, Lowered};
 use crate::expand::{self, HandSpec, SkillLibrary};
@@ -44,7 +47,7 @@ const UNIT_TOLERANCE: f64 = 1e-6;
 /// the language places objects by position and yaw, so a tilted estimate cannot be represented.
 const MAX_TILT: f64 = 0.017_453_292_519_943_295;
 
-#[derive(clap::Args, Debug)]
+#[derive(clap::Args, Clone, Debug)]
 pub struct Args {
     /// Target robot: a bundled name (`lfoc targets`) or a directory with manifest.toml.
     #[arg(long)]
@@ -57,9 +60,12 @@ pub struct Args {
     /// Robot base placement in the world, replacing the manifest's: x,y,z (m), yaw (rad).
     #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,yaw")]
     pub base: Option<String>,
-    /// Output form (`--format` chooses how diagnostics are printed, for every command).
-    #[arg(long, value_enum, default_value_t = OutputFormat::Json)]
-    pub to: OutputFormat,
+    /// Output form, the same as `--format json|ros|ros-yaml|csv` (default json).
+    #[arg(long, value_enum)]
+    pub to: Option<OutputFormat>,
+    /// How to print diagnostics (the `--format human|json` of the other commands).
+    #[arg(long, value_enum, default_value_t = DiagFormat::Human)]
+    pub message_format: DiagFormat,
     /// What to print: the timed trajectory, or the robot-agnostic hand plan.
     #[arg(long, value_enum, default_value_t = EmitKind::Trajectory)]
     pub emit: EmitKind,
@@ -127,6 +133,8 @@ pub struct Output {
     pub trajectory: Option<Trajectory>,
     /// Largest deviation (m, rad) of the timed tool motion from the Cartesian path.
     pub deviation: (f64, f64),
+    /// The smallest clearance per segment; `None` with `--emit hand-plan`.
+    pub clearance: Option<ClearanceReport>,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -153,7 +161,7 @@ pub fn compile(
     }
 }
 
-/// A checked program to the output text: expand → retarget → time → emit.
+/// A checked program to the output text: expand → retarget → time → collision check → emit.
 pub fn lower(
     program: &checked::Program,
     retargeter: &mut Retargeter,
@@ -167,15 +175,18 @@ pub fn lower(
             path: None,
             trajectory: None,
             deviation: (0.0, 0.0),
+            clearance: None,
         });
     }
     let (path, trajectory, deviation) = retarget_and_time(program, retargeter, &plan)?;
+    let clearance = collision_stage(program, retargeter.target(), &plan, &path, &trajectory)?;
     let text = emit_stage(
         retargeter.target(),
         &plan,
         &path,
         &trajectory,
         deviation,
+        &clearance,
         options,
     );
     Ok(Output {
@@ -184,6 +195,7 @@ pub fn lower(
         path: Some(path),
         trajectory: Some(trajectory),
         deviation,
+        clearance: Some(clearance),
     })
 }
 
@@ -416,12 +428,64 @@ pub fn interval_deviations(
     out
 }
 
+/// Check the timed trajectory against the program's scene and the robot itself
+/// (`collision::check`, over the timeline built from the plan and the instant each segment ends
+/// on the trajectory): the clearance summary, or every collision as a diagnostic on its task.
+pub fn collision_stage(
+    program: &checked::Program,
+    target: &Target,
+    plan: &HandPlan,
+    path: &JointPath,
+    trajectory: &Trajectory,
+) -> Result<ClearanceReport, Vec<Diagnostic>> {
+    let world = CollisionWorld::new(&program.scene)
+        .map_err(|e| CollisionError::Scene(e).to_diagnostics())?;
+    let waypoint_segments: Vec<usize> = path.points.iter().map(|p| p.segment).collect();
+    let ends = segment_end_times(
+        plan.segments.len(),
+        &waypoint_segments,
+        trajectory.waypoint_times(),
+    );
+    let timeline = Timeline::from_plan(program, plan, &ends, &world).map_err(|e| {
+        // The plan and the trajectory come from the same program: this is a compiler bug.
+        vec![Diagnostic::error(
+            "lfoc::collision::timeline",
+            format!("cannot build the collision timeline: {e}"),
+        )]
+    })?;
+    let arm = arm_trajectory(trajectory, path.arm_dof);
+    collision::check(&world, target, &arm, &timeline).map_err(|e| e.to_diagnostics())
+}
+
+/// The trajectory of the first `dof` joints (the arm chain): the collision model places the
+/// hand as one rigid body on the tip, so the finger joints do not move any collision element.
+fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
+    let pieces = trajectory
+        .pieces()
+        .iter()
+        .map(|p| crate::trajectory::Piece {
+            start: p.start,
+            duration: p.duration,
+            joints: p.joints[..dof].to_vec(),
+        })
+        .collect();
+    let (rest, _, _) = trajectory.sample(trajectory.duration());
+    Trajectory::new(
+        trajectory.joint_names()[..dof].to_vec(),
+        trajectory.waypoint_times().to_vec(),
+        pieces,
+        rest[..dof].to_vec(),
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
 pub fn emit_stage(
     target: &Target,
     plan: &HandPlan,
     path: &JointPath,
     trajectory: &Trajectory,
     deviation: (f64, f64),
+    clearance: &ClearanceReport,
     options: &Options,
 ) -> String {
     let contact: Vec<String> = target
@@ -435,6 +499,7 @@ pub fn emit_stage(
         path,
         trajectory,
         deviation,
+        clearance,
         contact_joints: &contact,
         base_frame: &target.chain.base_link,
     };
@@ -628,6 +693,43 @@ pub fn parse_base(text: &str) -> Result<Pose, String> {
 // ---------------------------------------------------------------------------------------------
 // The command.
 
+/// `lfoc compile` from the command line: the global `--format` is the output form here
+/// (`--to` is its alias), `--message-format` the diagnostics' form.
+pub fn run_with(args: &Args, format: Option<FormatArg>) -> Outcome {
+    let from_format = match format {
+        None => None,
+        Some(FormatArg::Json) => Some(OutputFormat::Json),
+        Some(FormatArg::Ros) => Some(OutputFormat::Ros),
+        Some(FormatArg::RosYaml) => Some(OutputFormat::RosYaml),
+        Some(FormatArg::Csv) => Some(OutputFormat::Csv),
+        Some(FormatArg::Human) => return super::usage_error(
+            "--format human: compile's --format is the output form (json, ros, ros-yaml, csv); \
+                 use --message-format human|json for diagnostics",
+        ),
+    };
+    let to = match (from_format, args.to) {
+        (Some(a), Some(b)) if a != b => {
+            let name = |f: OutputFormat| {
+                clap::ValueEnum::to_possible_value(&f)
+                    .map_or(String::new(), |v| v.get_name().to_string())
+            };
+            return super::usage_error(format!(
+                "--format {} and --to {} disagree: give the output form once",
+                name(a),
+                name(b)
+            ));
+        }
+        (a, b) => a.or(b).unwrap_or(OutputFormat::Json),
+    };
+    run(
+        &Args {
+            to: Some(to),
+            ..args.clone()
+        },
+        args.message_format,
+    )
+}
+
 pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     let source = match DiskWorld.read(&args.file) {
         Ok(text) => text,
@@ -636,7 +738,12 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     let report = |diagnostics: &[Diagnostic]| -> Outcome {
         match format {
             DiagFormat::Human => eprint!("{}", render::human(&args.file, &source, diagnostics)),
-            DiagFormat::Json => println!("{}", render::json(&args.file, &source, diagnostics)),
+            DiagFormat::Json => {
+                use std::io::Write as _;
+                // A closed pipe (`| head`) is the reader's choice, not an error of ours.
+                let text = render::json(&args.file, &source, diagnostics);
+                let _ = writeln!(std::io::stdout().lock(), "{text}");
+            }
         }
         Outcome::Diagnostics
     };
@@ -664,7 +771,7 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         }
     };
     let options = Options {
-        format: match args.to {
+        format: match args.to.unwrap_or(OutputFormat::Json) {
             OutputFormat::Json => Format::Json,
             OutputFormat::Ros => Format::Ros,
             OutputFormat::RosYaml => Format::RosYaml,
