@@ -7,7 +7,10 @@
 //! (default 50) of every stage: parse, check, expand, IK (retargeting, with the refinements
 //! the deviation check asks for), timing (every time parameterisation of the refinement loop)
 //! and the deviation check, the collision check (building the collision world, the timeline
-//! and checking the trajectory against the scene and the robot itself), and emit (JSON). Loading a target and deriving its Labanotation
+//! and checking the trajectory against the scene and the robot itself), and emit (JSON), all
+//! for the candidate `lfoc compile` chooses; `search` is the whole choice (`cli::compile::choose`:
+//! every candidate tried, the chosen one included), and `total` is parse + check + expand +
+//! search + emit, what one compile costs. Loading a target and deriving its Labanotation
 //! ranges happen once per target, outside the runs, and are reported separately.
 //!
 
@@ -15,7 +18,7 @@ use std::time::{Duration, Instant};
 
 use lfoc::check;
 use lfoc::cli::compile::{
-    collision_stage, emit_stage, expand_stage, interval_deviations, retarget_stage, time_stage,
+    choose, collision_stage, emit_stage, expand_stage, interval_deviations, time_stage,
     Options, MAX_REFINEMENTS,
 };
 use lfoc::library::Library;
@@ -24,7 +27,7 @@ use lfoc::robot::target::Target;
 use lfoc::syntax;
 use lfoc::world::DiskWorld;
 
-const STAGES: [&str; 8] = [
+const STAGES: [&str; 9] = [
     "parse",
     "check",
     "expand",
@@ -33,6 +36,7 @@ const STAGES: [&str; 8] = [
     "deviation",
     "collision",
     "emit",
+    "search",
 ];
 
 fn median(mut xs: Vec<Duration>) -> Duration {
@@ -66,8 +70,8 @@ fn run_once(
     source: &str,
     library: &Library,
     r: &mut Retargeter,
-) -> Result<([Duration; 8], usize), String> {
-    let mut t = [Duration::ZERO; 8];
+) -> Result<([Duration; 9], usize), String> {
+    let mut t = [Duration::ZERO; 9];
     let clock = Instant::now();
     let (ast, diagnostics) = syntax::parse(source, library);
     t[0] = clock.elapsed();
@@ -77,10 +81,18 @@ fn run_once(
     t[1] = clock.elapsed();
     let program = checked.program.expect("the program checks");
     let clock = Instant::now();
-    let plan = expand_stage(&program, r.target()).expect("expands");
+    let hand_plan = expand_stage(&program, r.target()).expect("expands");
     t[2] = clock.elapsed();
+    // The whole search (every candidate, the chosen one included), then the chosen candidate
+    // stage by stage.
     let clock = Instant::now();
-    let mut path = retarget_stage(&program, r, &plan).map_err(|d| d[0].message.clone())?;
+    let chosen = choose(&program, r, &hand_plan).map_err(|d| d[0].message.clone())?;
+    t[8] = clock.elapsed();
+    let plan = chosen.plan;
+    let clock = Instant::now();
+    let mut path = r
+        .retarget_from(&plan, chosen.choice.start)
+        .map_err(|e| e.to_diagnostic(None).message)?;
     t[3] += clock.elapsed();
     let mut round = 0;
     let (trajectory, deviation) = loop {
@@ -108,7 +120,7 @@ fn run_once(
     };
     let clock = Instant::now();
     let clearance = collision_stage(&program, r.target(), &plan, &path, &trajectory)
-        .map_err(|d| d[0].message.clone())?;
+        .map_err(|(d, _)| d[0].message.clone())?;
     t[6] = clock.elapsed();
     let clock = Instant::now();
     let text = emit_stage(
@@ -165,7 +177,7 @@ fn main() {
             cases.push(("generated 200 tasks", big.as_str()));
         }
         for (name, source) in cases {
-            let mut per_stage: Vec<Vec<Duration>> = vec![Vec::new(); 8];
+            let mut per_stage: Vec<Vec<Duration>> = vec![Vec::new(); 9];
             let mut totals = Vec::new();
             let mut bytes = 0;
             let n = if name.starts_with("generated") {
@@ -178,7 +190,7 @@ fn main() {
                 match run_once(source, &library, &mut r) {
                     Ok((t, b)) => {
                         bytes = b;
-                        totals.push(t.iter().sum());
+                        totals.push(t[0] + t[1] + t[2] + t[8] + t[7]);
                         for (k, d) in t.iter().enumerate() {
                             per_stage[k].push(*d);
                         }

@@ -6,8 +6,13 @@
 //!
 //! The pose of the hand is always the pose of its **tool frame** in the world, `world_from_tool`
 //! (metres, world frame z up). Tool +z is the approach direction, pointing from the hand into what
-//! it grasps; tool +x is the direction across which the fingers close; the origin is the grasp
+//! it grasps; tool +x is the wrap axis (the axis of an enveloped cylinder); the origin is the grasp
 //! point (see `expand::grasp_frame`).
+//!
+//! The plan fixes each grasp up to its roll about the approach line: `grasps` lists, per grasp,
+//! the rolls about tool +z a robot may use (the target's symmetries first).
+//! into the one a robot executes with one of them per grasp; retargeting chooses (see
+//! `cli::compile::lower`), and the hand plan printed by `--emit hand-plan` is the unrolled one.
 
 use std::fmt::Write as _;
 
@@ -42,6 +47,30 @@ pub struct HandPlan {
     /// Demonstrated arm pose of the first task, for the first IK solve.
     pub initial_hint: InitialHint,
     pub segments: Vec<Segment>,
+    /// The grasps in program order, each with the rolls that leave it the same grasp.
+    pub grasps: Vec<GraspRolls>,
+}
+
+/// One grasp's freedom about its approach axis.
+///
+/// A roll `θ` of grasp `g` turns every tool pose from segment `first` (the approach) up to the
+/// next grasp's transit or approach by `Rz(θ)` about tool +z: `world_from_tool · Rz(θ)`. Positions
+/// do not change, the held object's `tool_from_object` becomes `Rz(−θ) · tool_from_object`, so
+/// the object moves exactly as before. A transit into the next grasp turns from this grasp's roll
+/// to the next one's.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GraspRolls {
+    /// The task of the grasp.
+    pub origin: TaskOrigin,
+    /// The approach segment.
+    pub first: usize,
+    /// The transit segment that brings the hand to this grasp's pre-pose, if there is one.
+    pub transit: Option<usize>,
+    /// Rolls (rad) in the order to try them; `angles[0] == 0.0`.
+    pub angles: Vec<f64>,
+    /// How many of `angles`, from the first, give the very same grasp (the target's
+    /// symmetries); the rest turn the hand to another grasp of the same approach and type.
+    pub equivalent: usize,
 }
 
 /// What the demonstration says about the arm at the start (lfo_theory.md §3): used to pick the
@@ -267,6 +296,69 @@ pub fn rotation_about(axis: &Unit<Vec3>, centre: &Vec3, angle: f64) -> Pose {
     Pose::from_parts(Translation3::from(translation), rotation)
 }
 
+impl HandPlan {
+    /// The plan with grasp `g` turned by `rolls[g]` (rad) about its approach axis, as
+    /// [`GraspRolls`] says; missing entries count as 0. `rolled(&[])` is the plan itself.
+    pub fn rolled(&self, rolls: &[f64]) -> HandPlan {
+        let mut plan = self.clone();
+        if rolls.iter().all(|r| *r == 0.0) {
+            return plan;
+        }
+        let roll_of = |g: usize| rolls.get(g).copied().unwrap_or(0.0);
+        // The roll each segment's start and end take.
+        let n = plan.segments.len();
+        let mut at = vec![(0.0, 0.0); n];
+        for (g, grasp) in self.grasps.iter().enumerate() {
+            let end = self
+                .grasps
+                .get(g + 1)
+                .map_or(n, |next| next.transit.unwrap_or(next.first));
+            for slot in at.iter_mut().take(end).skip(grasp.first) {
+                *slot = (roll_of(g), roll_of(g));
+            }
+            if let Some(t) = grasp.transit {
+                let before = if g == 0 { 0.0 } else { roll_of(g - 1) };
+                at[t] = (before, roll_of(g));
+            }
+        }
+        let turn = |pose: &Pose, roll: f64| {
+            if roll == 0.0 {
+                *pose
+            } else {
+                pose * Pose::from_parts(
+                    Translation3::identity(),
+                    Quat::from_axis_angle(&Vec3::z_axis(), roll),
+                )
+            }
+        };
+        for (seg, &(r0, r1)) in plan.segments.iter_mut().zip(&at) {
+            match &mut seg.motion {
+                Motion::Cartesian(m) => {
+                    m.start = turn(&m.start, r0);
+                    m.end = turn(&m.end, r1);
+                    if r0 != r1 && m.orientation == OrientationRule::Keep {
+                        m.orientation = OrientationRule::Slerp;
+                    }
+                }
+                Motion::Posture(p) => p.world_from_tool = turn(&p.world_from_tool, r0),
+                Motion::Guarded(g) => {
+                    g.start = turn(&g.start, r0);
+                    for step in &mut g.steps {
+                        *step = turn(step, r0);
+                    }
+                }
+            }
+            if let Some(h) = &mut seg.holding {
+                h.tool_from_object = turn(&Pose::identity(), -r0) * h.tool_from_object;
+            }
+        }
+        if let Some(first) = plan.segments.first() {
+            plan.initial_pose = first.motion.start();
+        }
+        plan
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Text form: `lfoc compile --emit hand-plan` and the insta snapshots.
 
@@ -302,6 +394,19 @@ impl HandPlan {
                 .map_or("-".to_string(), |p| vec_text(&p)),
         );
         let _ = writeln!(out, "  pose {}", pose_text(&self.initial_pose));
+        for grasp in &self.grasps {
+            let angles: Vec<String> = grasp.angles.iter().map(|a| num(*a)).collect();
+            let _ = writeln!(
+                out,
+                "grasp task {} line {} approach=seg {} transit={} rolls=[{}] equivalent={}",
+                grasp.origin.index,
+                grasp.origin.line,
+                grasp.first,
+                grasp.transit.map_or("-".to_string(), |t| format!("seg {t}")),
+                angles.join(", "),
+                grasp.equivalent
+            );
+        }
         for (i, seg) in self.segments.iter().enumerate() {
             segment_text(&mut out, i, seg);
         }

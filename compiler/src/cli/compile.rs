@@ -135,6 +135,9 @@ pub struct Output {
     pub deviation: (f64, f64),
     /// The smallest clearance per segment; `None` with `--emit hand-plan`.
     pub clearance: Option<ClearanceReport>,
+    /// The grasp rolls and first configuration the target was lowered with (`Choice::default()`
+    /// with `--emit hand-plan`).
+    pub choice: Choice,
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -161,7 +164,8 @@ pub fn compile(
     }
 }
 
-/// A checked program to the output text: expand → retarget → time → collision check → emit.
+/// A checked program to the output text: expand → choose (retarget → time → collision check,
+/// per candidate) → emit.
 pub fn lower(
     program: &checked::Program,
     retargeter: &mut Retargeter,
@@ -176,27 +180,190 @@ pub fn lower(
             trajectory: None,
             deviation: (0.0, 0.0),
             clearance: None,
+            choice: Choice::default(),
         });
     }
-    let (path, trajectory, deviation) = retarget_and_time(program, retargeter, &plan)?;
-    let clearance = collision_stage(program, retargeter.target(), &plan, &path, &trajectory)?;
+    let lowered = choose(program, retargeter, &plan)?;
     let text = emit_stage(
         retargeter.target(),
-        &plan,
-        &path,
-        &trajectory,
-        deviation,
-        &clearance,
+        &lowered.plan,
+        &lowered.path,
+        &lowered.trajectory,
+        lowered.deviation,
+        &lowered.clearance,
         options,
     );
     Ok(Output {
         text,
-        plan,
-        path: Some(path),
-        trajectory: Some(trajectory),
-        deviation,
-        clearance: Some(clearance),
+        plan: lowered.plan,
+        path: Some(lowered.path),
+        trajectory: Some(lowered.trajectory),
+        deviation: lowered.deviation,
+        clearance: Some(lowered.clearance),
+        choice: lowered.choice,
     })
+}
+
+/// What the hand plan leaves to each robot: the roll of every grasp among its equivalent ones
+/// (`plan::GraspRolls`, by index) and the first configuration (`Retargeter::retarget_from`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Choice {
+    /// Index into `plan.grasps[g].angles` per grasp.
+    pub rolls: Vec<usize>,
+    pub start: usize,
+}
+
+impl Choice {
+    /// The roll angles (rad) this choice gives the grasps of `plan`.
+    pub fn angles(&self, plan: &HandPlan) -> Vec<f64> {
+        plan.grasps
+            .iter()
+            .zip(&self.rolls)
+            .map(|(g, &k)| g.angles[k])
+            .collect()
+    }
+}
+
+/// Other first configurations tried after the rule's own (`Retargeter::retarget_from`).
+pub const START_VARIANTS: usize = 2;
+/// Most candidates `choose` lowers before it gives up.
+pub const MAX_ATTEMPTS: usize = 48;
+
+/// One plan lowered onto one robot.
+pub struct Chosen {
+    /// The plan the robot executes: the hand plan with the chosen grasp rolls.
+    pub plan: HandPlan,
+    pub choice: Choice,
+    /// Candidates lowered, the successful one included.
+    pub attempts: usize,
+    pub path: JointPath,
+    pub trajectory: Trajectory,
+    pub deviation: (f64, f64),
+    pub clearance: ClearanceReport,
+}
+
+/// Why one candidate failed: its diagnostics and the first plan segment at fault.
+struct Failure {
+    diagnostics: Vec<Diagnostic>,
+    segment: usize,
+}
+
+/// Lower `plan` with the first choice that is reachable, within the deviation bounds and
+/// collision-free.
+///
+/// The hand plan fixes every grasp up to its target's symmetry about the approach line and
+/// leaves the arm's first configuration to the robot. The search walks those choices like an
+/// odometer, most significant digit first: the start variant, then grasp 0's roll, grasp 1's, …
+/// A candidate that fails at segment `f` blames the grasp whose segments hold `f` (a transit
+/// belongs to the grasp it leads to) and advances that grasp's roll, resetting the later ones;
+/// a grasp out of rolls carries into the one before it, and grasp 0 into the start variant.
+/// The first candidate is the plan's own rule with start 0, so a program that lowers as written
+/// lowers exactly as before. When all candidates fail (or `MAX_ATTEMPTS` are spent), the error
+/// is the first candidate's, with a note of how many others were tried.
+pub fn choose(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+) -> Result<Chosen, Vec<Diagnostic>> {
+    let counts: Vec<usize> = plan.grasps.iter().map(|g| g.angles.len().max(1)).collect();
+    let mut choice = Choice {
+        rolls: vec![0; counts.len()],
+        start: 0,
+    };
+    let mut first_failure: Option<Failure> = None;
+    let mut attempts = 0;
+    loop {
+        attempts += 1;
+        let rolled = plan.rolled(&choice.angles(plan));
+        match attempt(program, retargeter, &rolled, choice.start) {
+            Ok((path, trajectory, deviation, clearance)) => {
+                return Ok(Chosen {
+                    plan: rolled,
+                    choice,
+                    attempts,
+                    path,
+                    trajectory,
+                    deviation,
+                    clearance,
+                })
+            }
+            Err(failure) => {
+                let blamed = blamed_grasp(plan, failure.segment);
+                first_failure.get_or_insert(failure);
+                if attempts >= MAX_ATTEMPTS || !advance(&mut choice, &counts, blamed) {
+                    break;
+                }
+            }
+        }
+    }
+    let mut diagnostics = first_failure.map_or_else(Vec::new, |f| f.diagnostics);
+    if attempts > 1 {
+        if let Some(d) = diagnostics.first_mut() {
+            d.notes.push(format!(
+                "lfoc also tried {} other choices of grasp roll about the approach axis and of \
+                 the arm's first configuration on {}; none was reachable and collision-free",
+                attempts - 1,
+                retargeter.target().name
+            ));
+        }
+    }
+    Err(diagnostics)
+}
+
+/// The grasp whose segments hold segment `f` (a transit counts for the grasp it leads to), or
+/// `None` before the first grasp.
+fn blamed_grasp(plan: &HandPlan, f: usize) -> Option<usize> {
+    plan.grasps
+        .iter()
+        .rposition(|g| g.transit.unwrap_or(g.first) <= f)
+}
+
+/// Advance the odometer at digit `blamed` (see [`choose`]); false when every choice is spent.
+fn advance(choice: &mut Choice, counts: &[usize], blamed: Option<usize>) -> bool {
+    let mut digit = blamed;
+    loop {
+        match digit {
+            Some(g) => {
+                for later in &mut choice.rolls[g + 1..] {
+                    *later = 0;
+                }
+                if choice.rolls[g] + 1 < counts[g] {
+                    choice.rolls[g] += 1;
+                    return true;
+                }
+                choice.rolls[g] = 0;
+                digit = g.checked_sub(1);
+                if digit.is_none() {
+                    break;
+                }
+            }
+            None => break,
+        }
+    }
+    for roll in &mut choice.rolls {
+        *roll = 0;
+    }
+    if choice.start + 1 <= START_VARIANTS {
+        choice.start += 1;
+        return true;
+    }
+    false
+}
+
+/// Lower one candidate: retarget from start variant `start`, time, refine, check collisions.
+fn attempt(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    start: usize,
+) -> Result<(JointPath, Trajectory, (f64, f64), ClearanceReport), Failure> {
+    let (path, trajectory, deviation) = refine_and_time(program, retargeter, plan, start)?;
+    let clearance = collision_stage(program, retargeter.target(), plan, &path, &trajectory)
+        .map_err(|(diagnostics, segment)| Failure {
+            diagnostics,
+            segment,
+        })?;
+    Ok((path, trajectory, deviation, clearance))
 }
 
 /// The hand's posture names as expansion needs them, from the target's hand file.
@@ -342,10 +509,30 @@ pub fn retarget_and_time(
     retargeter: &mut Retargeter,
     plan: &HandPlan,
 ) -> Result<(JointPath, Trajectory, (f64, f64)), Vec<Diagnostic>> {
-    let mut path = retarget_stage(program, retargeter, plan)?;
+    refine_and_time(program, retargeter, plan, 0).map_err(|f| f.diagnostics)
+}
+
+fn refine_and_time(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    start: usize,
+) -> Result<(JointPath, Trajectory, (f64, f64)), Failure> {
+    let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
+        segment: e.segment,
+        diagnostics: vec![e.to_diagnostic(parameter_help(program, &e, &retargeter.target().name))],
+    };
+    let mut path = retargeter
+        .retarget_from(plan, start)
+        .map_err(|e| retarget_failure(e, retargeter))?;
     let mut round = 0;
     loop {
-        let trajectory = time_stage(retargeter.target(), plan, &path)?;
+        let trajectory = time_stage(retargeter.target(), plan, &path).map_err(|diagnostics| {
+            Failure {
+                diagnostics,
+                segment: 0,
+            }
+        })?;
         let deviations = interval_deviations(retargeter, plan, &path, &trajectory);
         let worst = deviations
             .iter()
@@ -360,20 +547,23 @@ pub fn retarget_and_time(
         }
         if round == MAX_REFINEMENTS {
             let k = over[0];
-            let seg = &plan.segments[path.points[k + 1].segment];
-            return Err(vec![Diagnostic::error(
-                "lfoc::retarget::deviation",
-                format!(
-                    "{} ({} step): the timed motion leaves the Cartesian path by {:.4} m and {:.2}° (bounds {} m, {:.1}°) after {MAX_REFINEMENTS} refinements",
-                    seg.task_kind, seg.step, worst.0, worst.1.to_degrees(), MAX_DEVIATION_POSITION, MAX_DEVIATION_ORIENTATION.to_degrees()
-                ),
-            )
-            .with_label(seg.origin.span, "in this task")]);
+            let segment = path.points[k + 1].segment;
+            let seg = &plan.segments[segment];
+            return Err(Failure {
+                segment,
+                diagnostics: vec![Diagnostic::error(
+                    "lfoc::retarget::deviation",
+                    format!(
+                        "{} ({} step): the timed motion leaves the Cartesian path by {:.4} m and {:.2}° (bounds {} m, {:.1}°) after {MAX_REFINEMENTS} refinements",
+                        seg.task_kind, seg.step, worst.0, worst.1.to_degrees(), MAX_DEVIATION_POSITION, MAX_DEVIATION_ORIENTATION.to_degrees()
+                    ),
+                )
+                .with_label(seg.origin.span, "in this task")],
+            });
         }
-        path = retargeter.refine(plan, &path, &over).map_err(|e| {
-            let help = parameter_help(program, &e, &retargeter.target().name);
-            vec![e.to_diagnostic(help)]
-        })?;
+        path = retargeter
+            .refine(plan, &path, &over)
+            .map_err(|e| retarget_failure(e, retargeter))?;
         round += 1;
     }
 }
@@ -437,9 +627,9 @@ pub fn collision_stage(
     plan: &HandPlan,
     path: &JointPath,
     trajectory: &Trajectory,
-) -> Result<ClearanceReport, Vec<Diagnostic>> {
+) -> Result<ClearanceReport, (Vec<Diagnostic>, usize)> {
     let world = CollisionWorld::new(&program.scene)
-        .map_err(|e| CollisionError::Scene(e).to_diagnostics())?;
+        .map_err(|e| (CollisionError::Scene(e).to_diagnostics(), 0))?;
     let waypoint_segments: Vec<usize> = path.points.iter().map(|p| p.segment).collect();
     let ends = segment_end_times(
         plan.segments.len(),
@@ -448,13 +638,20 @@ pub fn collision_stage(
     );
     let timeline = Timeline::from_plan(program, plan, &ends, &world).map_err(|e| {
         // The plan and the trajectory come from the same program: this is a compiler bug.
-        vec![Diagnostic::error(
+        let d = Diagnostic::error(
             "lfoc::collision::timeline",
             format!("cannot build the collision timeline: {e}"),
-        )]
+        );
+        (vec![d], 0)
     })?;
     let arm = arm_trajectory(trajectory, path.arm_dof);
-    collision::check(&world, target, &arm, &timeline).map_err(|e| e.to_diagnostics())
+    collision::check(&world, target, &arm, &timeline).map_err(|e| {
+        let segment = match &e {
+            CollisionError::Collisions(list) => list.iter().map(|c| c.segment).min().unwrap_or(0),
+            _ => 0,
+        };
+        (e.to_diagnostics(), segment)
+    })
 }
 
 /// The trajectory of the first `dof` joints (the arm chain): the collision model places the

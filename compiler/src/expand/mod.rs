@@ -67,6 +67,7 @@ pub fn expand(
         posture: hand.open.clone(),
         holding: None,
         released: None,
+        grasps: Vec::new(),
     };
     let mut segments: Vec<Segment> = Vec::new();
     for task in &program.tasks {
@@ -113,6 +114,7 @@ pub fn expand(
             start: first.and_then(|t| t.start),
         },
         segments,
+        grasps: state.grasps,
     })
 }
 

@@ -7,13 +7,13 @@ use crate::checked::{
     Articulated, FixtureJoint, GraspType, Grasped, Program, SurfaceId, Task, Value, WorldState,
 };
 use crate::geometry::{is_finite3, Pose, Translation3, Unit, Vec3};
-use crate::plan::{
+use crate::plan::{GraspRolls, 
     rotation_about, CartesianMotion, GuardedMotion, Holding, Motion, OrientationRule, Path,
     PostureChange, Segment, StopCondition,
 };
 
 use super::error::ExpandErrorKind as Kind;
-use super::grasp_frame::{grasp_pose, GraspTarget};
+use super::grasp_frame::{grasp_pose, grasp_rolls, GraspTarget};
 use super::hand::HandSpec;
 use super::skills::{Arg, GraspTypeName, ParamRef, PostureName, Primitive, StopName};
 
@@ -31,6 +31,8 @@ pub(crate) struct HandState {
     pub holding: Option<Holding>,
     /// What the hand just let go of: the next motion starts touching it.
     pub released: Option<Grasped>,
+    /// The grasps approached so far, with their equivalent rolls.
+    pub grasps: Vec<GraspRolls>,
 }
 
 /// One primitive of one task's skill, with what it may read.
@@ -153,14 +155,24 @@ impl Step<'_> {
             grasp_type,
             self.hand.precision_depth,
         );
+        let (angles, equivalent) = grasp_rolls(&approach, grasp_target);
         let pre = translated(&grasp, &(-approach.into_inner() * back));
+        let mut transit = None;
         match state.pose {
             None => state.pose = Some(pre),
             Some(current) if !same_pose(&current, &pre) => {
+                transit = Some(out.len());
                 self.emit(state, out, "transit", line(current, pre), None);
             }
             Some(_) => {}
         }
+        state.grasps.push(GraspRolls {
+            origin: self.task.origin,
+            first: out.len(),
+            transit,
+            angles,
+            equivalent,
+        });
         self.emit(state, out, "approach", line(pre, grasp), Some(target));
         Ok(())
     }

@@ -78,6 +78,28 @@ const LABAN_BOX_RESTARTS: usize = 8;
 /// branch, which the step bound rejects, so many are useless.
 const PATH_RESTARTS: usize = 20;
 
+/// The `k`-th seed (k ≥ 1) of the other first configurations: joint `j` at the fraction
+/// `frac(0.5 + k·α_j)` of its range (`inner`; ±π for continuous joints), with `α_j` the
+/// fractional parts of the square roots of the primes (a Weyl sequence: deterministic, and its
+/// points spread over the whole box).
+pub fn start_seed(inner: &[(f64, f64)], k: usize) -> Vec<f64> {
+    const PRIMES: [f64; 12] = [2., 3., 5., 7., 11., 13., 17., 19., 23., 29., 31., 37.];
+    inner
+        .iter()
+        .enumerate()
+        .map(|(j, &(lo, hi))| {
+            let (lo, hi) = if lo.is_finite() && hi.is_finite() {
+                (lo, hi)
+            } else {
+                (-std::f64::consts::PI, std::f64::consts::PI)
+            };
+            let alpha = PRIMES[j % PRIMES.len()].sqrt().fract();
+            let f = (0.5 + k as f64 * alpha).fract();
+            lo + f * (hi - lo)
+        })
+        .collect()
+}
+
 /// Retarget `plan` onto `target` (prepares a [`Retargeter`]; reuse one for many plans).
 pub fn retarget(plan: &HandPlan, target: &Target) -> Result<JointPath, RetargetError> {
     Retargeter::new(target.clone())?.retarget(plan)
@@ -154,6 +176,18 @@ impl Retargeter {
     }
 
     pub fn retarget(&mut self, plan: &HandPlan) -> Result<JointPath, RetargetError> {
+        self.retarget_from(plan, 0)
+    }
+
+    /// [`Retargeter::retarget`] from another first configuration: `start = 0` is the rule of
+    /// step 1 of the module doc; `start = k > 0` solves the first pose from the `k`-th point of
+    /// a fixed low-discrepancy sequence over the joint ranges ([`start_seed`]), which lands on
+    /// another IK branch when there is one. Deterministic for each `k`.
+    pub fn retarget_from(
+        &mut self,
+        plan: &HandPlan,
+        start: usize,
+    ) -> Result<JointPath, RetargetError> {
         let hand = self.target.hand.clone();
         if plan.hand_model != hand.name {
             return Err(whole_plan(
@@ -166,7 +200,7 @@ impl Retargeter {
         }
         let dof = self.chain.dof();
         let fingers = self.posture(plan, &plan.initial_posture, 0)?;
-        let (q0, laban_respected) = self.first_configuration(plan)?;
+        let (q0, laban_respected) = self.first_configuration(plan, start)?;
         let mut joint_names: Vec<String> = self
             .chain
             .joint_names()
@@ -297,7 +331,11 @@ impl Retargeter {
 
     /// The first arm configuration (step 1 of the module doc) and whether it honours the
     /// demonstration's Labanotation.
-    fn first_configuration(&mut self, plan: &HandPlan) -> Result<(Vec<f64>, bool), RetargetError> {
+    fn first_configuration(
+        &mut self,
+        plan: &HandPlan,
+        start: usize,
+    ) -> Result<(Vec<f64>, bool), RetargetError> {
         let base_from_tool = self.base_from_world * plan.initial_pose;
         let mid = mid_range(&self.chain);
         let fail = |e: IkError, plan: &HandPlan| -> RetargetError {
@@ -310,6 +348,21 @@ impl Retargeter {
                 kind: Box::new(unreachable_kind(e, &plan.initial_pose, 0.0, None)),
             }
         };
+        if start > 0 {
+            let seed = start_seed(&self.inner, start);
+            let mut request = IkRequest::new(base_from_tool, &seed);
+            request.ranges = Some(&self.inner);
+            return match self.solver.solve(&request) {
+                Ok(solution) => {
+                    let kept = plan.initial_hint.laban.is_some_and(|hint| {
+                        let cell = (to_symbol(hint.upper_arm), to_symbol(hint.forearm));
+                        self.target.arm.classify(&self.target.chain, &solution.q) == Some(cell)
+                    });
+                    Ok((solution.q, kept))
+                }
+                Err(e) => Err(fail(e, plan)),
+            };
+        }
         if let Some(hint) = plan.initial_hint.laban {
             self.prepare_laban();
             let cell = (to_symbol(hint.upper_arm), to_symbol(hint.forearm));
