@@ -18,8 +18,8 @@ use std::time::{Duration, Instant};
 
 use lfoc::check;
 use lfoc::cli::compile::{
-    choose, collision_stage, emit_stage, expand_stage, interval_deviations, time_stage,
-    Options, MAX_REFINEMENTS,
+    choose, collision_stage, emit_stage, expand_stage, interval_deviations, time_stage, Options,
+    MAX_REFINEMENTS,
 };
 use lfoc::library::Library;
 use lfoc::retarget::{Retargeter, MAX_DEVIATION_ORIENTATION, MAX_DEVIATION_POSITION};

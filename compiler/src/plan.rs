@@ -47,8 +47,11 @@ pub struct HandPlan {
     /// Demonstrated arm pose of the first task, for the first IK solve.
     pub initial_hint: InitialHint,
     pub segments: Vec<Segment>,
-    /// The grasps in program order, each with the rolls that leave it the same grasp.
+    /// The grasps in program order, each with the rolls a robot may use.
     pub grasps: Vec<GraspRolls>,
+    /// The roll (rad) applied to each grasp by [`HandPlan::rolled`]; empty in the hand plan
+    /// itself (all 0).
+    pub applied_rolls: Vec<f64>,
 }
 
 /// One grasp's freedom about its approach axis.
@@ -304,6 +307,9 @@ impl HandPlan {
         if rolls.iter().all(|r| *r == 0.0) {
             return plan;
         }
+        plan.applied_rolls = (0..self.grasps.len())
+            .map(|g| rolls.get(g).copied().unwrap_or(0.0))
+            .collect();
         let roll_of = |g: usize| rolls.get(g).copied().unwrap_or(0.0);
         // The roll each segment's start and end take.
         let n = plan.segments.len();
@@ -402,7 +408,9 @@ impl HandPlan {
                 grasp.origin.index,
                 grasp.origin.line,
                 grasp.first,
-                grasp.transit.map_or("-".to_string(), |t| format!("seg {t}")),
+                grasp
+                    .transit
+                    .map_or("-".to_string(), |t| format!("seg {t}")),
                 angles.join(", "),
                 grasp.equivalent
             );
@@ -606,6 +614,8 @@ pub fn pose_text(pose: &Pose) -> String {
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointPath {
     pub target: String,
+    /// The first configuration's variant (`Retargeter::retarget_from`; 0 = the rule's own).
+    pub start: usize,
     pub joint_names: Vec<String>,
     pub arm_dof: usize,
     pub points: Vec<JointPoint>,

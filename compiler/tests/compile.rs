@@ -17,10 +17,8 @@ use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
 
-use lfoc::checked::{
-    GraspType, Grasped, Laban, LabanDirection, ObjectId, Scene, Shape, Surface, SurfaceId, Value,
-};
-use lfoc::geometry::{Unit, Vec3};
+use lfoc::checked::{GraspType, Grasped, Laban, LabanDirection, ObjectId, Scene, Shape, Value};
+use lfoc::geometry::Vec3;
 use programs::{dir, hold, let_go, object, points, set_position, table, Builder};
 
 /// `examples/place_on_plate.lfo` as the checker makes it.
@@ -117,101 +115,32 @@ fn place_on_plate_with(offset: [f64; 3], lift: [f64; 3], distance: f64) -> Progr
 }
 
 /// `examples/shelf.lfo` as the checker makes it: the board's top (z 0.185) is the surface.
-/// The example's last via point is at z 0.24, 1 cm above the landing (z 0.23): too short for
-/// the 2 cm guarded place (`a_guarded_place_too_short_is_an_expansion_diagnostic`). Here it is
-/// 3 cm above.
+/// examples/shelf.lfo as the checker makes it.
 fn shelf() -> Program {
-    shelf_with(0.26)
+    shelf_with(0.30)
 }
 
-/// The shelf with the last via point at height `last_z`.
+/// examples/shelf.lfo with the last via point at height `last_z` (the example has 0.30, 5.5 cm
+/// above the landing at z 0.245), parsed and checked.
 fn shelf_with(last_z: f64) -> Program {
-    let scene = Scene {
-        surfaces: vec![
-            table(),
-            Surface {
-                name: "shelf".to_string(),
-                normal: Unit::new_normalize(Vec3::z()),
-                offset: 0.185,
-            },
-        ],
-        objects: vec![object(
-            "cup",
-            Shape::Cylinder {
-                radius: 0.035,
-                height: 0.09,
-            },
-            [0.06, -0.15, 0.045],
-        )],
-        ..Scene::default()
-    };
-    let cup = Some(Grasped::Object(ObjectId(0)));
-    let bring = |b: Builder, p: [f64; 3]| {
-        b.task("ptg12", vec![("points", points(&[p]))], cup, move |w| {
-            set_position(w, 0, p)
-        })
-    };
-    let b = Builder::new(scene)
-        .task(
-            "grasp",
-            vec![
-                ("object", Value::Object(Grasped::Object(ObjectId(0)))),
-                ("grasp_type", Value::GraspType(GraspType::Passive)),
-                ("approach", dir(1.0, 0.0, 0.0)),
-            ],
-            cup,
-            hold(0, GraspType::Passive),
-        )
-        .task(
-            "ptg11",
-            vec![
-                ("direction", dir(0.0, 0.0, 1.0)),
-                ("distance", Value::Length(0.05)),
-            ],
-            cup,
-            |w| set_position(w, 0, [0.06, -0.15, 0.095]),
-        );
-    let b = bring(b, [0.02, -0.15, 0.26]);
-    let b = bring(b, [0.06, -0.02, 0.26]);
-    let b = bring(b, [0.09, 0.08, last_z]);
-    let mut program = b
-        .task(
-            "ptg13",
-            vec![
-                ("surface", Value::Surface(SurfaceId(1))),
-                ("axis", dir(0.0, 0.0, 1.0)),
-            ],
-            cup,
-            |w| set_position(w, 0, [0.09, 0.08, 0.23]),
-        )
-        .task(
-            "release",
-            vec![("depart", dir(-1.0, 0.0, 0.0))],
-            cup,
-            let_go,
-        )
-        .build();
-    for t in &mut program.tasks {
-        if t.kind == "ptg12" {
-            t.spelling = "stg12".to_string();
-        }
-    }
-    let forward = LabanDirection::Cell {
-        azimuth: 0,
-        level: 0,
-    };
-    program.tasks[0].laban = Some(Laban {
-        upper_arm: LabanDirection::Cell {
-            azimuth: 7,
-            level: -1,
-        },
-        forearm: forward,
-    });
-    program.tasks[4].laban = Some(Laban {
-        upper_arm: forward,
-        forearm: forward,
-    });
-    program
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/shelf.lfo"
+    ))
+    .unwrap();
+    let last = "stg12 via [(0.09, 0.08, 0.3)]";
+    assert!(source.contains(last), "the example's last via point moved");
+    let source = source.replace(last, &format!("stg12 via [(0.09, 0.08, {last_z})]"));
+    let library = Library::standard();
+    let (ast, diagnostics) = lfoc::syntax::parse(&source, &library);
+    assert!(!lfoc::diag::has_errors(&diagnostics), "{diagnostics:?}");
+    let checked = lfoc::check::check(&source, &ast, &library, lfoc::check::Options::default());
+    assert!(
+        !lfoc::diag::has_errors(&checked.diagnostics),
+        "{:?}",
+        checked.diagnostics
+    );
+    checked.program.expect("checks")
 }
 
 fn retargeter(name: &str) -> Retargeter {
@@ -230,58 +159,55 @@ fn lowered(program: &Program, target: &str, format: Format) -> Output {
 }
 
 /// The demonstrations and the robots they compile on collision-free. The shelf on Nextage is
-/// a known shortfall (see `shelf_on_nextage_is_out_of_reach`); the place on Nextage and the
-/// shelf on Fetch are reported collisions (see `known_collisions_are_reported`).
+/// a known shortfall, listed in tests/examples_compile.rs.
 fn cases() -> Vec<(&'static str, Program, &'static str)> {
-    vec![("place_on_plate", place_on_plate(), "fetch")]
-}
-
-/// The bodies named by the collision diagnostics of `errors`, sorted and deduplicated.
-fn colliding(errors: &[lfoc::diag::Diagnostic]) -> Vec<String> {
-    let mut names: Vec<String> = errors
-        .iter()
-        .filter(|d| d.code == "lfoc::collision::contact")
-        .map(|d| d.message.split(" at t = ").next().unwrap_or("").to_string())
-        .collect();
-    names.sort();
-    names.dedup();
-    names
+    vec![
+        ("place_on_plate", place_on_plate(), "fetch"),
+        ("place_on_plate", place_on_plate(), "nextage"),
+        ("shelf", shelf(), "fetch"),
+    ]
 }
 
 #[test]
-fn known_collisions_are_reported() {
-    // Nextage's WAIST box overlaps the first shoulder links by about 1 cm whenever the right arm
-    // reaches forward and down to the table: a defect of the target's collision model (robots/),
-    // not of the program, and reported as such until the model is fixed.
-    let errors = lower(
-        &place_on_plate(),
-        &mut retargeter("nextage"),
-        &Options::default(),
-    )
-    .expect_err("self-collision");
-    let names = colliding(&errors);
-    assert!(names.iter().any(|n| n.contains("\"WAIST\"")), "{errors:#?}");
-    // examples/shelf.lfo on Fetch: the side grasp of the cup brings the forearm up from below
-    // the table top (the grasp frame rule's fingertips-up tie-break, the same cause as
-    // `shelf_on_nextage_is_out_of_reach`): a real collision with the table plane, reported on
-    // the grasp that causes it.
-    let source = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../examples/shelf.lfo"
-    ))
-    .unwrap();
-    let errors =
-        lfoc::cli::compile::compile(&source, &mut retargeter("fetch"), &Options::default())
-            .expect_err("collision");
-    let names = colliding(&errors);
-    assert!(
-        names
-            .iter()
-            .any(|n| n.starts_with("link \"forearm_roll_link\" collides with surface \"table\"")),
-        "{errors:#?}"
+fn the_robot_chooses_the_grasp_roll_and_says_so() {
+    // On Nextage the hand plan's own roll for the top-down grasp of the box is out of reach at
+    // the end of the approach (by 5.6 mm); the search takes the next roll that is reachable and
+    // collision-free, and the output records it.
+    let program = place_on_plate();
+    let mut r = retargeter("nextage");
+    let plan = lfoc::cli::compile::expand_stage(&program, r.target()).unwrap();
+    let chosen = lfoc::cli::compile::choose(&program, &mut r, &plan).expect("collision-free");
+    assert_eq!(plan.grasps.len(), 1);
+    let angles = chosen.choice.angles(&plan);
+    assert_ne!(
+        angles[0], 0.0,
+        "the rule's own roll is out of Nextage's reach"
     );
-    let grasp = source.find("grasp cup").unwrap();
-    assert_eq!(errors[0].primary_span().map(|s| s.start), Some(grasp));
+    assert!(r.retarget(&plan).is_err());
+    // The executed plan is the hand plan turned by the chosen roll about the approach axis:
+    // same positions, orientation turned, the held object moving exactly as in the hand plan.
+    for (a, b) in plan.segments.iter().zip(&chosen.plan.segments) {
+        let (pa, pb) = (a.motion.end(), b.motion.end());
+        assert!((pa.translation.vector - pb.translation.vector).norm() < 1e-12);
+        let turn = pa.rotation.angle_to(&pb.rotation);
+        assert!(
+            (turn - angles[0].abs()).abs() < 1e-9,
+            "{turn} vs {angles:?}"
+        );
+        if let (Some(ha), Some(hb)) = (a.holding, b.holding) {
+            let oa = pa * ha.tool_from_object;
+            let ob = pb * hb.tool_from_object;
+            assert!((oa.translation.vector - ob.translation.vector).norm() < 1e-9);
+            assert!(oa.rotation.angle_to(&ob.rotation) < 1e-9);
+        }
+    }
+    let out = lowered(&program, "nextage", Format::Json);
+    let doc: serde_json::Value = serde_json::from_str(&out.text).unwrap();
+    let grasps = doc["choice"]["grasps"].as_array().expect("choice.grasps");
+    assert_eq!(grasps.len(), 1);
+    let roll = grasps[0]["roll"].as_f64().unwrap();
+    assert!((roll - angles[0]).abs() < 1e-9, "{roll} vs {angles:?}");
+    assert_eq!(grasps[0]["line"], program.tasks[0].origin.line);
 }
 
 fn rounded(x: f64, digits: i32) -> f64 {
@@ -607,7 +533,8 @@ fn an_unreachable_program_names_the_task_and_the_residual() {
 
 #[test]
 fn a_program_beyond_a_joint_limit_names_the_joint() {
-    // Pulling the box 0.3 m back toward Nextage's chest drives RARM_JOINT1 into its limit.
+    // Pulling the box 0.3 m back toward Nextage's chest drives a shoulder joint into its limit
+    // (which one depends on the grasp roll the search ends with).
     let program = place_on_plate_with([0.0; 3], [-1.0, 0.0, 0.0], 0.3);
     let errors =
         lower(&program, &mut retargeter("nextage"), &Options::default()).expect_err("limit");
@@ -615,7 +542,7 @@ fn a_program_beyond_a_joint_limit_names_the_joint() {
     assert_eq!(d.code, "lfoc::retarget::joint-limit");
     assert_eq!(d.primary_span(), Some(program.tasks[1].origin.span));
     assert!(
-        d.message.contains("RARM_JOINT1") && d.message.contains("limits"),
+        d.message.contains("RARM_JOINT") && d.message.contains("limits"),
         "{}",
         d.message
     );
@@ -628,21 +555,9 @@ fn a_program_beyond_a_joint_limit_names_the_joint() {
 }
 
 #[test]
-fn shelf_on_nextage_is_out_of_reach() {
-    // Known shortfall: the side grasp of the cup puts the Shadow hand's fingertips up (the grasp
-    // frame rule's tie-break), so the forearm would have to come from below the table top;
-    // Nextage's shoulder is 0.15 m above it and cannot. The diagnostic says so with numbers.
-    let program = shelf();
-    let errors =
-        lower(&program, &mut retargeter("nextage"), &Options::default()).expect_err("out of reach");
-    assert_eq!(errors[0].code, "lfoc::retarget::unreachable");
-    assert_eq!(errors[0].primary_span(), Some(program.tasks[0].origin.span));
-}
-
-#[test]
 fn a_guarded_place_too_short_is_an_expansion_diagnostic() {
-    // examples/shelf.lfo as written: the last via point is 1 cm above the landing.
-    let program = shelf_with(0.24);
+    // examples/shelf.lfo with its last via point 1 cm above the landing.
+    let program = shelf_with(0.255);
     let errors =
         lower(&program, &mut retargeter("fetch"), &Options::default()).expect_err("too short");
     assert!(

@@ -21,15 +21,18 @@ fn examples() -> Vec<PathBuf> {
     files
 }
 
-/// (target, example) pairs known not to compile yet, each out of the target's reach. Issue 5 is
-/// done when this is empty. The test fails when a pair listed here starts compiling (remove it)
+/// (target, example) pairs known not to compile yet (out of reach, or colliding: `lfoc compile`
+/// checks collisions). Issue 5 is done when this is empty. The test fails when a pair listed here starts compiling (remove it)
 /// and when a pair not listed stops compiling (a regression).
 const KNOWN_UNREACHABLE: &[(&str, &str)] = &[
-    // The grasp-frame rule's roll about the approach axis (fingers up for a side grasp) or
-    // the handle's position puts these out of the 6-DOF arm's reach; see the closing note.
+    // Every grasp roll tried leaves these out of the 6-DOF arm's reach from the manifest's
+    // placement (0.15 m above the table top): the side grasps low on the table (shelf), the
+    // top-down grasp of the flat sponge (wipe), and motions that leave the workspace box toward
+    // the robot (the drawer's pre-grasp at x = -0.15, the door's departure at x = -0.17).
     ("nextage", "door"),
     ("nextage", "drawer"),
     ("nextage", "shelf"),
+    ("nextage", "wipe"),
 ];
 
 #[test]

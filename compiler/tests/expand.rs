@@ -130,11 +130,14 @@ fn place_on_plate_geometry() {
     );
     assert_eq!(plan.initial_pose, seg.start);
     assert_close(tool_z(&seg.end), -Vec3::z(), "tool z = approach");
+    // The 6 × 4 cm box from above wraps along its 6 cm side (world x), the fingers close across
+    // the 4 cm, and the fingertips point toward world +y.
     assert_close(
         seg.end.rotation * Vec3::x(),
-        Vec3::y(),
-        "tool x across the narrow side",
+        -Vec3::x(),
+        "tool x along the long side",
     );
+    assert_close(seg.end.rotation * Vec3::y(), Vec3::y(), "fingertips");
     assert_eq!(seg.orientation, OrientationRule::Keep);
     assert_eq!(
         plan.segments[0].touching,
@@ -257,10 +260,12 @@ fn shelf_geometry() {
     assert_continuous(&plan);
 
     // Approached from the front along +x: tool z = +x; the cup is 8 cm across and 10 cm tall,
-    // so the fingers close horizontally: tool x = +y, and tool y = z × x = +z.
+    // so the wrap axis is vertical: tool x = −z, and tool y = z × x = +y (the fingertips
+    // horizontal, the forearm from the side, not from below).
     let grasp = cartesian(&plan.segments[0]);
     assert_close(tool_z(&grasp.end), Vec3::x(), "tool z");
-    assert_close(grasp.end.rotation * Vec3::x(), Vec3::y(), "tool x");
+    assert_close(grasp.end.rotation * Vec3::x(), -Vec3::z(), "tool x");
+    assert_close(grasp.end.rotation * Vec3::y(), Vec3::y(), "tool y");
     assert_close(
         position(&grasp.end),
         Vec3::new(0.45, 0.0, 0.46),
@@ -743,7 +748,8 @@ steps = [{ primitive = "translate", direction = { param = "d" }, distance = 0.1,
 fn grasp_frame_rule() {
     use lfoc::expand::grasp_frame::{grasp_pose, ray_extent, GraspTarget};
     let down = Unit::new_normalize(-Vec3::z());
-    // A cylinder seen from above closes along world x whatever its yaw.
+    // A cylinder seen from above: its x and y axes tie, so it wraps along the one nearer world
+    // y, horizontal, signed so the fingertips point toward world +y (+x when along world x).
     let cylinder = Shape::Cylinder {
         radius: 0.04,
         height: 0.1,
@@ -758,7 +764,15 @@ fn grasp_frame_rule() {
             world_from_object: &world_from_object,
         };
         let p = grasp_pose(&down, target, GraspType::Passive, 0.015);
-        assert_close(p.rotation * Vec3::x(), Vec3::x(), "cylinder closing axis");
+        let (x, y) = (p.rotation * Vec3::x(), p.rotation * Vec3::y());
+        assert!(
+            x.z.abs() < EPS && x.y.abs() >= x.x.abs() - EPS,
+            "wrap axis {x:?}"
+        );
+        assert!(
+            y.y > -EPS && (y.y.abs() > EPS || y.x > 0.0),
+            "fingertips {y:?}"
+        );
         assert_close(tool_z(&p), -Vec3::z(), "approach");
         // Precision: 1.5 cm below the top face; hook: on the top face.
         let q = grasp_pose(&down, target, GraspType::Active, 0.015);
@@ -770,7 +784,8 @@ fn grasp_frame_rule() {
         let r = grasp_pose(&down, target, GraspType::Lazy, 0.015);
         assert_close(position(&r), Vec3::new(0.1, 0.2, 0.10), "hook");
     }
-    // A yawed box from above closes across its narrow side, pointed toward world +x.
+    // A yawed box from above wraps along its long side (the fingers close across the narrow
+    // one), signed so that the fingertips point toward world +y.
     let the_box = Shape::Box {
         size: Vec3::new(0.06, 0.04, 0.10),
     };
@@ -785,8 +800,55 @@ fn grasp_frame_rule() {
         GraspType::Passive,
         0.015,
     );
+    let long = world_from_object.rotation * Vec3::x(); // (cos 0.4, sin 0.4, 0)
     let narrow = world_from_object.rotation * Vec3::y(); // (−sin 0.4, cos 0.4, 0)
-    assert_close(p.rotation * Vec3::x(), -narrow, "toward +x");
+    assert_close(p.rotation * Vec3::x(), -long, "wrap axis");
+    assert_close(p.rotation * Vec3::y(), narrow, "fingertips toward +y");
+    // An upright cylinder taller than wide, approached from the side (the shelf's cup): the wrap
+    // axis is vertical, the forearm comes from the side, never from below.
+    let cup = Shape::Cylinder {
+        radius: 0.035,
+        height: 0.09,
+    };
+    let upright = pose(Vec3::new(0.06, -0.15, 0.045), Quat::identity());
+    let side = Unit::new_normalize(Vec3::x());
+    let p = grasp_pose(
+        &side,
+        GraspTarget::Object {
+            shape: &cup,
+            world_from_object: &upright,
+        },
+        GraspType::Passive,
+        0.015,
+    );
+    assert_close(p.rotation * Vec3::x(), -Vec3::z(), "side wrap axis");
+    assert_close(p.rotation * Vec3::y(), Vec3::y(), "side fingertips");
+    // A flat box (10 × 8 × 2 cm) from the side: the wrap axis is horizontal, so the fingertips
+    // point down and the forearm comes from above.
+    let flat = Shape::Box {
+        size: Vec3::new(0.10, 0.08, 0.02),
+    };
+    let p = grasp_pose(
+        &side,
+        GraspTarget::Object {
+            shape: &flat,
+            world_from_object: &upright,
+        },
+        GraspType::Passive,
+        0.015,
+    );
+    assert_close(p.rotation * Vec3::x(), -Vec3::y(), "flat wrap axis");
+    assert_close(p.rotation * Vec3::y(), -Vec3::z(), "fingertips down");
+    // A handle approached from the side: the fingertips point down.
+    let p = grasp_pose(
+        &side,
+        GraspTarget::Handle {
+            point: Vec3::new(0.1, 0.0, 0.05),
+        },
+        GraspType::Lazy,
+        0.015,
+    );
+    assert_close(p.rotation * Vec3::y(), -Vec3::z(), "handle fingertips down");
     // Every frame is right-handed and orthonormal, even for an oblique approach.
     let oblique = Unit::new_normalize(Vec3::new(1.0, -2.0, -3.0));
     let p = grasp_pose(

@@ -188,7 +188,9 @@ fn the_shelf_plan_with_its_scene_imports_without_holes() {
         keywords,
         ["grasp", "ptg11", "stg12", "stg12", "stg12", "ptg13", "release"]
     );
-    // Every point the importer derived lies in the examples' workspace.
+    // Every point the importer derived lies in the examples' workspace in x and y; in z up to
+    // 0.40 m: the scene's top board is at z 0.27 to leave the Shadow hand room around the juice,
+    // and the carry over it is 3 cm above the juice's landing height (shelf_scene.lfo).
     for task in &imported.program.tasks {
         if let Some(ast::Value::Points(list)) = task.param("points").map(|p| &p.value) {
             for p in &list.points {
@@ -196,7 +198,7 @@ fn the_shelf_plan_with_its_scene_imports_without_holes() {
                 assert!(
                     (-0.10..=0.15).contains(&v.x)
                         && (-0.25..=0.20).contains(&v.y)
-                        && (0.0..=0.35).contains(&v.z),
+                        && (0.0..=0.40).contains(&v.z),
                     "{v:?} outside the workspace"
                 );
             }

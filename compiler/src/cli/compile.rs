@@ -242,10 +242,20 @@ pub struct Chosen {
     pub clearance: ClearanceReport,
 }
 
-/// Why one candidate failed: its diagnostics and the first plan segment at fault.
+/// Why one candidate failed: its diagnostics, the first plan segment at fault, and whether the
+/// motion was found and timed (the failure is a collision).
 struct Failure {
     diagnostics: Vec<Diagnostic>,
     segment: usize,
+    timed: bool,
+}
+
+impl Failure {
+    /// How far the candidate got: a collision is further than any retargeting or timing
+    /// failure (the robot can make that motion), then by segment.
+    fn progress(&self) -> (bool, usize) {
+        (self.timed, self.segment)
+    }
 }
 
 /// Lower `plan` with the first choice that is reachable, within the deviation bounds and
@@ -259,7 +269,9 @@ struct Failure {
 /// a grasp out of rolls carries into the one before it, and grasp 0 into the start variant.
 /// The first candidate is the plan's own rule with start 0, so a program that lowers as written
 /// lowers exactly as before. When all candidates fail (or `MAX_ATTEMPTS` are spent), the error
-/// is the first candidate's, with a note of how many others were tried.
+/// is that of the candidate that got furthest (`Failure::progress`; the first of those on a tie),
+/// with a note of how many candidates were tried: an error in the grasp that no roll repairs is
+/// reported on the grasp, and a joint limit three tasks later is not hidden behind it.
 pub fn choose(
     program: &checked::Program,
     retargeter: &mut Retargeter,
@@ -270,7 +282,7 @@ pub fn choose(
         rolls: vec![0; counts.len()],
         start: 0,
     };
-    let mut first_failure: Option<Failure> = None;
+    let mut furthest: Option<Failure> = None;
     let mut attempts = 0;
     loop {
         attempts += 1;
@@ -289,20 +301,25 @@ pub fn choose(
             }
             Err(failure) => {
                 let blamed = blamed_grasp(plan, failure.segment);
-                first_failure.get_or_insert(failure);
+                if furthest
+                    .as_ref()
+                    .map_or(true, |f| failure.progress() > f.progress())
+                {
+                    furthest = Some(failure);
+                }
                 if attempts >= MAX_ATTEMPTS || !advance(&mut choice, &counts, blamed) {
                     break;
                 }
             }
         }
     }
-    let mut diagnostics = first_failure.map_or_else(Vec::new, |f| f.diagnostics);
+    let mut diagnostics = furthest.map_or_else(Vec::new, |f| f.diagnostics);
     if attempts > 1 {
         if let Some(d) = diagnostics.first_mut() {
             d.notes.push(format!(
-                "lfoc also tried {} other choices of grasp roll about the approach axis and of \
-                 the arm's first configuration on {}; none was reachable and collision-free",
-                attempts - 1,
+                "lfoc tried {attempts} choices of grasp roll about the approach axis and of the \
+                 arm's first configuration on {}; none was reachable and collision-free, and \
+                 this is the one that got furthest",
                 retargeter.target().name
             ));
         }
@@ -321,29 +338,21 @@ fn blamed_grasp(plan: &HandPlan, f: usize) -> Option<usize> {
 /// Advance the odometer at digit `blamed` (see [`choose`]); false when every choice is spent.
 fn advance(choice: &mut Choice, counts: &[usize], blamed: Option<usize>) -> bool {
     let mut digit = blamed;
-    loop {
-        match digit {
-            Some(g) => {
-                for later in &mut choice.rolls[g + 1..] {
-                    *later = 0;
-                }
-                if choice.rolls[g] + 1 < counts[g] {
-                    choice.rolls[g] += 1;
-                    return true;
-                }
-                choice.rolls[g] = 0;
-                digit = g.checked_sub(1);
-                if digit.is_none() {
-                    break;
-                }
-            }
-            None => break,
+    while let Some(g) = digit {
+        for later in &mut choice.rolls[g + 1..] {
+            *later = 0;
         }
+        if choice.rolls[g] + 1 < counts[g] {
+            choice.rolls[g] += 1;
+            return true;
+        }
+        choice.rolls[g] = 0;
+        digit = g.checked_sub(1);
     }
     for roll in &mut choice.rolls {
         *roll = 0;
     }
-    if choice.start + 1 <= START_VARIANTS {
+    if choice.start < START_VARIANTS {
         choice.start += 1;
         return true;
     }
@@ -362,6 +371,7 @@ fn attempt(
         .map_err(|(diagnostics, segment)| Failure {
             diagnostics,
             segment,
+            timed: true,
         })?;
     Ok((path, trajectory, deviation, clearance))
 }
@@ -520,6 +530,7 @@ fn refine_and_time(
 ) -> Result<(JointPath, Trajectory, (f64, f64)), Failure> {
     let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
         segment: e.segment,
+        timed: false,
         diagnostics: vec![e.to_diagnostic(parameter_help(program, &e, &retargeter.target().name))],
     };
     let mut path = retargeter
@@ -527,12 +538,12 @@ fn refine_and_time(
         .map_err(|e| retarget_failure(e, retargeter))?;
     let mut round = 0;
     loop {
-        let trajectory = time_stage(retargeter.target(), plan, &path).map_err(|diagnostics| {
-            Failure {
+        let trajectory =
+            time_stage(retargeter.target(), plan, &path).map_err(|diagnostics| Failure {
                 diagnostics,
                 segment: 0,
-            }
-        })?;
+                timed: false,
+            })?;
         let deviations = interval_deviations(retargeter, plan, &path, &trajectory);
         let worst = deviations
             .iter()
@@ -549,16 +560,29 @@ fn refine_and_time(
             let k = over[0];
             let segment = path.points[k + 1].segment;
             let seg = &plan.segments[segment];
+            let d = deviations.iter().find(|d| d.0 == k).copied();
+            let (position, orientation, beyond) = d.map_or((0.0, 0.0, false), |d| (d.1, d.2, d.3));
+            let within =
+                position <= MAX_DEVIATION_POSITION && orientation <= MAX_DEVIATION_ORIENTATION;
+            let message = if beyond && within {
+                format!(
+                    "{} ({} step): between two path points the timed motion takes an arm joint past its position limit, still after {MAX_REFINEMENTS} refinements",
+                    seg.task_kind, seg.step
+                )
+            } else {
+                format!(
+                    "{} ({} step): the timed motion leaves the Cartesian path by {:.4} m and {:.2}° (bounds {} m, {:.1}°) after {MAX_REFINEMENTS} refinements",
+                    seg.task_kind, seg.step, position, orientation.to_degrees(), MAX_DEVIATION_POSITION, MAX_DEVIATION_ORIENTATION.to_degrees()
+                )
+            };
             return Err(Failure {
                 segment,
-                diagnostics: vec![Diagnostic::error(
-                    "lfoc::retarget::deviation",
-                    format!(
-                        "{} ({} step): the timed motion leaves the Cartesian path by {:.4} m and {:.2}° (bounds {} m, {:.1}°) after {MAX_REFINEMENTS} refinements",
-                        seg.task_kind, seg.step, worst.0, worst.1.to_degrees(), MAX_DEVIATION_POSITION, MAX_DEVIATION_ORIENTATION.to_degrees()
-                    ),
-                )
-                .with_label(seg.origin.span, "in this task")],
+                timed: false,
+                diagnostics: vec![Diagnostic::error("lfoc::retarget::deviation", message)
+                    .with_label(seg.origin.span, "in this task")
+                    .with_help(
+                        "the path passes close to a joint limit or a singularity here; move the task's positions or change its direction",
+                    )],
             });
         }
         path = retargeter

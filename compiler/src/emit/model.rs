@@ -53,7 +53,26 @@ pub struct Document {
     pub hand_postures: Vec<PostureEvent>,
     pub guarded: Vec<GuardedOut>,
     pub clearance: ClearanceOut,
+    pub choice: ChoiceOut,
     pub summary: Summary,
+}
+
+/// What the hand plan left to this robot and what was chosen (`cli::compile::choose`).
+#[derive(Serialize)]
+pub struct ChoiceOut {
+    /// The first configuration's variant: 0 is the rule's own (`Retargeter::retarget_from`).
+    pub start: usize,
+    pub grasps: Vec<GraspChoiceOut>,
+}
+
+#[derive(Serialize)]
+pub struct GraspChoiceOut {
+    pub task: usize,
+    pub line: usize,
+    /// Roll (rad) of the hand about the approach axis, relative to the hand plan's grasp frame.
+    pub roll: f64,
+    /// True when the roll is one of the target's symmetries (the very same grasp).
+    pub equivalent: bool,
 }
 
 /// The collision check's result on a collision-free trajectory.
@@ -292,6 +311,28 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
                 .segments
                 .iter()
                 .map(segment_clearance)
+                .collect(),
+        },
+        choice: ChoiceOut {
+            start: path.start,
+            grasps: plan
+                .grasps
+                .iter()
+                .enumerate()
+                .map(|(g, grasp)| {
+                    let roll = plan.applied_rolls.get(g).copied().unwrap_or(0.0);
+                    let k = grasp
+                        .angles
+                        .iter()
+                        .position(|a| (a - roll).abs() < 1e-12)
+                        .unwrap_or(0);
+                    GraspChoiceOut {
+                        task: grasp.origin.index,
+                        line: grasp.origin.line,
+                        roll: r9(roll),
+                        equivalent: k < grasp.equivalent,
+                    }
+                })
                 .collect(),
         },
         summary: Summary {

@@ -115,6 +115,7 @@ pub fn expand(
         },
         segments,
         grasps: state.grasps,
+        applied_rolls: Vec::new(),
     })
 }
 

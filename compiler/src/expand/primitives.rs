@@ -7,9 +7,9 @@ use crate::checked::{
     Articulated, FixtureJoint, GraspType, Grasped, Program, SurfaceId, Task, Value, WorldState,
 };
 use crate::geometry::{is_finite3, Pose, Translation3, Unit, Vec3};
-use crate::plan::{GraspRolls, 
-    rotation_about, CartesianMotion, GuardedMotion, Holding, Motion, OrientationRule, Path,
-    PostureChange, Segment, StopCondition,
+use crate::plan::{
+    rotation_about, CartesianMotion, GraspRolls, GuardedMotion, Holding, Motion, OrientationRule,
+    Path, PostureChange, Segment, StopCondition,
 };
 
 use super::error::ExpandErrorKind as Kind;

@@ -646,11 +646,13 @@ impl<'a> Walk<'a> {
         let goal = landing + Vec3::z() * CLEARANCE;
         let mut here = obj.clone();
         here.center = p0;
-        // Back out toward the robot (-x) from under anything above the object.
+        // Back out toward the robot (-x) from under anything the object would hit going
+        // straight up: every item over its footprint whose underside is above the object's
+        // bottom (the object may already reach past an upper board's underside once lifted).
         let overhang: Vec<&Item> = items
             .iter()
             .filter(|i| i.is_solid() && i.name != object && Some(&i.name) != support.as_ref())
-            .filter(|i| i.bottom() >= p0.z + obj.half.z - 1e-9 && i.overlaps_xy(&here))
+            .filter(|i| i.bottom() > p0.z - obj.half.z + 1e-9 && i.overlaps_xy(&here))
             .collect();
         let mut points = Vec::new();
         let mut x = p0.x;

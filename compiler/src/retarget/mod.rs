@@ -186,7 +186,7 @@ impl Retargeter {
     pub fn retarget_from(
         &mut self,
         plan: &HandPlan,
-        start: usize,
+        variant: usize,
     ) -> Result<JointPath, RetargetError> {
         let hand = self.target.hand.clone();
         if plan.hand_model != hand.name {
@@ -200,7 +200,7 @@ impl Retargeter {
         }
         let dof = self.chain.dof();
         let fingers = self.posture(plan, &plan.initial_posture, 0)?;
-        let (q0, laban_respected) = self.first_configuration(plan, start)?;
+        let (q0, laban_respected) = self.first_configuration(plan, variant)?;
         let mut joint_names: Vec<String> = self
             .chain
             .joint_names()
@@ -294,6 +294,7 @@ impl Retargeter {
         points[last].stop = true;
         Ok(JointPath {
             target: self.target.name.clone(),
+            start: variant,
             joint_names,
             arm_dof: dof,
             points,
