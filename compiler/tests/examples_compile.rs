@@ -29,7 +29,6 @@ const KNOWN_UNREACHABLE: &[(&str, &str)] = &[
     // the handle's position puts these out of the 6-DOF arm's reach; see the closing note.
     ("nextage", "door"),
     ("nextage", "drawer"),
-    ("nextage", "shelf"),
 ];
 
 #[test]
