@@ -28,7 +28,6 @@ const KNOWN_UNREACHABLE: &[(&str, &str)] = &[
     // The grasp-frame rule's roll about the approach axis (fingers up for a side grasp) or
     // the handle's position puts these out of the 6-DOF arm's reach; see the closing note.
     ("nextage", "door"),
-    ("nextage", "drawer"),
 ];
 
 #[test]
