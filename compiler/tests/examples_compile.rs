@@ -25,14 +25,10 @@ fn examples() -> Vec<PathBuf> {
 /// checks collisions). Issue 5 is done when this is empty. The test fails when a pair listed here starts compiling (remove it)
 /// and when a pair not listed stops compiling (a regression).
 const KNOWN_UNREACHABLE: &[(&str, &str)] = &[
-    // Every grasp roll tried leaves these out of the 6-DOF arm's reach from the manifest's
-    // placement (0.15 m above the table top): the side grasps low on the table (shelf), the
-    // top-down grasp of the flat sponge (wipe), and motions that leave the workspace box toward
-    // the robot (the drawer's pre-grasp at x = -0.15, the door's departure at x = -0.17).
+    // The 60° door opening: the waist column overlaps the upper arm (RARM_JOINT1_Link) by
+    // about 3 cm during the turn, for every grasp roll tried; moving the door within the
+    // workspace box leaves 1.6-1.9 mm of overlap at best (see the closing note of issue 5).
     ("nextage", "door"),
-    ("nextage", "drawer"),
-    ("nextage", "shelf"),
-    ("nextage", "wipe"),
 ];
 
 #[test]
