@@ -158,13 +158,13 @@ fn lowered(program: &Program, target: &str, format: Format) -> Output {
     }
 }
 
-/// The demonstrations and the robots they compile on collision-free. The shelf on Nextage is
-/// a known shortfall, listed in tests/examples_compile.rs.
+/// The two seed demonstrations on both robots, each compiling collision-free.
 fn cases() -> Vec<(&'static str, Program, &'static str)> {
     vec![
         ("place_on_plate", place_on_plate(), "fetch"),
         ("place_on_plate", place_on_plate(), "nextage"),
         ("shelf", shelf(), "fetch"),
+        ("shelf", shelf(), "nextage"),
     ]
 }
 
@@ -533,9 +533,9 @@ fn an_unreachable_program_names_the_task_and_the_residual() {
 
 #[test]
 fn a_program_beyond_a_joint_limit_names_the_joint() {
-    // Pulling the box 0.3 m back toward Nextage's chest drives a shoulder joint into its limit
+    // Pulling the box 0.5 m back toward Nextage's chest drives a shoulder joint into its limit
     // (which one depends on the grasp roll the search ends with).
-    let program = place_on_plate_with([0.0; 3], [-1.0, 0.0, 0.0], 0.3);
+    let program = place_on_plate_with([0.0; 3], [-1.0, 0.0, 0.0], 0.5);
     let errors =
         lower(&program, &mut retargeter("nextage"), &Options::default()).expect_err("limit");
     let d = &errors[0];
