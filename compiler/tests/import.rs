@@ -308,7 +308,7 @@ fn mutated_shelf_plans_import_and_keep_their_steps() {
 }
 
 #[test]
-fn the_shelf_plan_checks_clean_and_compiles_on_fetch() {
+fn the_shelf_plan_checks_clean_and_compiles_on_both_robots() {
     let Some(dir) = external() else { return };
     let library = Library::standard();
     let scene = scene("tests/data/import/shelf_scene.lfo");
@@ -322,22 +322,28 @@ fn the_shelf_plan_checks_clean_and_compiles_on_fetch() {
     let verdict = import::check(&imported, SHELF, &library);
     assert!(verdict.diagnostics.is_empty(), "{:#?}", verdict.diagnostics);
     assert!(verdict.is_clean() && verdict.to_finish);
-    let mut retargeter =
-        Retargeter::new(Target::load(&DiskWorld, "fetch").expect("the bundled fetch target loads"))
-            .expect("fetch's arm chain");
-    let output = compile::compile(
-        &imported.text,
-        &mut retargeter,
-        &compile::Options::default(),
-    )
-    .unwrap_or_else(|d| panic!("{d:#?}"));
-    let trajectory = output.trajectory.expect("a trajectory is emitted");
-    assert!(trajectory.waypoint_times().len() > 1 && trajectory.duration() > 0.0);
-    assert!(trajectory
-        .joint_names()
-        .iter()
-        .any(|j| j == "shoulder_pan_joint"));
-    assert!(output.text.starts_with("{\"format\":\"lfoc.trajectory/1\""));
+    for (target, first_joint) in [("fetch", "shoulder_pan_joint"), ("nextage", "RARM_JOINT0")] {
+        let mut retargeter =
+            Retargeter::new(Target::load(&DiskWorld, target).expect("the bundled target loads"))
+                .expect("the target's arm chain");
+        let output = compile::compile(
+            &imported.text,
+            &mut retargeter,
+            &compile::Options::default(),
+        )
+        .unwrap_or_else(|d| panic!("{target}: {d:#?}"));
+        let trajectory = output.trajectory.expect("a trajectory is emitted");
+        assert!(trajectory.waypoint_times().len() > 1 && trajectory.duration() > 0.0);
+        assert!(trajectory.joint_names().iter().any(|j| j == first_joint));
+        assert!(output.text.starts_with("{\"format\":\"lfoc.trajectory/1\""));
+        // Collision-free: the clearance summary is there and positive.
+        let clearance = output.clearance.expect("checked");
+        let minimum = clearance
+            .minimum()
+            .and_then(|c| c.distance)
+            .expect("a distance");
+        assert!(minimum > 0.0, "{target}: {minimum}");
+    }
 }
 
 /// Import text that must fail, and render the one diagnostic with its source.

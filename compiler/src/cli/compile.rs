@@ -214,6 +214,16 @@ pub struct Choice {
 }
 
 impl Choice {
+    /// `start 0, rolls [45°, 0°]`: the choice in words, for diagnostics.
+    pub fn describe(&self, plan: &HandPlan) -> String {
+        let rolls: Vec<String> = self
+            .angles(plan)
+            .iter()
+            .map(|a| format!("{:.0}°", a.to_degrees()))
+            .collect();
+        format!("start {}, rolls [{}]", self.start, rolls.join(", "))
+    }
+
     /// The roll angles (rad) this choice gives the grasps of `plan`.
     pub fn angles(&self, plan: &HandPlan) -> Vec<f64> {
         plan.grasps
@@ -284,6 +294,8 @@ pub fn choose(
     };
     let mut furthest: Option<Failure> = None;
     let mut attempts = 0;
+    // One line per failed candidate, for the note of the final error.
+    let mut tried: Vec<String> = Vec::new();
     loop {
         attempts += 1;
         let rolled = plan.rolled(&choice.angles(plan));
@@ -301,6 +313,14 @@ pub fn choose(
             }
             Err(failure) => {
                 let blamed = blamed_grasp(plan, failure.segment);
+                tried.push(format!(
+                    "{}: {}",
+                    choice.describe(plan),
+                    failure
+                        .diagnostics
+                        .first()
+                        .map_or("failed", |d| d.message.as_str())
+                ));
                 if furthest
                     .as_ref()
                     .map_or(true, |f| failure.progress() > f.progress())
@@ -322,10 +342,23 @@ pub fn choose(
                  this is the one that got furthest",
                 retargeter.target().name
             ));
+            let shown = tried.len().min(TRIED_SHOWN);
+            let mut list = String::from("candidates tried:");
+            for line in &tried[..shown] {
+                list.push_str("\n  ");
+                list.push_str(line);
+            }
+            if tried.len() > shown {
+                list.push_str(&format!("\n  … and {} more", tried.len() - shown));
+            }
+            d.notes.push(list);
         }
     }
     Err(diagnostics)
 }
+
+/// How many failed candidates the final error lists.
+pub const TRIED_SHOWN: usize = 12;
 
 /// The grasp whose segments hold segment `f` (a transit counts for the grasp it leads to), or
 /// `None` before the first grasp.
