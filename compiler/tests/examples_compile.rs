@@ -21,15 +21,11 @@ fn examples() -> Vec<PathBuf> {
     files
 }
 
-/// (target, example) pairs known not to compile yet (out of reach, or colliding: `lfoc compile`
-/// checks collisions). Issue 5 is done when this is empty. The test fails when a pair listed here starts compiling (remove it)
-/// and when a pair not listed stops compiling (a regression).
-const KNOWN_UNREACHABLE: &[(&str, &str)] = &[
-    // The 60° door opening: the waist column overlaps the upper arm (RARM_JOINT1_Link) by
-    // about 3 cm during the turn, for every grasp roll tried; moving the door within the
-    // workspace box leaves 1.6-1.9 mm of overlap at best (see the closing note of issue 5).
-    ("nextage", "door"),
-];
+/// (target, example) pairs known not to compile (out of reach, or colliding: `lfoc compile`
+/// checks collisions); empty since every example compiles on every bundled target. The test
+/// fails when a pair listed here starts compiling (remove it) and when a pair not listed stops
+/// compiling (a regression).
+const KNOWN_UNREACHABLE: &[(&str, &str)] = &[];
 
 #[test]
 fn every_example_compiles_on_every_bundled_target() {

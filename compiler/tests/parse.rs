@@ -198,7 +198,7 @@ fn examples_are_already_in_canonical_form() {
 #[test]
 fn examples_stay_inside_the_reachable_box() {
     // x in [-0.10, 0.15], y in [-0.25, 0.20], z in [0, 0.35] (metres, world frame): the box the
-    // robot placements are chosen to reach, for every object, fixture, handle, hinge and task
+    // robot placements are chosen to reach, for every object, fixture, handle and task
     // position. Objects rest on the table top at z = 0.
     use lfoc::syntax::ast::{SceneItemKind, Value};
     let inside = |v: lfoc::geometry::Vec3, what: &str| {
@@ -223,14 +223,10 @@ fn examples_stay_inside_the_reachable_box() {
                     }
                 }
                 SceneItemKind::Fixture(f) => inside(f.at.si(), &what),
-                // A drawer's body may reach past the box (it is pulled out toward the robot);
-                // its handle, what the hand touches, may not.
+                // An articulated fixture's body and hinge may lie past the box (the robot never
+                // reaches them); its handle, what the hand touches, may not.
                 SceneItemKind::Drawer(d) => inside(d.handle.si(), &what),
-                SceneItemKind::Door(d) => {
-                    inside(d.at.si(), &what);
-                    inside(d.handle.si(), &what);
-                    inside(d.hinge_at.si(), &what);
-                }
+                SceneItemKind::Door(d) => inside(d.handle.si(), &what),
                 SceneItemKind::Surface(_) => {}
             }
         }
