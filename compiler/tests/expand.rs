@@ -324,8 +324,8 @@ fn shelf_geometry() {
 // ---------------------------------------------------------------------------------------------
 // Two grasp…release blocks: the hand transits from the first departure to the second pre-grasp.
 
-#[test]
-fn second_grasp_transits_from_the_departure() {
+/// place_on_plate, then a precision grasp of the plate (with the box on it) from the side.
+fn two_grasps() -> Program {
     let base = place_on_plate();
     let mut builder = Builder::new(base.scene.clone());
     for t in &base.tasks {
@@ -339,7 +339,7 @@ fn second_grasp_transits_from_the_departure() {
     }
     // Grasp the plate (with the box on it) from the side with a precision grasp.
     let plate = Some(Grasped::Object(ObjectId(PLATE)));
-    let program = builder
+    builder
         .task(
             "grasp",
             vec![
@@ -349,7 +349,12 @@ fn second_grasp_transits_from_the_departure() {
             plate,
             hold(PLATE, GraspType::Active),
         )
-        .build();
+        .build()
+}
+
+#[test]
+fn second_grasp_transits_from_the_departure() {
+    let program = two_grasps();
     let plan = plan_of(&program);
     assert_continuous(&plan);
     let segs = segments_of(&plan, 5);
@@ -364,6 +369,66 @@ fn second_grasp_transits_from_the_departure() {
     );
     match &segs[2].motion {
         Motion::Posture(p) => assert_eq!(p.to, "precision"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn rolled_plans_keep_positions_continuity_and_the_held_motion() {
+    let plan = plan_of(&two_grasps());
+    assert_eq!(plan.grasps.len(), 2);
+    assert_eq!(plan.grasps[0].transit, None);
+    let transit = plan.grasps[1].transit.expect("the second grasp transits");
+    assert_eq!(plan.segments[transit].step, "transit");
+    assert_eq!(plan.grasps[1].first, transit + 1);
+    for g in &plan.grasps {
+        assert_eq!(g.angles[0], 0.0);
+        assert!(g.equivalent >= 1 && g.equivalent <= g.angles.len());
+    }
+    let rolls = [std::f64::consts::FRAC_PI_4, std::f64::consts::PI];
+    let rolled = plan.rolled(&rolls);
+    assert_eq!(rolled.applied_rolls, rolls);
+    assert_eq!(plan.rolled(&[]), plan);
+    assert_continuous(&rolled);
+    let turn = |r: f64| lfoc::geometry::Quat::from_axis_angle(&Vec3::z_axis(), r);
+    for (i, (a, b)) in plan.segments.iter().zip(&rolled.segments).enumerate() {
+        // Which roll each end takes: grasp 0's until the transit into grasp 1, whose end and
+        // everything after take grasp 1's.
+        let (r0, r1) = if i < transit {
+            (rolls[0], rolls[0])
+        } else if i == transit {
+            (rolls[0], rolls[1])
+        } else {
+            (rolls[1], rolls[1])
+        };
+        for (pa, pb, r) in [
+            (a.motion.start(), b.motion.start(), r0),
+            (a.motion.end(), b.motion.end(), r1),
+        ] {
+            assert_close(position(&pa), position(&pb), "positions do not move");
+            let want = pa.rotation * turn(r);
+            assert!(
+                pb.rotation.angle_to(&want) < 1e-12,
+                "segment {i}: not turned by {r}"
+            );
+        }
+        if let (Some(ha), Some(hb)) = (a.holding, b.holding) {
+            for (pa, pb) in [
+                (a.motion.start(), b.motion.start()),
+                (a.motion.end(), b.motion.end()),
+            ] {
+                let (oa, ob) = (pa * ha.tool_from_object, pb * hb.tool_from_object);
+                assert_close(
+                    position(&oa),
+                    position(&ob),
+                    "the held object moves as before",
+                );
+                assert!(oa.rotation.angle_to(&ob.rotation) < 1e-12);
+            }
+        }
+    }
+    match &rolled.segments[transit].motion {
+        Motion::Cartesian(m) => assert_eq!(m.orientation, lfoc::plan::OrientationRule::Slerp),
         other => panic!("{other:?}"),
     }
 }

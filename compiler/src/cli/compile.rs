@@ -1086,3 +1086,48 @@ pub fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
         format!("-o {}: cannot write: {e}", path.display())
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{advance, Choice, START_VARIANTS};
+
+    fn choice(rolls: &[usize], start: usize) -> Choice {
+        Choice {
+            rolls: rolls.to_vec(),
+            start,
+        }
+    }
+
+    #[test]
+    fn the_blamed_grasp_advances_and_later_ones_reset() {
+        let counts = [2, 3, 2];
+        let mut c = choice(&[0, 0, 1], 0);
+        assert!(advance(&mut c, &counts, Some(1)));
+        assert_eq!(c, choice(&[0, 1, 0], 0));
+        assert!(advance(&mut c, &counts, Some(1)));
+        assert_eq!(c, choice(&[0, 2, 0], 0));
+        // Grasp 1 is out of rolls: it carries into grasp 0.
+        assert!(advance(&mut c, &counts, Some(1)));
+        assert_eq!(c, choice(&[1, 0, 0], 0));
+    }
+
+    #[test]
+    fn grasp_zero_out_of_rolls_carries_into_the_start_variant() {
+        let counts = [2];
+        let mut c = choice(&[1], 0);
+        assert!(advance(&mut c, &counts, Some(0)));
+        assert_eq!(c, choice(&[0], 1));
+        // A failure before the first grasp blames no grasp: the next start variant.
+        assert!(advance(&mut c, &counts, None));
+        assert_eq!(c, choice(&[0], 2));
+    }
+
+    #[test]
+    fn the_search_ends_when_every_choice_is_spent() {
+        let counts = [2];
+        let mut c = choice(&[1], START_VARIANTS);
+        assert!(!advance(&mut c, &counts, Some(0)));
+        let mut none = choice(&[], START_VARIANTS);
+        assert!(!advance(&mut none, &[], None));
+    }
+}
