@@ -613,15 +613,16 @@ fn placement_reaches_the_workspace() {
             }
             if (name, hand) == ("nextage", "parallel_gripper") {
                 // Known shortfall (docs/targets.md): the gripper's tool frame is 0.12 m from the
-                // flange against the Shadow hand's 0.25 m, and the 6-DOF arm then misses the far
-                // and low parts of the box. Hold the line on what it reaches today.
+                // flange against the Shadow hand's 0.25 m; even from its own placement
+                // (`[placement_with.parallel_gripper]`) the 6-DOF arm misses some far and low
+                // parts of the box. Hold the line on what it reaches today.
                 println!(
                     "{name} with {hand}: {} of 54 unreachable: {}",
                     unreachable.len(),
                     unreachable.join(", ")
                 );
                 assert!(
-                    unreachable.len() <= 27,
+                    unreachable.len() <= 12,
                     "{name} with {hand}: {} of 54 unreachable",
                     unreachable.len()
                 );

@@ -27,6 +27,10 @@ pub struct Manifest {
     pub limits: BTreeMap<String, JointLimits>,
     /// `world_from_base`: the robot's base link in the world frame of the task.
     pub placement: PoseSpec,
+    /// `[placement_with.<hand>]`: where the robot stands when it carries that hand, instead of
+    /// `[placement]` (a shorter tool reaches less far, so the cell is set up closer).
+    #[serde(default)]
+    pub placement_with: BTreeMap<String, PoseSpec>,
     /// `tip_from_mount` for each hand this robot can carry, keyed by hand name.
     pub mount: BTreeMap<String, PoseSpec>,
     pub roles: Roles,

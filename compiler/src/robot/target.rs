@@ -215,8 +215,19 @@ impl Target {
         let bodies = robot.bodies(&m.chain.base, &m.chain.tip, &m.held)?;
         let (velocity, acceleration) = limits(&m, &chain).map_err(&bad)?;
         let roles = roles(&m, &chain).map_err(&bad)?;
-        let world_from_base = pose(&m.placement, "[placement]").map_err(&bad)?;
         let hand = load_hand(world, dir, &m.hand)?;
+        for name in m.placement_with.keys() {
+            if !m.mount.contains_key(name) {
+                return Err(bad(format!(
+                    "[placement_with.{name}] names a hand with no [mount.{name}]"
+                )));
+            }
+        }
+        let world_from_base = match m.placement_with.get(&hand.name) {
+            Some(p) => pose(p, &format!("[placement_with.{}]", hand.name)),
+            None => pose(&m.placement, "[placement]"),
+        }
+        .map_err(&bad)?;
         let mount = m.mount.get(&hand.name).ok_or_else(|| {
             bad(format!(
                 "hand = \"{}\" but there is no [mount.{}] giving where it sits on {}",
