@@ -9,14 +9,22 @@
 
 use std::time::Instant;
 
-use lfoc::checked::{Laban, LabanDirection, Laterality};
+use lfoc::checked::{Laban, Laterality};
 use lfoc::geometry::{Unit, Vec3};
+use lfoc::laban::{Azimuth, LabanDirection, Level};
 use lfoc::observe::{self, synth, Observation, ObservedTask, TaskKind, TimeRange};
 
 const SCENE: &str = include_str!("../../tests/data/observe/place_on_plate.scene.lfo");
 
-fn cell(azimuth: u8, level: i8) -> LabanDirection {
-    LabanDirection::Cell { azimuth, level }
+/// A cell by azimuth index (45° steps counter-clockwise from forward) and level (1 high, 0
+/// middle, −1 low).
+fn cell(azimuth: usize, level: i8) -> LabanDirection {
+    let level = match level {
+        1 => Level::High,
+        0 => Level::Normal,
+        _ => Level::Low,
+    };
+    LabanDirection::Cell(Azimuth::ALL[azimuth], level)
 }
 
 fn task(

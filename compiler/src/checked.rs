@@ -15,6 +15,7 @@
 use std::collections::BTreeMap;
 
 use crate::geometry::{Pose, Unit, Vec3};
+use crate::laban::LabanDirection;
 use crate::span::Span;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -152,19 +153,8 @@ pub enum GraspType {
     Lazy,
 }
 
-/// A Labanotation direction of one limb: one of 26 cells (lfo_theory.md §3.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum LabanDirection {
-    PlaceHigh,
-    PlaceLow,
-    /// `azimuth` in units of 45° counter-clockwise from forward (0 = forward, 2 = left, 6 = right);
-    /// `level` is −1 low, 0 middle, 1 high.
-    Cell {
-        azimuth: u8,
-        level: i8,
-    },
-}
-
+/// The demonstrated Labanotation of one arm: a direction symbol (`crate::laban`, one of 26 cells,
+/// lfo_theory.md §3.2) per limb.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Laban {
     pub upper_arm: LabanDirection,

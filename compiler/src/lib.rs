@@ -12,6 +12,7 @@ pub mod emit;
 pub mod expand;
 pub mod geometry;
 pub mod import;
+pub mod laban;
 pub mod library;
 pub mod observe;
 pub mod plan;

@@ -16,7 +16,7 @@
 
 use std::fmt::Write as _;
 
-use crate::checked::{Grasped, Laban, LabanDirection, Laterality, TaskOrigin};
+use crate::checked::{Grasped, Laban, Laterality, TaskOrigin};
 use crate::geometry::{Pose, Quat, Translation3, Unit, Vec3};
 
 /// The hand's plan for one program.
@@ -392,8 +392,8 @@ impl HandPlan {
             self.initial_posture,
             self.initial_hint.laban.map_or("-".to_string(), |l| format!(
                 "{}/{}",
-                laban_text(l.upper_arm),
-                laban_text(l.forearm)
+                l.upper_arm.ites_label(),
+                l.forearm.ites_label()
             )),
             self.initial_hint
                 .start
@@ -515,33 +515,6 @@ fn grasped_text(g: Grasped) -> String {
     match g {
         Grasped::Object(id) => format!("object#{}", id.0),
         Grasped::Handle(id) => format!("handle#{}", id.0),
-    }
-}
-
-/// The ITES label of a Labanotation cell (`forward_low`, `place_high`; lfo_theory.md §3.2).
-fn laban_text(d: LabanDirection) -> String {
-    const AZIMUTHS: [&str; 8] = [
-        "forward",
-        "leftforward",
-        "left",
-        "leftbackward",
-        "backward",
-        "rightbackward",
-        "right",
-        "rightforward",
-    ];
-    match d {
-        LabanDirection::PlaceHigh => "place_high".to_string(),
-        LabanDirection::PlaceLow => "place_low".to_string(),
-        LabanDirection::Cell { azimuth, level } => {
-            let level = match level {
-                l if l < 0 => "low",
-                0 => "middle",
-                _ => "high",
-            };
-            let azimuth = AZIMUTHS.get(azimuth as usize).copied().unwrap_or("unknown");
-            format!("{azimuth}_{level}")
-        }
     }
 }
 

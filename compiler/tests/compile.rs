@@ -17,8 +17,9 @@ use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
 
-use lfoc::checked::{GraspType, Grasped, Laban, LabanDirection, ObjectId, Scene, Shape, Value};
+use lfoc::checked::{GraspType, Grasped, Laban, ObjectId, Scene, Shape, Value};
 use lfoc::geometry::Vec3;
+use lfoc::laban::{Azimuth, LabanDirection, Level};
 use programs::{dir, hold, let_go, object, points, set_position, table, Builder};
 
 /// `examples/place_on_plate.lfo` as the checker makes it.
@@ -102,14 +103,8 @@ fn place_on_plate_with(offset: [f64; 3], lift: [f64; 3], distance: f64) -> Progr
         .build();
     program.tasks[2].spelling = "stg12".to_string();
     program.tasks[0].laban = Some(Laban {
-        upper_arm: LabanDirection::Cell {
-            azimuth: 7,
-            level: -1,
-        },
-        forearm: LabanDirection::Cell {
-            azimuth: 0,
-            level: 0,
-        },
+        upper_arm: LabanDirection::Cell(Azimuth::RightForward, Level::Low),
+        forearm: LabanDirection::Cell(Azimuth::Forward, Level::Normal),
     });
     program
 }

@@ -2,8 +2,9 @@
 //! sequence) for the place-on-plate, shelf and drawer demonstrations, and one test per bad-input
 //! diagnostic. The demonstrations are the scenes in tests/data/observe/ plus the task lists below.
 
-use lfoc::checked::{GraspType, Laban, LabanDirection, Laterality};
+use lfoc::checked::{GraspType, Laban, Laterality};
 use lfoc::geometry::{Unit, Vec3};
+use lfoc::laban::{Azimuth, LabanDirection, Level};
 use lfoc::observe::{
     self, synth, DemoTexts, FileDiagnostic, Observation, ObservedTask, TaskKind, TimeRange,
 };
@@ -12,8 +13,15 @@ const PLACE_SCENE: &str = include_str!("../../tests/data/observe/place_on_plate.
 const SHELF_SCENE: &str = include_str!("../../tests/data/observe/shelf.scene.lfo");
 const DRAWER_SCENE: &str = include_str!("../../tests/data/observe/drawer.scene.lfo");
 
-fn c(azimuth: u8, level: i8) -> LabanDirection {
-    LabanDirection::Cell { azimuth, level }
+/// A cell by azimuth index (45° steps counter-clockwise from forward) and level (1 high, 0
+/// middle, −1 low).
+fn c(azimuth: usize, level: i8) -> LabanDirection {
+    let level = match level {
+        1 => Level::High,
+        0 => Level::Normal,
+        _ => Level::Low,
+    };
+    LabanDirection::Cell(Azimuth::ALL[azimuth], level)
 }
 
 fn laban(upper: LabanDirection, fore: LabanDirection) -> Laban {

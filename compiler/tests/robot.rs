@@ -6,9 +6,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use lfoc::geometry::{Pose, Quat, Vec3};
+use lfoc::laban::{classify, margin, LabanDirection};
 use lfoc::robot::chain::Chain;
 use lfoc::robot::hand::{GraspType, Hand};
-use lfoc::robot::laban::{classify, margin, LabanDirection};
 use lfoc::robot::target::{Target, BUNDLED};
 use lfoc::robot::urdf::{self, SearchPath};
 use lfoc::robot::Shape;

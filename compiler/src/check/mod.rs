@@ -37,9 +37,10 @@ mod state;
 
 use std::collections::BTreeMap;
 
-use crate::checked::{self, GraspType, Grasped, LabanDirection, TaskOrigin, Value};
+use crate::checked::{self, GraspType, Grasped, TaskOrigin, Value};
 use crate::diag::Diagnostic;
 use crate::geometry::Vec3;
+use crate::laban::{Azimuth, LabanDirection, Level};
 use crate::library::{Holds, Library, Requirement, SlotKind, TaskSignature};
 use crate::span::Span;
 use crate::syntax::ast;
@@ -375,13 +376,13 @@ fn laban(s: &ast::LabanSymbol) -> LabanDirection {
     match s {
         ast::LabanSymbol::PlaceHigh => LabanDirection::PlaceHigh,
         ast::LabanSymbol::PlaceLow => LabanDirection::PlaceLow,
-        ast::LabanSymbol::Direction { azimuth, level } => LabanDirection::Cell {
-            azimuth: (azimuth.degrees() / 45.0).round().rem_euclid(8.0) as u8,
-            level: match level {
-                ast::LabanLevel::High => 1,
-                ast::LabanLevel::Middle => 0,
-                ast::LabanLevel::Low => -1,
+        ast::LabanSymbol::Direction { azimuth, level } => LabanDirection::Cell(
+            Azimuth::ALL[(azimuth.degrees() / 45.0).round().rem_euclid(8.0) as usize],
+            match level {
+                ast::LabanLevel::High => Level::High,
+                ast::LabanLevel::Middle => Level::Normal,
+                ast::LabanLevel::Low => Level::Low,
             },
-        },
+        ),
     }
 }

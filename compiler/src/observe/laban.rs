@@ -7,13 +7,12 @@
 //! robustly than the chest joint just below the shoulders.
 //!
 //! **Cells.** A limb vector (upper arm: shoulder → elbow; forearm: elbow → wrist) in the body
-//! frame has zenith θ from +z and azimuth φ from +x toward +y (left positive). θ < 22.5° is
-//! place high, θ ≥ 157.5° place low; otherwise the level is high / middle / low in 45° bands
-//! centred on 45°, 90°, 135°, and the direction is the 45° sector (−22.5°, 22.5°] around
-//! forward, counter-clockwise through left.
+//! frame goes into its cell by the shared LABAN rule, `crate::laban::classify`; a zero vector
+//! reads as place low.
 
-use crate::checked::{Laban, LabanDirection, Laterality};
+use crate::checked::{Laban, Laterality};
 use crate::geometry::{Matrix3, Vec3};
+use crate::laban::{classify, LabanDirection};
 
 use super::recording::{joint, JOINT_COUNT};
 
@@ -43,47 +42,7 @@ pub fn body_from_world(
 
 /// The cell of a limb vector given in the body frame. A zero vector reads as place low.
 pub fn cell(body_limb: Vec3) -> LabanDirection {
-    let norm = body_limb.norm();
-    if norm < 1e-12 {
-        return LabanDirection::PlaceLow;
-    }
-    let theta = (body_limb.z / norm).clamp(-1.0, 1.0).acos().to_degrees();
-    if theta < 22.5 {
-        return LabanDirection::PlaceHigh;
-    }
-    if theta >= 157.5 {
-        return LabanDirection::PlaceLow;
-    }
-    let level = if theta < 67.5 {
-        1
-    } else if theta < 112.5 {
-        0
-    } else {
-        -1
-    };
-    let phi = body_limb.y.atan2(body_limb.x).to_degrees();
-    let sector = ((phi - 22.5) / 45.0).ceil() as i32;
-    LabanDirection::Cell {
-        azimuth: sector.rem_euclid(8) as u8,
-        level,
-    }
-}
-
-/// The unit vector (body frame) at the centre of a cell.
-pub fn cell_centre(direction: LabanDirection) -> Vec3 {
-    match direction {
-        LabanDirection::PlaceHigh => Vec3::z(),
-        LabanDirection::PlaceLow => -Vec3::z(),
-        LabanDirection::Cell { azimuth, level } => {
-            let theta = (90.0 - 45.0 * f64::from(level)).to_radians();
-            let phi = (45.0 * f64::from(azimuth)).to_radians();
-            Vec3::new(
-                theta.sin() * phi.cos(),
-                theta.sin() * phi.sin(),
-                theta.cos(),
-            )
-        }
-    }
+    classify(&body_limb).unwrap_or(LabanDirection::PlaceLow)
 }
 
 /// The joints of one arm side: (shoulder, elbow, wrist, hand).
@@ -118,32 +77,6 @@ pub fn of_arm(joints: &[Vec3; JOINT_COUNT], side: Laterality) -> Option<Laban> {
     })
 }
 
-/// The cell as the language writes it: `right forward low`, `place high`.
-pub fn text(direction: LabanDirection) -> String {
-    const AZIMUTH: [&str; 8] = [
-        "forward",
-        "left forward",
-        "left",
-        "left backward",
-        "backward",
-        "right backward",
-        "right",
-        "right forward",
-    ];
-    match direction {
-        LabanDirection::PlaceHigh => "place high".into(),
-        LabanDirection::PlaceLow => "place low".into(),
-        LabanDirection::Cell { azimuth, level } => {
-            let level = match level {
-                1 => "high",
-                0 => "middle",
-                _ => "low",
-            };
-            format!("{} {level}", AZIMUTH[usize::from(azimuth % 8)])
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,61 +95,7 @@ mod tests {
     }
 
     #[test]
-    fn every_cell_centre_maps_to_its_cell() {
-        let mut cells = vec![LabanDirection::PlaceHigh, LabanDirection::PlaceLow];
-        for level in [-1, 0, 1] {
-            for azimuth in 0..8 {
-                cells.push(LabanDirection::Cell { azimuth, level });
-            }
-        }
-        assert_eq!(cells.len(), 26);
-        for c in cells {
-            assert_eq!(cell(cell_centre(c)), c, "{}", text(c));
-        }
-    }
-
-    #[test]
-    fn bin_edges_follow_the_table() {
-        let at = |theta: f64, phi: f64| {
-            let (t, p) = (theta.to_radians(), phi.to_radians());
-            cell(Vec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos()))
-        };
-        assert_eq!(at(22.4, 0.0), LabanDirection::PlaceHigh);
-        assert_eq!(
-            at(67.4, 22.4),
-            LabanDirection::Cell {
-                azimuth: 0,
-                level: 1
-            }
-        );
-        assert_eq!(
-            at(67.6, 22.6),
-            LabanDirection::Cell {
-                azimuth: 1,
-                level: 0
-            }
-        );
-        assert_eq!(
-            at(120.0, -100.0),
-            LabanDirection::Cell {
-                azimuth: 6,
-                level: -1
-            }
-        );
-        assert_eq!(
-            at(90.0, 179.0),
-            LabanDirection::Cell {
-                azimuth: 4,
-                level: 0
-            }
-        );
-        assert_eq!(
-            at(90.0, -170.0),
-            LabanDirection::Cell {
-                azimuth: 4,
-                level: 0
-            }
-        );
-        assert_eq!(at(157.6, 50.0), LabanDirection::PlaceLow);
+    fn a_zero_limb_reads_as_place_low() {
+        assert_eq!(cell(Vec3::zeros()), LabanDirection::PlaceLow);
     }
 }

@@ -26,7 +26,6 @@
 use crate::checked::{Laban, Laterality};
 use crate::geometry::{pose, Point3, Pose, Quat, Vec3};
 
-use super::laban::cell_centre;
 use super::recording::{joint, JOINT_COUNT, JOINT_NAMES};
 use super::{DemoTexts, Observation, ObservedTask, TaskKind, TimeRange};
 
@@ -186,8 +185,8 @@ impl BodyFrame {
 }
 
 fn arm_pose(frame: &BodyFrame, hand: Vec3, laban: &Laban) -> ArmPose {
-    let upper = frame.world(cell_centre(laban.upper_arm));
-    let fore = frame.world(cell_centre(laban.forearm));
+    let upper = frame.world(laban.upper_arm.vector());
+    let fore = frame.world(laban.forearm.vector());
     ArmPose {
         shoulder: hand - upper * UPPER_ARM - fore * (FOREARM + HAND),
         upper,

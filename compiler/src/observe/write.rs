@@ -15,7 +15,6 @@ use crate::geometry::{Unit, Vec3};
 use crate::library::Library;
 use crate::syntax;
 
-use super::laban::text as laban_text;
 use super::{Observation, ObservedTask, TaskKind};
 
 pub const AXIS_SNAP_DEG: f64 = 3.0;
@@ -126,8 +125,8 @@ pub fn task_text(task: &ObservedTask) -> String {
 pub fn laban(l: &Laban) -> String {
     format!(
         "laban(upper: {}, fore: {})",
-        laban_text(l.upper_arm),
-        laban_text(l.forearm)
+        l.upper_arm.text(),
+        l.forearm.text()
     )
 }
 

@@ -43,12 +43,12 @@ mod error;
 
 pub use error::{RetargetError, RetargetErrorKind};
 
-use crate::checked::{self, TaskOrigin};
+use crate::checked::TaskOrigin;
 use crate::geometry::{Pose, Translation3};
 use crate::plan::{GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment};
 use crate::robot::chain::{Chain, JointKind};
 use crate::robot::ik::{self, IkBudget, IkError, IkRequest, IkSolver};
-use crate::robot::laban::{self, LabanRanges};
+use crate::robot::laban::LabanRanges;
 use crate::robot::target::Target;
 
 /// Longest piece of a Cartesian path between two IK points (m).
@@ -356,7 +356,7 @@ impl Retargeter {
             return match self.solver.solve(&request) {
                 Ok(solution) => {
                     let kept = plan.initial_hint.laban.is_some_and(|hint| {
-                        let cell = (to_symbol(hint.upper_arm), to_symbol(hint.forearm));
+                        let cell = (hint.upper_arm, hint.forearm);
                         self.target.arm.classify(&self.target.chain, &solution.q) == Some(cell)
                     });
                     Ok((solution.q, kept))
@@ -366,7 +366,7 @@ impl Retargeter {
         }
         if let Some(hint) = plan.initial_hint.laban {
             self.prepare_laban();
-            let cell = (to_symbol(hint.upper_arm), to_symbol(hint.forearm));
+            let cell = (hint.upper_arm, hint.forearm);
             let ranges = self.laban.as_ref().and_then(|r| r.get(cell.0, cell.1));
             if let Some(joint_box) = ranges {
                 let mut bounds: Vec<(f64, f64)> = self
@@ -728,20 +728,4 @@ fn mid_range(chain: &Chain) -> Vec<f64> {
             }
         })
         .collect()
-}
-
-/// The checker's Labanotation cell as the robot module's symbol.
-pub fn to_symbol(d: checked::LabanDirection) -> laban::LabanDirection {
-    match d {
-        checked::LabanDirection::PlaceHigh => laban::LabanDirection::PlaceHigh,
-        checked::LabanDirection::PlaceLow => laban::LabanDirection::PlaceLow,
-        checked::LabanDirection::Cell { azimuth, level } => laban::LabanDirection::Cell(
-            laban::Azimuth::ALL[(azimuth % 8) as usize],
-            match level {
-                l if l > 0 => laban::Level::High,
-                0 => laban::Level::Normal,
-                _ => laban::Level::Low,
-            },
-        ),
-    }
 }

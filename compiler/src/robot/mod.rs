@@ -7,8 +7,8 @@
 //! - [`manifest`] and [`hand`] read the TOML data files; [`target`] assembles a [`target::Target`]
 //!   (chain + limits + placement + hand + mount + roles + Labanotation rule), the API the
 //!   lowering stage uses.
-//! - [`laban`] classifies limb directions into the 26 Labanotation symbols and derives, from the
-//!   chain, joint ranges that guarantee a demonstrated arm direction.
+//! - [`laban`] derives, from the chain, joint ranges that guarantee a demonstrated arm direction
+//!   (the 26 symbols and their classification are `crate::laban`).
 
 pub mod chain;
 pub mod hand;

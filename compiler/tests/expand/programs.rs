@@ -4,11 +4,12 @@
 use std::collections::BTreeMap;
 
 use lfoc::checked::{
-    Articulated, ArticulatedId, FixtureJoint, GraspType, Grasped, Hand, Laban, LabanDirection,
-    Laterality, Object, ObjectId, Program, Scene, Shape, Support, Surface, SurfaceId, Task,
-    TaskOrigin, Value, WorldState,
+    Articulated, ArticulatedId, FixtureJoint, GraspType, Grasped, Hand, Laban, Laterality, Object,
+    ObjectId, Program, Scene, Shape, Support, Surface, SurfaceId, Task, TaskOrigin, Value,
+    WorldState,
 };
 use lfoc::geometry::{pose, Pose, Quat, Unit, Vec3};
+use lfoc::laban::{Azimuth, LabanDirection, Level};
 use lfoc::span::Span;
 
 pub const HAND: &str = "shadow_lite";
@@ -195,14 +196,8 @@ pub fn place_on_plate() -> Program {
         .build();
     program.tasks[2].spelling = "stg12".to_string();
     program.tasks[0].laban = Some(Laban {
-        upper_arm: LabanDirection::Cell {
-            azimuth: 0,
-            level: -1,
-        },
-        forearm: LabanDirection::Cell {
-            azimuth: 0,
-            level: 0,
-        },
+        upper_arm: LabanDirection::Cell(Azimuth::Forward, Level::Low),
+        forearm: LabanDirection::Cell(Azimuth::Forward, Level::Normal),
     });
     program.tasks[0].start = Some(Vec3::new(0.0, -0.3, 0.3));
     program
