@@ -40,7 +40,6 @@ use std::collections::BTreeMap;
 use crate::checked::{self, GraspType, Grasped, TaskOrigin, Value};
 use crate::diag::Diagnostic;
 use crate::geometry::Vec3;
-use crate::laban::{Azimuth, LabanDirection, Level};
 use crate::library::{Holds, Library, Requirement, SlotKind, TaskSignature};
 use crate::span::Span;
 use crate::syntax::ast;
@@ -307,8 +306,8 @@ fn resolve_task<'a>(
             )),
             ast::Value::Laban(l) => {
                 cx.laban = Some(checked::Laban {
-                    upper_arm: laban(&l.upper.symbol),
-                    forearm: laban(&l.fore.symbol),
+                    upper_arm: l.upper.symbol,
+                    forearm: l.fore.symbol,
                 });
                 None
             }
@@ -370,19 +369,4 @@ fn resolve_name(
         }
     };
     Some(value)
-}
-
-fn laban(s: &ast::LabanSymbol) -> LabanDirection {
-    match s {
-        ast::LabanSymbol::PlaceHigh => LabanDirection::PlaceHigh,
-        ast::LabanSymbol::PlaceLow => LabanDirection::PlaceLow,
-        ast::LabanSymbol::Direction { azimuth, level } => LabanDirection::Cell(
-            Azimuth::ALL[(azimuth.degrees() / 45.0).round().rem_euclid(8.0) as usize],
-            match level {
-                ast::LabanLevel::High => Level::High,
-                ast::LabanLevel::Middle => Level::Normal,
-                ast::LabanLevel::Low => Level::Low,
-            },
-        ),
-    }
 }

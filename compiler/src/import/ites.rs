@@ -16,7 +16,8 @@ use super::error::{line_col, locate, occurrences, ImportError};
 use super::json::Json;
 use super::plan::{Given, Kind, Plan, PlanTask, Step};
 use crate::geometry::Vec3;
-use crate::syntax::ast::{LabanAzimuth, LabanLevel, LabanSymbol, Laterality};
+use crate::laban::{Azimuth, LabanDirection, Level};
+use crate::syntax::ast::Laterality;
 
 pub const TASKS: &[&str] = &[
     "GRASP", "PTG11", "PTG12", "STG12", "PTG13", "PTG3", "PTG5", "RELEASE", "END",
@@ -272,33 +273,33 @@ impl Params {
 }
 
 /// `rightforward_high` → right forward high; `place_low` → place low.
-pub fn laban_symbol(label: &str) -> Option<LabanSymbol> {
+pub fn laban_symbol(label: &str) -> Option<LabanDirection> {
     let (dir, level) = label.trim().rsplit_once('_')?;
     let level = match level {
-        "high" => LabanLevel::High,
-        "middle" | "normal" => LabanLevel::Middle,
-        "low" => LabanLevel::Low,
+        "high" => Level::High,
+        "middle" | "normal" => Level::Normal,
+        "low" => Level::Low,
         _ => return None,
     };
     if dir == "place" {
         return match level {
-            LabanLevel::High => Some(LabanSymbol::PlaceHigh),
-            LabanLevel::Low => Some(LabanSymbol::PlaceLow),
-            LabanLevel::Middle => None,
+            Level::High => Some(LabanDirection::PlaceHigh),
+            Level::Low => Some(LabanDirection::PlaceLow),
+            Level::Normal => None,
         };
     }
     let azimuth = match dir {
-        "forward" => LabanAzimuth::Forward,
-        "backward" => LabanAzimuth::Backward,
-        "left" => LabanAzimuth::Left,
-        "right" => LabanAzimuth::Right,
-        "leftforward" => LabanAzimuth::LeftForward,
-        "leftbackward" => LabanAzimuth::LeftBackward,
-        "rightforward" => LabanAzimuth::RightForward,
-        "rightbackward" => LabanAzimuth::RightBackward,
+        "forward" => Azimuth::Forward,
+        "backward" => Azimuth::Backward,
+        "left" => Azimuth::Left,
+        "right" => Azimuth::Right,
+        "leftforward" => Azimuth::LeftForward,
+        "leftbackward" => Azimuth::LeftBackward,
+        "rightforward" => Azimuth::RightForward,
+        "rightbackward" => Azimuth::RightBackward,
         _ => return None,
     };
-    Some(LabanSymbol::Direction { azimuth, level })
+    Some(LabanDirection::Cell(azimuth, level))
 }
 
 fn grasp(step: Step, p: &Params) -> PlanTask {
@@ -428,12 +429,9 @@ mod tests {
     fn laban_labels_read() {
         assert_eq!(
             laban_symbol("rightforward_high"),
-            Some(LabanSymbol::Direction {
-                azimuth: LabanAzimuth::RightForward,
-                level: LabanLevel::High
-            })
+            Some(LabanDirection::Cell(Azimuth::RightForward, Level::High))
         );
-        assert_eq!(laban_symbol("place_low"), Some(LabanSymbol::PlaceLow));
+        assert_eq!(laban_symbol("place_low"), Some(LabanDirection::PlaceLow));
         assert_eq!(laban_symbol("sideways_low"), None);
     }
 

@@ -5,7 +5,8 @@
 //! `fill` supplies it from the scene or leaves a hole.
 
 use crate::geometry::Vec3;
-use crate::syntax::ast::{LabanSymbol, Laterality};
+use crate::laban::LabanDirection;
+use crate::syntax::ast::Laterality;
 
 /// Where a task came from in the plan file: the step index, its JSON path, the action as
 /// written and the step's instruction text.
@@ -75,8 +76,8 @@ pub enum Given {
     Position(Vec3),
     Points(Vec<Vec3>),
     Laban {
-        upper: LabanSymbol,
-        fore: LabanSymbol,
+        upper: LabanDirection,
+        fore: LabanDirection,
     },
     /// The source says the value exists but lfoc cannot use it (a camera-frame position): it
     /// becomes a hole with this reason.

@@ -12,6 +12,7 @@
 //! [`Vector::si`] give metres and radians.
 
 use crate::geometry::Vec3;
+use crate::laban;
 use crate::span::Span;
 
 /// A parsed program. Invariant: `tasks` are in source order; the spans of the scene, the hand
@@ -245,119 +246,10 @@ impl Direction {
 // ---------------------------------------------------------------------------------------------
 // Labanotation
 
-/// One of the 8 horizontal Labanotation directions, in the performer's body frame.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LabanAzimuth {
-    Forward,
-    LeftForward,
-    Left,
-    LeftBackward,
-    Backward,
-    RightBackward,
-    Right,
-    RightForward,
-}
-
-impl LabanAzimuth {
-    pub const ALL: [LabanAzimuth; 8] = [
-        LabanAzimuth::Forward,
-        LabanAzimuth::LeftForward,
-        LabanAzimuth::Left,
-        LabanAzimuth::LeftBackward,
-        LabanAzimuth::Backward,
-        LabanAzimuth::RightBackward,
-        LabanAzimuth::Right,
-        LabanAzimuth::RightForward,
-    ];
-
-    /// As written in the language: the side first, then forward/backward.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            LabanAzimuth::Forward => "forward",
-            LabanAzimuth::LeftForward => "left forward",
-            LabanAzimuth::Left => "left",
-            LabanAzimuth::LeftBackward => "left backward",
-            LabanAzimuth::Backward => "backward",
-            LabanAzimuth::RightBackward => "right backward",
-            LabanAzimuth::Right => "right",
-            LabanAzimuth::RightForward => "right forward",
-        }
-    }
-
-    /// Azimuth from forward toward the left, in degrees (LABAN convention).
-    pub fn degrees(self) -> f64 {
-        match self {
-            LabanAzimuth::Forward => 0.0,
-            LabanAzimuth::LeftForward => 45.0,
-            LabanAzimuth::Left => 90.0,
-            LabanAzimuth::LeftBackward => 135.0,
-            LabanAzimuth::Backward => 180.0,
-            LabanAzimuth::RightBackward => -135.0,
-            LabanAzimuth::Right => -90.0,
-            LabanAzimuth::RightForward => -45.0,
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LabanLevel {
-    High,
-    Middle,
-    Low,
-}
-
-impl LabanLevel {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            LabanLevel::High => "high",
-            LabanLevel::Middle => "middle",
-            LabanLevel::Low => "low",
-        }
-    }
-}
-
-/// One of the 26 Labanotation directions: 8 azimuths × 3 levels, plus place high and place low
-/// (straight up and straight down, where the azimuth is meaningless).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LabanSymbol {
-    Direction {
-        azimuth: LabanAzimuth,
-        level: LabanLevel,
-    },
-    PlaceHigh,
-    PlaceLow,
-}
-
-impl LabanSymbol {
-    /// All 26 symbols.
-    pub fn all() -> Vec<LabanSymbol> {
-        let mut out = Vec::with_capacity(26);
-        for level in [LabanLevel::High, LabanLevel::Middle, LabanLevel::Low] {
-            for azimuth in LabanAzimuth::ALL {
-                out.push(LabanSymbol::Direction { azimuth, level });
-            }
-        }
-        out.push(LabanSymbol::PlaceHigh);
-        out.push(LabanSymbol::PlaceLow);
-        out
-    }
-}
-
-impl std::fmt::Display for LabanSymbol {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LabanSymbol::Direction { azimuth, level } => {
-                write!(f, "{} {}", azimuth.as_str(), level.as_str())
-            }
-            LabanSymbol::PlaceHigh => f.write_str("place high"),
-            LabanSymbol::PlaceLow => f.write_str("place low"),
-        }
-    }
-}
-
+/// A Labanotation direction as written: one of the 26 symbols (`crate::laban`) and where.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LabanDirection {
-    pub symbol: LabanSymbol,
+    pub symbol: laban::LabanDirection,
     pub span: Span,
 }
 

@@ -16,6 +16,7 @@ use super::ast::*;
 use super::atom::{Arg, Atom, RawQuantity, RawVector, Word};
 use super::error::SyntaxError;
 use super::suggest::suggest;
+use crate::laban::{Azimuth, LabanDirection as Symbol, Level};
 use crate::library::{Element, Pattern, Slot, SlotKind};
 use crate::span::Span;
 
@@ -643,9 +644,9 @@ fn laban_direction(arg: &Arg) -> Result<LabanDirection, SyntaxError> {
         help,
     };
     let level_of = |w: &str| match w {
-        "high" => Some(LabanLevel::High),
-        "middle" => Some(LabanLevel::Middle),
-        "low" => Some(LabanLevel::Low),
+        "high" => Some(Level::High),
+        "middle" => Some(Level::Normal),
+        "low" => Some(Level::Low),
         _ => None,
     };
     let symbol = match words.as_slice() {
@@ -655,8 +656,8 @@ fn laban_direction(arg: &Arg) -> Result<LabanDirection, SyntaxError> {
                 "write for example `forward low`".into(),
             ))
         }
-        ["place", "high"] => LabanSymbol::PlaceHigh,
-        ["place", "low"] => LabanSymbol::PlaceLow,
+        ["place", "high"] => Symbol::PlaceHigh,
+        ["place", "low"] => Symbol::PlaceLow,
         ["place", "middle"] => {
             return Err(malformed(
                 "`place` has only the levels `high` and `low`",
@@ -675,14 +676,14 @@ fn laban_direction(arg: &Arg) -> Result<LabanDirection, SyntaxError> {
         [front @ .., last] => {
             let level = level_of(last).expect("checked above");
             let azimuth = match front {
-                ["forward"] => LabanAzimuth::Forward,
-                ["backward"] => LabanAzimuth::Backward,
-                ["left"] => LabanAzimuth::Left,
-                ["right"] => LabanAzimuth::Right,
-                ["left", "forward"] => LabanAzimuth::LeftForward,
-                ["left", "backward"] => LabanAzimuth::LeftBackward,
-                ["right", "forward"] => LabanAzimuth::RightForward,
-                ["right", "backward"] => LabanAzimuth::RightBackward,
+                ["forward"] => Azimuth::Forward,
+                ["backward"] => Azimuth::Backward,
+                ["left"] => Azimuth::Left,
+                ["right"] => Azimuth::Right,
+                ["left", "forward"] => Azimuth::LeftForward,
+                ["left", "backward"] => Azimuth::LeftBackward,
+                ["right", "forward"] => Azimuth::RightForward,
+                ["right", "backward"] => Azimuth::RightBackward,
                 [a @ ("forward" | "backward"), b @ ("left" | "right")] => {
                     return Err(malformed(
                         "the side comes first",
@@ -698,7 +699,7 @@ fn laban_direction(arg: &Arg) -> Result<LabanDirection, SyntaxError> {
                     ))
                 }
             };
-            LabanSymbol::Direction { azimuth, level }
+            Symbol::Cell(azimuth, level)
         }
     };
     Ok(LabanDirection {

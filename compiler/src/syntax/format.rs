@@ -312,7 +312,11 @@ fn value(v: &Value) -> String {
             let points: Vec<String> = list.points.iter().map(vector).collect();
             format!("[{}]", points.join(", "))
         }
-        Value::Laban(l) => format!("laban(upper: {}, fore: {})", l.upper.symbol, l.fore.symbol),
+        Value::Laban(l) => format!(
+            "laban(upper: {}, fore: {})",
+            l.upper.symbol.text(),
+            l.fore.symbol.text()
+        ),
         Value::Shape(s) => shape(s),
         Value::Hole(i) => format!("hole({})", i.name),
     }
