@@ -8,7 +8,7 @@ use super::scene::{extent, resting_contacts, top_of_body, Resolved, Top, Toucher
 use super::state::State;
 use super::TaskCx;
 use crate::checked::{FixtureJoint, GraspType, Grasped, ObjectId, Value};
-use crate::contact::FEASIBILITY_TOL;
+use crate::contact::{ContactSet, ContactState, FEASIBILITY_TOL};
 use crate::geometry::Vec3;
 use crate::library::{Effect, Requirement};
 
@@ -42,6 +42,19 @@ impl TaskCx<'_> {
             _ => None,
         }
     }
+}
+
+/// The object `held` (if any) with its contact analysis, when the analysis succeeds: the
+/// prelude of every rule about the held object's contacts. A failed analysis is not judged by
+/// these rules.
+fn analysed<'s>(
+    s: &'s mut State,
+    r: &Resolved,
+    held: Option<ObjectId>,
+) -> Option<(ObjectId, &'s ContactSet, &'s ContactState)> {
+    let id = held?;
+    let (c, a) = s.analysis(r, id).ok()?;
+    Some((id, c, a))
 }
 
 /// The top of a toucher with the objects where they are now.
@@ -96,10 +109,8 @@ pub fn require(
             }
         }
         Requirement::Feasible { param } => {
-            let (Some(id), Some(d)) = (held, cx.direction(param)) else {
-                return;
-            };
-            let Ok((c, a)) = s.analysis(r, id) else {
+            let Some(d) = cx.direction(param) else { return };
+            let Some((id, c, a)) = analysed(s, r, held) else {
                 return;
             };
             let (violated, class) = (c.violated_by(&d), a.class().name());
@@ -117,10 +128,8 @@ pub fn require(
             }
         }
         Requirement::Detaches { param } => {
-            let (Some(id), Some(d)) = (held, cx.direction(param)) else {
-                return;
-            };
-            let Ok((c, a)) = s.analysis(r, id) else {
+            let Some(d) = cx.direction(param) else { return };
+            let Some((id, c, a)) = analysed(s, r, held) else {
                 return;
             };
             if c.is_feasible(&d) && !c.detaches(&d) {
@@ -152,8 +161,7 @@ pub fn require(
             });
         }
         Requirement::Supported => {
-            let Some(id) = held else { return };
-            let Ok((c, a)) = s.analysis(r, id) else {
+            let Some((id, c, a)) = analysed(s, r, held) else {
                 return;
             };
             // An LP failure (never seen on scene contacts) is not judged here; the analysis is.
