@@ -133,7 +133,7 @@ fn main() {
             "{set}: chain FK disagrees with the set by {fk_error:e}"
         );
 
-        let cold = ik_chains::mid_range_seed(&chain);
+        let cold = chain.mid_range();
         report(set, "cold", run(&chain, &rows, &|_| cold.clone()));
         let warm_path = bench_dir().join(format!("ik_seeds_warm_{set}.csv"));
         if let Ok(warm_text) = DiskWorld.read(&warm_path) {

@@ -66,7 +66,7 @@ fn assert_reaches(chain: &Chain, q: &[f64], target: &Pose) {
 fn round_trips(chain: &Chain, count: usize, seed: u64) {
     let mut rng = Lcg(seed);
     let mut solver = IkSolver::new(chain).unwrap();
-    let cold = ik_chains::mid_range_seed(chain);
+    let cold = chain.mid_range();
     for _ in 0..count {
         let q_true = random_configuration(chain, &mut rng);
         let target = chain.base_from_tip(&q_true);
@@ -96,7 +96,7 @@ fn round_trip_nextage6() {
 #[test]
 fn unreachable_pose_is_an_error_with_the_residual() {
     let chain = ik_chains::nextage6();
-    let seed = ik_chains::mid_range_seed(&chain);
+    let seed = chain.mid_range();
     // Two metres in front of the chest: the arm is about 0.7 m long.
     let target = pose(Vec3::new(2.0, -0.2, 0.3), rpy(0.0, 0.0, 0.0));
     let request = IkRequest::new(target, &seed);
@@ -129,7 +129,7 @@ fn small_budget_bounds_the_work() {
     let chain = ik_chains::fetch8();
     let q_true = [0.2, 0.5, -0.4, 0.3, 1.2, -0.6, 0.9, 0.25];
     let target = chain.base_from_tip(&q_true);
-    let seed = ik_chains::mid_range_seed(&chain);
+    let seed = chain.mid_range();
     let mut ranges = vec![(f64::NEG_INFINITY, f64::INFINITY); 8];
     ranges[4] = (-2.0, -1.5);
     let mut request = IkRequest::new(target, &seed);
@@ -150,7 +150,7 @@ fn small_budget_bounds_the_work() {
 #[test]
 fn an_exhausted_time_budget_stops_after_the_first_attempt() {
     let chain = ik_chains::fetch8();
-    let seed = ik_chains::mid_range_seed(&chain);
+    let seed = chain.mid_range();
     let target = pose(Vec3::new(0.0, 0.0, 5.0), rpy(0.0, 0.0, 0.0));
     let mut request = IkRequest::new(target, &seed);
     request.budget.time = Some(std::time::Duration::ZERO);
@@ -163,7 +163,7 @@ fn an_exhausted_time_budget_stops_after_the_first_attempt() {
 #[test]
 fn non_finite_input_is_rejected_up_front() {
     let chain = ik_chains::fetch7();
-    let seed = ik_chains::mid_range_seed(&chain);
+    let seed = chain.mid_range();
     let good = chain.base_from_tip(&seed);
 
     let mut nan_target = good;
@@ -264,7 +264,7 @@ fn ranges_are_respected() {
     // A box around the source configuration, narrower than the limits for every joint
     // (continuous ones included), with the cold seed outside it.
     let ranges: Vec<(f64, f64)> = q_true.iter().map(|&q| (q - 0.3, q + 0.3)).collect();
-    let seed = ik_chains::mid_range_seed(&chain);
+    let seed = chain.mid_range();
     let mut request = IkRequest::new(target, &seed);
     request.ranges = Some(&ranges);
     let solution = ik::solve(&chain, &request).unwrap();
@@ -300,7 +300,7 @@ fn ranges_are_respected() {
 fn the_same_request_gives_the_same_answer() {
     let chain = ik_chains::nextage6();
     let mut rng = Lcg(11);
-    let seed = ik_chains::mid_range_seed(&chain);
+    let seed = chain.mid_range();
     for _ in 0..20 {
         let target = chain.base_from_tip(&random_configuration(&chain, &mut rng));
         let a = ik::solve(&chain, &IkRequest::new(target, &seed)).unwrap();
@@ -339,7 +339,7 @@ fn shared_bench_sets_subset() {
             .read(&dir.join(format!("ik_seeds_warm_{set}.csv")))
             .ok()
             .map(|t| poses_csv::parse_configurations(&t, &names).unwrap());
-        let cold = ik_chains::mid_range_seed(&chain);
+        let cold = chain.mid_range();
         let mut solver = IkSolver::new(&chain).unwrap();
         for (k, row) in rows.iter().take(100).enumerate() {
             let (dp, dr) = pose_error(&chain, row.q.as_ref().unwrap(), &row.base_from_tip);
@@ -363,7 +363,7 @@ fn shared_bench_sets_subset() {
 
 #[test]
 fn the_cold_seed_is_the_readmes_mid_range() {
-    let seed = ik_chains::mid_range_seed(&ik_chains::nextage6());
+    let seed = ik_chains::nextage6().mid_range();
     let readme = [0.0, -0.69813, -1.37881, -0.523595, 0.0, 0.0];
     for (a, b) in seed.iter().zip(readme) {
         assert!((a - b).abs() < 1e-5, "{a} vs {b}");
@@ -404,7 +404,7 @@ fn pose_csv_round_trip_and_bad_rows() {
     let q = [0.3, -0.5, -1.2, 0.4, -0.6, 0.8];
     let solved = ik::solve(
         &chain,
-        &IkRequest::new(chain.base_from_tip(&q), &ik_chains::mid_range_seed(&chain)),
+        &IkRequest::new(chain.base_from_tip(&q), &chain.mid_range()),
     );
     let out = poses_csv::write_solutions(&names, &[solved]);
     let mut lines = out.lines();

@@ -544,17 +544,7 @@ fn reach_from(
                 })
                 .collect()
         } else if attempt == 0 {
-            t.chain
-                .joints
-                .iter()
-                .map(|j| {
-                    if j.is_limited() {
-                        0.5 * (j.lower + j.upper)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
+            t.chain.mid_range()
         } else {
             rng.configuration(&t.chain)
         };

@@ -98,7 +98,7 @@ pub(crate) fn ik_on_chain(
 ) -> Result<IkReport, IkFailure> {
     let names = chain.joint_names();
     let seed = if args.seed.is_empty() {
-        mid_range(chain)
+        chain.mid_range()
     } else if args.seed.len() != chain.dof() {
         return Err(IkFailure::Usage(format!(
             "--seed has {} values but the chain {} → {} has {} joints ({})",
@@ -152,21 +152,6 @@ pub(crate) fn ik_on_chain(
                 .into(),
         )),
     }
-}
-
-/// The cold seed: the middle of each joint's limits, 0 for a continuous joint.
-fn mid_range(chain: &Chain) -> Vec<f64> {
-    chain
-        .joints
-        .iter()
-        .map(|j| {
-            if j.is_limited() {
-                0.5 * (j.lower + j.upper)
-            } else {
-                0.0
-            }
-        })
-        .collect()
 }
 
 /// `x,y,z,qw,qx,qy,qz` → a pose; the quaternion is normalised if it is within 1e-3 of unit.

@@ -338,7 +338,7 @@ impl Retargeter {
         start: usize,
     ) -> Result<(Vec<f64>, bool), RetargetError> {
         let base_from_tool = self.base_from_world * plan.initial_pose;
-        let mid = mid_range(&self.chain);
+        let mid = self.chain.mid_range();
         let fail = |e: IkError, plan: &HandPlan| -> RetargetError {
             let seg = plan.segments.first();
             RetargetError {
@@ -713,19 +713,4 @@ fn whole_plan(plan: &HandPlan, kind: RetargetErrorKind) -> RetargetError {
             .map_or(String::new(), |s| s.step.clone()),
         kind: Box::new(kind),
     }
-}
-
-/// The middle of every joint's limits (0 for continuous joints).
-fn mid_range(chain: &Chain) -> Vec<f64> {
-    chain
-        .joints
-        .iter()
-        .map(|j| {
-            if j.is_limited() {
-                0.5 * (j.lower + j.upper)
-            } else {
-                0.0
-            }
-        })
-        .collect()
 }

@@ -69,6 +69,22 @@ impl Chain {
         self.joints.len()
     }
 
+    /// The middle of every joint's limits, 0 for a continuous joint: the cold IK seed (the
+    /// benchmark README's), the fallback first configuration and the centre of the Labanotation
+    /// range search.
+    pub fn mid_range(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .map(|j| {
+                if j.is_limited() {
+                    0.5 * (j.lower + j.upper)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
     pub fn joint_names(&self) -> Vec<&str> {
         self.joints.iter().map(|j| j.name.as_str()).collect()
     }

@@ -276,17 +276,7 @@ pub fn derive_ranges(chain: &Chain, model: &ArmModel) -> LabanRanges {
             (-PI, PI)
         }
     };
-    let mid: Vec<f64> = chain
-        .joints
-        .iter()
-        .map(|j| {
-            if j.is_limited() {
-                0.5 * (j.lower + j.upper)
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let mid = chain.mid_range();
     let score = |q: &[f64]| -> Option<(Pair, f64, (f64, f64))> {
         let (u, f) = model.limb_vectors(chain, q);
         let pair = (classify(&u)?, classify(&f)?);

@@ -108,18 +108,3 @@ pub fn by_set(set: &str) -> Option<Chain> {
         _ => None,
     }
 }
-
-/// The cold seed of the bench README: the middle of each joint's limits, 0 for a continuous joint.
-pub fn mid_range_seed(chain: &Chain) -> Vec<f64> {
-    chain
-        .joints
-        .iter()
-        .map(|j| {
-            if j.is_limited() {
-                0.5 * (j.lower + j.upper)
-            } else {
-                0.0
-            }
-        })
-        .collect()
-}
