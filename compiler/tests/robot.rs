@@ -6,9 +6,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use lfoc::geometry::{Pose, Quat, Vec3};
+use lfoc::laban::{classify, margin, LabanDirection};
 use lfoc::robot::chain::Chain;
 use lfoc::robot::hand::{GraspType, Hand};
-use lfoc::robot::laban::{classify, margin, LabanDirection};
 use lfoc::robot::target::{Target, BUNDLED};
 use lfoc::robot::urdf::{self, SearchPath};
 use lfoc::robot::Shape;
@@ -544,17 +544,7 @@ fn reach_from(
                 })
                 .collect()
         } else if attempt == 0 {
-            t.chain
-                .joints
-                .iter()
-                .map(|j| {
-                    if j.is_limited() {
-                        0.5 * (j.lower + j.upper)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
+            t.chain.mid_range()
         } else {
             rng.configuration(&t.chain)
         };

@@ -37,7 +37,7 @@ mod state;
 
 use std::collections::BTreeMap;
 
-use crate::checked::{self, GraspType, Grasped, LabanDirection, TaskOrigin, Value};
+use crate::checked::{self, GraspType, Grasped, TaskOrigin, Value};
 use crate::diag::Diagnostic;
 use crate::geometry::Vec3;
 use crate::library::{Holds, Library, Requirement, SlotKind, TaskSignature};
@@ -306,8 +306,8 @@ fn resolve_task<'a>(
             )),
             ast::Value::Laban(l) => {
                 cx.laban = Some(checked::Laban {
-                    upper_arm: laban(&l.upper.symbol),
-                    forearm: laban(&l.fore.symbol),
+                    upper_arm: l.upper.symbol,
+                    forearm: l.fore.symbol,
                 });
                 None
             }
@@ -369,19 +369,4 @@ fn resolve_name(
         }
     };
     Some(value)
-}
-
-fn laban(s: &ast::LabanSymbol) -> LabanDirection {
-    match s {
-        ast::LabanSymbol::PlaceHigh => LabanDirection::PlaceHigh,
-        ast::LabanSymbol::PlaceLow => LabanDirection::PlaceLow,
-        ast::LabanSymbol::Direction { azimuth, level } => LabanDirection::Cell {
-            azimuth: (azimuth.degrees() / 45.0).round().rem_euclid(8.0) as u8,
-            level: match level {
-                ast::LabanLevel::High => 1,
-                ast::LabanLevel::Middle => 0,
-                ast::LabanLevel::Low => -1,
-            },
-        },
-    }
 }

@@ -43,12 +43,12 @@ mod error;
 
 pub use error::{RetargetError, RetargetErrorKind};
 
-use crate::checked::{self, TaskOrigin};
+use crate::checked::TaskOrigin;
 use crate::geometry::{Pose, Translation3};
 use crate::plan::{GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment};
 use crate::robot::chain::{Chain, JointKind};
 use crate::robot::ik::{self, IkBudget, IkError, IkRequest, IkSolver};
-use crate::robot::laban::{self, LabanRanges};
+use crate::robot::laban::LabanRanges;
 use crate::robot::target::Target;
 
 /// Longest piece of a Cartesian path between two IK points (m).
@@ -338,7 +338,7 @@ impl Retargeter {
         start: usize,
     ) -> Result<(Vec<f64>, bool), RetargetError> {
         let base_from_tool = self.base_from_world * plan.initial_pose;
-        let mid = mid_range(&self.chain);
+        let mid = self.chain.mid_range();
         let fail = |e: IkError, plan: &HandPlan| -> RetargetError {
             let seg = plan.segments.first();
             RetargetError {
@@ -356,7 +356,7 @@ impl Retargeter {
             return match self.solver.solve(&request) {
                 Ok(solution) => {
                     let kept = plan.initial_hint.laban.is_some_and(|hint| {
-                        let cell = (to_symbol(hint.upper_arm), to_symbol(hint.forearm));
+                        let cell = (hint.upper_arm, hint.forearm);
                         self.target.arm.classify(&self.target.chain, &solution.q) == Some(cell)
                     });
                     Ok((solution.q, kept))
@@ -366,7 +366,7 @@ impl Retargeter {
         }
         if let Some(hint) = plan.initial_hint.laban {
             self.prepare_laban();
-            let cell = (to_symbol(hint.upper_arm), to_symbol(hint.forearm));
+            let cell = (hint.upper_arm, hint.forearm);
             let ranges = self.laban.as_ref().and_then(|r| r.get(cell.0, cell.1));
             if let Some(joint_box) = ranges {
                 let mut bounds: Vec<(f64, f64)> = self
@@ -712,36 +712,5 @@ fn whole_plan(plan: &HandPlan, kind: RetargetErrorKind) -> RetargetError {
             .first()
             .map_or(String::new(), |s| s.step.clone()),
         kind: Box::new(kind),
-    }
-}
-
-/// The middle of every joint's limits (0 for continuous joints).
-fn mid_range(chain: &Chain) -> Vec<f64> {
-    chain
-        .joints
-        .iter()
-        .map(|j| {
-            if j.is_limited() {
-                0.5 * (j.lower + j.upper)
-            } else {
-                0.0
-            }
-        })
-        .collect()
-}
-
-/// The checker's Labanotation cell as the robot module's symbol.
-pub fn to_symbol(d: checked::LabanDirection) -> laban::LabanDirection {
-    match d {
-        checked::LabanDirection::PlaceHigh => laban::LabanDirection::PlaceHigh,
-        checked::LabanDirection::PlaceLow => laban::LabanDirection::PlaceLow,
-        checked::LabanDirection::Cell { azimuth, level } => laban::LabanDirection::Cell(
-            laban::Azimuth::ALL[(azimuth % 8) as usize],
-            match level {
-                l if l > 0 => laban::Level::High,
-                0 => laban::Level::Normal,
-                _ => laban::Level::Low,
-            },
-        ),
     }
 }
