@@ -190,7 +190,7 @@ fn the_shelf_plan_with_its_scene_imports_without_holes() {
     );
     // Every point the importer derived lies in the examples' workspace in x and y; in z up to
     // 0.40 m: the scene's top board is at z 0.27 to leave the Shadow hand room around the juice,
-    // and the carry over it is 3 cm above the juice's landing height (shelf_scene.lfo).
+    // and the carry over it is 3 cm above the 20 cm carton's landing height (shelf_scene.lfo).
     for task in &imported.program.tasks {
         if let Some(ast::Value::Points(list)) = task.param("points").map(|p| &p.value) {
             for p in &list.points {

@@ -173,35 +173,35 @@ fn shelf() -> Observation {
     let mut grasp = step(
         Grasp,
         "grasp the cup with a power grasp",
-        [0.02, -0.15, 0.06],
+        [0.02, -0.15, 0.075],
         laban(c(7, -1), c(0, 0)),
     );
     grasp.grasp = Some(GraspType::Passive);
     let mut bring = step(
         Bring,
         "carry it up and around the shelf",
-        [0.07, 0.09, 0.28],
+        [0.07, 0.09, 0.33],
         laban(c(0, 0), c(0, 0)),
     );
-    bring.via = vec![[0.02, -0.15, 0.27], [0.02, 0.06, 0.27]];
+    bring.via = vec![[0.02, -0.15, 0.33], [0.02, 0.06, 0.33]];
     let mut place = step(
         Place,
         "put the cup on the shelf",
-        [0.07, 0.09, 0.235],
+        [0.07, 0.09, 0.25],
         laban(c(0, 0), c(0, -1)),
     );
     place.onto = Some("shelf");
     script(
         SHELF_SCENE,
         "cup",
-        [-0.08, -0.15, 0.06],
+        [-0.08, -0.15, 0.075],
         laban(c(6, -1), c(7, 0)),
         vec![
             grasp,
             step(
                 PickUp,
                 "picking it up",
-                [0.02, -0.15, 0.11],
+                [0.02, -0.15, 0.125],
                 laban(c(7, -1), c(0, 1)),
             ),
             bring,
@@ -209,7 +209,7 @@ fn shelf() -> Observation {
             step(
                 Release,
                 "release",
-                [-0.05, 0.09, 0.235],
+                [-0.05, 0.09, 0.25],
                 laban(c(0, -1), c(0, 0)),
             ),
         ],
@@ -221,27 +221,27 @@ fn drawer() -> Observation {
     let mut grasp = step(
         Grasp,
         "grab the drawer with a hook grasp",
-        [-0.01, 0.0, 0.05],
+        [0.14, -0.08, 0.05],
         laban(c(0, -1), c(0, 0)),
     );
     grasp.grasp = Some(GraspType::Lazy);
     script(
         DRAWER_SCENE,
         "drawer",
-        [-0.1, 0.0, 0.05],
+        [0.05, -0.08, 0.05],
         laban(c(7, -1), c(7, 0)),
         vec![
             grasp,
             step(
                 Slide,
                 "open the drawer",
-                [-0.11, 0.0, 0.05],
+                [0.04, -0.08, 0.05],
                 laban(LabanDirection::PlaceLow, c(0, 0)),
             ),
             step(
                 Release,
                 "release it",
-                [-0.11, 0.0, 0.15],
+                [0.04, -0.08, 0.15],
                 laban(LabanDirection::PlaceLow, c(0, 1)),
             ),
         ],
@@ -765,4 +765,52 @@ fn cli_writes_the_program_or_nothing() {
             std::env::temp_dir().join(format!("lfoc-observe-{name}-{}", std::process::id())),
         );
     }
+}
+
+#[test]
+fn observed_programs_compile_on_both_robots() {
+    // What observation writes is what `lfoc compile` lowers: each round-tripped demonstration
+    // compiles, reachable and collision-free, on every bundled target.
+    use lfoc::cli::compile::{compile, Options};
+    use lfoc::retarget::Retargeter;
+    use lfoc::robot::target::Target;
+    let demos = [
+        (
+            "place_on_plate",
+            place_on_plate(),
+            synth::SynthOptions::default(),
+        ),
+        (
+            "shelf",
+            shelf(),
+            synth::SynthOptions {
+                seed: 2,
+                ..synth::SynthOptions::default()
+            },
+        ),
+        (
+            "drawer",
+            drawer(),
+            synth::SynthOptions {
+                seed: 3,
+                ..synth::SynthOptions::default()
+            },
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (name, want, options) in demos {
+        let (_, text) = round_trip(&want, &options);
+        for target in Target::bundled_names() {
+            let t = Target::load(&lfoc::world::DiskWorld, target).expect("bundled target");
+            let mut r = Retargeter::new(t).expect("chain");
+            if let Err(d) = compile(&text, &mut r, &Options::default()) {
+                let at = d[0].labels.first().map_or("", |l| l.message.as_str());
+                failures.push(format!(
+                    "{name} on {target}: {} ({at})\n{text}",
+                    d[0].message
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -46,7 +46,7 @@
 //! Example: a 6 × 4 × 10 cm box standing upright, approached from above (`a = −z`): the widths
 //! across are 6 cm (object x), 4 cm (object y); x = ± the object's x axis (the wrap axis along
 //! the 6 cm side, the fingers close across the 4 cm), signed so that y points toward world +y.
-//! The cup of `examples/shelf.lfo` (r 3.5 cm, h 9 cm, upright) approached along +x: the 9 cm
+//! The cup of `examples/shelf.lfo` (r 3.5 cm, h 12 cm, upright) approached along +x: the 12 cm
 //! height is widest, so x = world −z and y = world +y: a side grasp, the forearm from the right.
 
 use crate::checked::{GraspType, Shape};
