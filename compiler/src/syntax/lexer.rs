@@ -330,33 +330,38 @@ impl<'a> Cursor<'a> {
         Some(())
     }
 
+    /// `(item ~ (comma ~ item)*)?`: the items read from `pos`, which is left after the last one
+    /// (before a trailing comma, which the caller's closing rule allows).
+    fn separated<T>(&mut self, mut item: impl FnMut(&mut Self) -> Option<T>) -> Vec<T> {
+        let mut items = Vec::new();
+        let save = self.pos;
+        let Some(first) = item(self) else {
+            self.pos = save;
+            return items;
+        };
+        items.push(first);
+        loop {
+            let save = self.pos;
+            self.skip();
+            if self.peek() == Some(b',') {
+                self.pos += 1;
+                self.skip();
+                if let Some(next) = item(self) {
+                    items.push(next);
+                    continue;
+                }
+            }
+            self.pos = save;
+            return items;
+        }
+    }
+
     /// `list = { "[" ~ (atom ~ (comma ~ atom)*)? ~ comma? ~ close_bracket }`.
     fn list(&mut self) -> Option<Atom<'a>> {
         let start = self.pos;
         self.pos += 1;
         self.skip();
-        let mut items = Vec::new();
-        let save = self.pos;
-        match self.atom() {
-            Some(first) => {
-                items.push(first);
-                loop {
-                    let save = self.pos;
-                    self.skip();
-                    if self.peek() == Some(b',') {
-                        self.pos += 1;
-                        self.skip();
-                        if let Some(item) = self.atom() {
-                            items.push(item);
-                            continue;
-                        }
-                    }
-                    self.pos = save;
-                    break;
-                }
-            }
-            None => self.pos = save,
-        }
+        let items = self.separated(Self::atom);
         self.close(b']')?;
         Some(Atom::List {
             items,
@@ -369,28 +374,7 @@ impl<'a> Cursor<'a> {
     fn call(&mut self, name: Word<'a>) -> Option<Atom<'a>> {
         self.pos += 1;
         self.skip();
-        let mut args = Vec::new();
-        let save = self.pos;
-        match self.arg() {
-            Some(first) => {
-                args.push(first);
-                loop {
-                    let save = self.pos;
-                    self.skip();
-                    if self.peek() == Some(b',') {
-                        self.pos += 1;
-                        self.skip();
-                        if let Some(arg) = self.arg() {
-                            args.push(arg);
-                            continue;
-                        }
-                    }
-                    self.pos = save;
-                    break;
-                }
-            }
-            None => self.pos = save,
-        }
+        let args = self.separated(Self::arg);
         self.close(b')')?;
         let span = Span::new(name.span.start, self.offset + self.pos);
         Some(Atom::Call { name, args, span })
