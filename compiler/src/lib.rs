@@ -17,6 +17,7 @@ pub mod library;
 pub mod observe;
 pub mod plan;
 pub mod retarget;
+pub mod rng;
 pub mod robot;
 pub mod span;
 pub mod syntax;

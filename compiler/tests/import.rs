@@ -19,6 +19,7 @@
 // for the library.
 #![allow(clippy::disallowed_methods)]
 
+use lfoc::rng::SplitMix64;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -621,22 +622,6 @@ fn a_hole_binds_in_any_slot_and_formats_back() {
     }
 }
 
-/// SplitMix64, so the mutations are the same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
-
 #[test]
 fn mutated_plan_text_never_panics() {
     let Some(dir) = external() else { return };
@@ -646,7 +631,7 @@ fn mutated_plan_text_never_panics() {
     let pieces = [
         ",", "\"", "}", "]", "(", ")", "<", "é", "null", "1e999", "\"x\": ", "\n",
     ];
-    let mut rng = Rng(7);
+    let mut rng = SplitMix64::new(7);
     let mut imported = 0;
     for path in &files {
         let text = read(path);

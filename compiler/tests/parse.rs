@@ -14,6 +14,7 @@
 // for the library.
 #![allow(clippy::disallowed_methods)]
 
+use lfoc::rng::SplitMix64;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -273,23 +274,7 @@ fn every_lfo_block_of_the_language_reference_parses() {
     assert!(doc.contains(&common), "docs/language.md lacks {common}");
 }
 
-/// A small deterministic generator (SplitMix64), so the mutation test needs no crate.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
-
-fn mutate(rng: &mut Rng, text: &str) -> String {
+fn mutate(rng: &mut SplitMix64, text: &str) -> String {
     const PIECES: [&str; 24] = [
         ";", "{", "}", "(", ")", "[", "]", ",", ":", "=", "//", "\n", " ", "-", "+", "1e999",
         "laban(", "cm", "é", "grasp", "scene {", "(0, 0)", "0.", "\u{0}",
@@ -328,7 +313,7 @@ fn mutate(rng: &mut Rng, text: &str) -> String {
 
 #[test]
 fn mutated_programs_never_panic() {
-    let mut rng = Rng(0x5EED_1F0C);
+    let mut rng = SplitMix64::new(0x5EED_1F0C);
     let library = Library::standard();
     let sources: Vec<String> = lfo_files("examples").iter().map(|p| read(p)).collect();
     for round in 0..3000 {
@@ -389,7 +374,7 @@ fn corpus() -> Vec<(String, String)> {
 
 /// Mutations aimed at the lexer's edges: number forms, units glued to words, signs, labels,
 /// whitespace other than space, comments inside statements, brackets and separators.
-fn mutate_tokens(rng: &mut Rng, text: &str) -> String {
+fn mutate_tokens(rng: &mut SplitMix64, text: &str) -> String {
     const PIECES: [&str; 40] = [
         "1.", ".5", "1e", "1e+", "1E-3", "+.5", "-.", "+x", "-q", "+_a", "cm", "mm", "m2", "mx",
         "deg", "rad", "\u{b}", "\u{c}", "\t", "\r\n", " // c\n", "//", ",", ", ,", ":", " :", "(",
@@ -489,7 +474,7 @@ fn fast_lexer_agrees_with_the_grammar() {
         .ok()
         .and_then(|r| r.parse().ok())
         .unwrap_or(4000);
-    let mut rng = Rng(0xD1FF_1E55);
+    let mut rng = SplitMix64::new(0xD1FF_1E55);
     for round in 0..rounds {
         let (name, text) = &texts[round % texts.len()];
         let input = if round % 2 == 0 {

@@ -2,6 +2,7 @@
 //! broken URDFs and manifests (data under tests/data/robot/), hands, placement reachability and
 //! the Labanotation ranges.
 
+use lfoc::rng::SplitMix64;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -33,32 +34,19 @@ fn shared(rel: &str) -> Option<PathBuf> {
 }
 
 /// SplitMix64: a small deterministic generator, so every run tests the same configurations.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    /// A configuration uniformly within the limits (continuous joints within ±π).
-    fn configuration(&mut self, chain: &Chain) -> Vec<f64> {
-        chain
-            .joints
-            .iter()
-            .map(|j| {
-                if j.is_limited() {
-                    self.uniform(j.lower, j.upper)
-                } else {
-                    self.uniform(-std::f64::consts::PI, std::f64::consts::PI)
-                }
-            })
-            .collect()
-    }
+/// A configuration uniformly within the limits (continuous joints within ±π).
+fn configuration(rng: &mut SplitMix64, chain: &Chain) -> Vec<f64> {
+    chain
+        .joints
+        .iter()
+        .map(|j| {
+            if j.is_limited() {
+                rng.uniform(j.lower, j.upper)
+            } else {
+                rng.uniform(-std::f64::consts::PI, std::f64::consts::PI)
+            }
+        })
+        .collect()
 }
 
 fn target(name: &str) -> Target {
@@ -210,7 +198,7 @@ fn fk_matches_the_upstream_urdfs_at_random_configurations() {
             ["RARM_JOINT5_Link", "RARM_JOINT3_Link"],
         ),
     ];
-    let mut rng = Rng(7);
+    let mut rng = SplitMix64::new(7);
     for (name, rel, base, tips) in cases {
         let Some(path) = shared(rel) else { return };
         let upstream = urdf::load(&DiskWorld, &path, &SearchPath::default()).unwrap();
@@ -230,7 +218,7 @@ fn fk_matches_the_upstream_urdfs_at_random_configurations() {
                 );
             }
             for _ in 0..150 {
-                let q = rng.configuration(&a);
+                let q = configuration(&mut rng, &a);
                 for (pa, pb) in a.link_poses(&q).iter().zip(b.link_poses(&q)) {
                     let (dp, dr) = pose_error(pa, &pb);
                     assert!(
@@ -501,7 +489,12 @@ fn unknown_target_names_the_bundled_ones() {
 
 /// Damped least-squares IK on position + approach axis (rotation about the approach is free),
 /// numerical Jacobian, random restarts. A check of reachability only, not the compiler's IK.
-fn reach(t: &Target, world_point: Vec3, world_approach: Vec3, rng: &mut Rng) -> Option<Vec<f64>> {
+fn reach(
+    t: &Target,
+    world_point: Vec3,
+    world_approach: Vec3,
+    rng: &mut SplitMix64,
+) -> Option<Vec<f64>> {
     reach_from(t, world_point, world_approach, None, rng)
 }
 
@@ -512,7 +505,7 @@ fn reach_from(
     world_point: Vec3,
     world_approach: Vec3,
     seed: Option<&[f64]>,
-    rng: &mut Rng,
+    rng: &mut SplitMix64,
 ) -> Option<Vec<f64>> {
     let base_from_world = t.world_from_base().inverse();
     let (p_goal, z_goal) = (
@@ -546,7 +539,7 @@ fn reach_from(
         } else if attempt == 0 {
             t.chain.mid_range()
         } else {
-            rng.configuration(&t.chain)
+            configuration(rng, &t.chain)
         };
         for _ in 0..300 {
             let r = residual(&q);
@@ -582,7 +575,7 @@ fn placement_reaches_the_workspace() {
     // midpoints, face centres and centre, each top-down (tool +z = world -z) and from the side
     // (tool +z = world +x, away from the robot).
     let axis = |lo: f64, hi: f64| [lo, 0.5 * (lo + hi), hi];
-    let mut rng = Rng(11);
+    let mut rng = SplitMix64::new(11);
     for name in ["fetch", "nextage"] {
         for hand in ["shadow_lite", "parallel_gripper"] {
             let t = with_hand(name, hand);
@@ -687,7 +680,7 @@ fn classify_follows_the_laban_thresholds() {
 
 #[test]
 fn margin_is_a_safe_distance_to_the_cell_boundary() {
-    let mut rng = Rng(3);
+    let mut rng = SplitMix64::new(3);
     for _ in 0..3000 {
         let v = Vec3::new(
             rng.uniform(-1.0, 1.0),
@@ -710,7 +703,7 @@ fn margin_is_a_safe_distance_to_the_cell_boundary() {
 
 #[test]
 fn laban_ranges_keep_the_arm_in_its_cells() {
-    let mut rng = Rng(5);
+    let mut rng = SplitMix64::new(5);
     for name in ["fetch", "nextage"] {
         let t = target(name);
         let ranges = t.laban_ranges();
@@ -742,7 +735,7 @@ fn laban_ranges_keep_the_arm_in_its_cells() {
         // Most directions the arm actually takes have a range.
         let mut seen = BTreeMap::new();
         for _ in 0..2000 {
-            let q = rng.configuration(&t.chain);
+            let q = configuration(&mut rng, &t.chain);
             let pair = t.arm.classify(&t.chain, &q).unwrap();
             *seen
                 .entry(ranges.get(pair.0, pair.1).is_some())
@@ -839,7 +832,7 @@ fn no_self_overlap_at_ik_solutions_in_the_workspace() {
         [0.10, 0.15, 0.20],
         [-0.05, -0.20, 0.05],
     ];
-    let mut rng = Rng(5);
+    let mut rng = SplitMix64::new(5);
     for name in ["fetch", "nextage"] {
         let t = target(name);
         let home = home_poses(name).remove(0).1;
@@ -924,9 +917,9 @@ fn disabled_pairs_are_adjacent_or_never_collide() {
                 "{name}: ({a}, {b}) is not adjacent, and pairs with the swappable hand stay checked"
             );
         }
-        let mut rng = Rng(23);
+        let mut rng = SplitMix64::new(23);
         for _ in 0..1000 {
-            let q = rng.configuration(&t.chain);
+            let q = configuration(&mut rng, &t.chain);
             for (a, b, depth) in model.overlapping_pairs(&q) {
                 let pair = sorted_pair(&a, &b);
                 assert!(
@@ -1004,9 +997,9 @@ fn self_collision_survey() {
             lfoc::collision::RobotModel::new(&with_every_pair_checked(name)).expect("model");
         let index = |n: &str| model.body_index(n).expect("body");
         let mut stats: BTreeMap<(String, String), (usize, f64)> = BTreeMap::new();
-        let mut rng = Rng(2026);
+        let mut rng = SplitMix64::new(2026);
         for _ in 0..SAMPLES {
-            let q = rng.configuration(&t.chain);
+            let q = configuration(&mut rng, &t.chain);
             let shapes = t.collision_shapes(&q);
             let mut nearest: BTreeMap<(String, String), f64> = BTreeMap::new();
             for (i, a) in shapes.iter().enumerate() {

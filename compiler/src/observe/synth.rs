@@ -25,6 +25,7 @@
 
 use crate::checked::{Laban, Laterality};
 use crate::geometry::{pose, Point3, Pose, Quat, Vec3};
+use crate::rng::SplitMix64;
 
 use super::recording::{joint, JOINT_COUNT, JOINT_NAMES};
 use super::{DemoTexts, Observation, ObservedTask, TaskKind, TimeRange};
@@ -87,25 +88,6 @@ pub struct Synthetic {
     pub texts: DemoTexts,
     /// The motion interval of each task (s from the first frame).
     pub motions: Vec<TimeRange>,
-}
-
-/// Deterministic SplitMix64 with Gaussian samples (Box–Muller).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn unit(&mut self) -> f64 {
-        ((self.next() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
-    }
-    fn gauss(&mut self) -> f64 {
-        (-2.0 * self.unit().ln()).sqrt() * (std::f64::consts::TAU * self.unit()).cos()
-    }
 }
 
 /// The hand path of one task, as points from its start to its end.
@@ -261,7 +243,7 @@ pub fn render(observation: &Observation, options: &SynthOptions) -> Synthetic {
     let duration = t + 1.5 * options.pause;
 
     let camera_from_world = observation.world_from_camera.inverse();
-    let mut rng = Rng(options.seed);
+    let mut rng = SplitMix64::new(options.seed);
     let dt = 1.0 / options.fps;
     let frames = (duration / dt).floor() as usize + 1;
     let mut json = String::with_capacity(frames * 4000);
@@ -275,8 +257,8 @@ pub fn render(observation: &Observation, options: &SynthOptions) -> Synthetic {
     for f in 0..frames {
         let time = f as f64 * dt;
         // Draw every random number in a fixed order, so dropping does not shift the others.
-        let drop = rng.unit() < options.drop_rate;
-        let lost = rng.unit() < options.lost_rate;
+        let drop = rng.open_unit() < options.drop_rate;
+        let lost = rng.open_unit() < options.lost_rate;
         while phase + 1 < phases.len() && time > phases[phase].end {
             phase += 1;
         }

@@ -43,16 +43,15 @@
 
 mod kernel;
 pub mod poses_csv;
-mod rng;
 
 use std::time::{Duration, Instant};
 
 use nalgebra::Vector6;
 
 use crate::geometry::{Pose, Quat, Vec3};
+use crate::rng::SplitMix64;
 use crate::robot::chain::{Chain, JointKind};
 use kernel::{Bounds, Frames, Kernel, Residual, Step};
-use rng::SplitMix64;
 
 /// How far the solver may go before it gives up. Iterations count forward-kinematics
 /// evaluations (accepted and rejected steps alike); with no `time` limit the result is
