@@ -18,8 +18,8 @@ use std::time::{Duration, Instant};
 
 use lfoc::check;
 use lfoc::cli::compile::{
-    choose, collision_stage, emit_stage, expand_stage, interval_deviations, time_stage, Options,
-    MAX_REFINEMENTS,
+    choose, collision_stage, emit_stage, expand_stage, interval_deviations, retarget_stage,
+    time_stage, Options, MAX_REFINEMENTS,
 };
 use lfoc::library::Library;
 use lfoc::retarget::{Retargeter, MAX_DEVIATION_ORIENTATION, MAX_DEVIATION_POSITION};
@@ -90,9 +90,8 @@ fn run_once(
     t[8] = clock.elapsed();
     let plan = chosen.plan;
     let clock = Instant::now();
-    let mut path = r
-        .retarget_from(&plan, chosen.choice.start)
-        .map_err(|e| e.to_diagnostic(None).message)?;
+    let mut path = retarget_stage(&program, r, &plan, chosen.choice.start)
+        .map_err(|d| d[0].message.clone())?;
     t[3] += clock.elapsed();
     let mut round = 0;
     let (trajectory, deviation) = loop {

@@ -244,8 +244,6 @@ pub struct Chosen {
     /// The plan the robot executes: the hand plan with the chosen grasp rolls.
     pub plan: HandPlan,
     pub choice: Choice,
-    /// Candidates lowered, the successful one included.
-    pub attempts: usize,
     pub path: JointPath,
     pub trajectory: Trajectory,
     pub deviation: (f64, f64),
@@ -304,7 +302,6 @@ pub fn choose(
                 return Ok(Chosen {
                     plan: rolled,
                     choice,
-                    attempts,
                     path,
                     trajectory,
                     deviation,
@@ -440,11 +437,20 @@ pub fn retarget_stage(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
+    start: usize,
 ) -> Result<JointPath, Vec<Diagnostic>> {
-    retargeter.retarget(plan).map_err(|e| {
-        let help = parameter_help(program, &e, &retargeter.target().name);
-        vec![e.to_diagnostic(help)]
-    })
+    retargeter
+        .retarget_from(plan, start)
+        .map_err(|e| vec![retarget_diagnostic(program, &e, retargeter.target())])
+}
+
+/// A retargeting error as a diagnostic, with the help naming the task parameter to change.
+fn retarget_diagnostic(
+    program: &checked::Program,
+    e: &RetargetError,
+    target: &Target,
+) -> Diagnostic {
+    e.to_diagnostic(parameter_help(program, e, &target.name))
 }
 
 /// Which task parameter to change, for a retargeting error.
@@ -545,16 +551,9 @@ pub fn time_stage(
 /// path by more than the bounds, before it reports the deviation as an error.
 pub const MAX_REFINEMENTS: usize = 4;
 
-/// Retarget, time, and refine until the timed tool motion stays within the deviation bounds:
-/// the joint path, its trajectory and the largest deviation (m, rad) measured on it.
-pub fn retarget_and_time(
-    program: &checked::Program,
-    retargeter: &mut Retargeter,
-    plan: &HandPlan,
-) -> Result<(JointPath, Trajectory, (f64, f64)), Vec<Diagnostic>> {
-    refine_and_time(program, retargeter, plan, 0).map_err(|f| f.diagnostics)
-}
-
+/// Retarget from start variant `start`, time, and refine until the timed tool motion stays
+/// within the deviation bounds: the joint path, its trajectory and the largest deviation (m, rad)
+/// measured on it.
 fn refine_and_time(
     program: &checked::Program,
     retargeter: &mut Retargeter,
@@ -564,7 +563,7 @@ fn refine_and_time(
     let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
         segment: e.segment,
         timed: false,
-        diagnostics: vec![e.to_diagnostic(parameter_help(program, &e, &retargeter.target().name))],
+        diagnostics: vec![retarget_diagnostic(program, &e, retargeter.target())],
     };
     let mut path = retargeter
         .retarget_from(plan, start)

@@ -27,22 +27,11 @@ pub fn solve(
         .q
 }
 
+/// The arm's limits as `lfoc compile` times with them (its first joints; the fingers follow).
 pub fn limits(target: &Target) -> Vec<JointLimits> {
-    target
-        .joint_names()
-        .iter()
-        .zip(
-            target
-                .velocity_limits()
-                .iter()
-                .zip(target.acceleration_limits()),
-        )
-        .map(|(name, (&velocity, &acceleration))| JointLimits {
-            name: name.to_string(),
-            velocity,
-            acceleration,
-        })
-        .collect()
+    let mut limits = lfoc::cli::compile::joint_limits(target);
+    limits.truncate(target.joint_names().len());
+    limits
 }
 
 /// Time a joint path; its last waypoint is a stop.
