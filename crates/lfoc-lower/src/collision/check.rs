@@ -1,0 +1,487 @@
+//! The check over a timed trajectory, by conservative advancement per pair of elements.
+//!
+//! # Why nothing is missed between checks
+//!
+//! For a point `p` on a body moved by chain joints `j`, `|ṗ| ≤ Σ_j L_j |q̇_j|`, where `L_j` is
+//! the lever of joint `j`: for a revolute joint the distance of `p` from the joint's axis, which
+//! is at most the distance from the joint origin to the body frame's origin (bounded, whatever the
+//! configuration, by the sum of the intermediate joint offsets and prismatic travel) plus the
+//! point's distance from that origin (`robot.rs`); for a prismatic joint `L_j = 1`. The
+//! trajectory keeps every joint within its velocity limit `v_j` and acceleration limit `a_j`
+//! everywhere (an invariant of `trajectory::Trajectory`), so over `[t, t + Δ]` every point of an
+//! element moves at most
+//!
+//! `D(Δ) = min( Σ L_j v_j · Δ ,  Σ L_j (|q̇_j(t)| Δ + a_j Δ²/2) )`,
+//!
+//! and the distance between an element and the static scene changes by at most that. Between two
+//! robot elements (or a held element and a link) only the joints between their chain frames
+//! change the distance, so the sums run over those joints alone, with the levers of the element
+//! farther out (in the frame of the nearer one, the farther one is moved by exactly those
+//! joints). If the pair is
+//! `d ≥ 0` apart at `t`, it cannot overlap by more than the contact tolerance `δ` before the
+//! instant `t + Δ` at which `D_a + D_b = d + δ`; that is the pair's next check. Every pair is
+//! checked on its own schedule: pairs far apart are looked at rarely (their bounding-sphere
+//! lower bound `|c_a − c_b| − r_a − r_b` stands in for the exact distance above `EXACT_RANGE`),
+//! close pairs often. Since every step covers at least `δ` of motion, the number of checks is
+//! finite (at most about `duration · max speed / δ` per pair). So any overlap deeper than `δ`
+//! anywhere in time is found; shallower contact counts as touching.
+//!
+//! Each interval of the timeline is checked on its own, because what is held and what is allowed
+//! changes between intervals; its two ends are always checked.
+
+use std::collections::BTreeMap;
+
+use lfoc_core::geometry::Pose;
+use crate::trajectory::Trajectory;
+
+use super::element::{Body, Element, Named};
+use super::parry::signed_distance;
+use super::report::{Clearance, ClearanceReport, Collision, CollisionError};
+use super::robot::RobotModel;
+use super::scene::CollisionWorld;
+use super::timeline::{Interval, Timeline};
+use super::{CONTACT_TOLERANCE, EXACT_RANGE};
+
+/// A floor under every step (s), so that time always advances in floating point; far below any
+/// step the bound gives for real limits (1 mm at 10 m/s is 100 µs).
+const MIN_STEP: f64 = 1e-9;
+
+/// One side of a pair: a robot element, an element of the held body, or a scene element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    Robot(usize),
+    Held(usize),
+    /// (index into `CollisionWorld::bodies`, element index)
+    Scene(usize, usize),
+}
+
+struct Pair {
+    a: Side,
+    b: Side,
+    next: f64,
+    /// How fast the distance between the two can change.
+    motion: Mover,
+}
+
+/// Everything placed at one instant.
+struct Placed {
+    robot: Vec<Pose>,
+    held: Vec<Pose>,
+    qd: Vec<f64>,
+}
+
+/// Motion bounds of one moving element, or of one element relative to another: levers and their
+/// sums against the limits.
+#[derive(Clone)]
+struct Mover {
+    levers: Vec<f64>,
+    /// Σ L_j a_j and Σ L_j v_j.
+    accel: f64,
+    top: f64,
+}
+
+impl Mover {
+    fn new(levers: Vec<f64>, robot: &RobotModel) -> Mover {
+        let accel = levers
+            .iter()
+            .zip(&robot.acceleration)
+            .map(|(l, a)| l * a)
+            .sum();
+        let top = levers.iter().zip(&robot.velocity).map(|(l, v)| l * v).sum();
+        Mover { levers, accel, top }
+    }
+
+    fn speed(&self, qd: &[f64]) -> f64 {
+        self.levers.iter().zip(qd).map(|(l, v)| l * v.abs()).sum()
+    }
+
+    /// The motion of an element relative to chain frame `frame`: only the joints after that
+    /// frame move it there, and distances do not change under the motion both share.
+    fn relative_to(levers: &[f64], frame: usize, robot: &RobotModel) -> Mover {
+        let levers = levers
+            .iter()
+            .enumerate()
+            .map(|(j, &l)| if j < frame { 0.0 } else { l })
+            .collect();
+        Mover::new(levers, robot)
+    }
+}
+
+/// The longest `Δ` over which two elements with combined current speed bound `b`, acceleration
+/// bound `a` and top speed `v` cannot close a gap of `s`.
+fn safe_step(s: f64, b: f64, a: f64, v: f64) -> f64 {
+    let by_limit = if v > 0.0 { s / v } else { f64::INFINITY };
+    let by_accel = if a > 0.0 {
+        2.0 * s / (b + (b * b + 2.0 * a * s).sqrt())
+    } else if b > 0.0 {
+        s / b
+    } else {
+        f64::INFINITY
+    };
+    by_limit.max(by_accel)
+}
+
+struct Checker<'a> {
+    world: &'a CollisionWorld,
+    robot: &'a RobotModel,
+    trajectory: &'a Trajectory,
+    robot_movers: Vec<Mover>,
+    /// The scene's elements per body, with every unbounded surface cut at the robot's stand.
+    scene_elements: Vec<Vec<Element>>,
+    /// (robot body, scene body index) pairs not checked: the robot body starts inside an
+    /// unbounded surface's half-space.
+    exempt: Vec<(usize, usize)>,
+    queries: usize,
+}
+
+/// Check a timed trajectory of `robot` in `world` against the task semantics of `timeline`.
+/// Returns the clearance summary, or every collision found.
+pub fn check_model(
+    world: &CollisionWorld,
+    robot: &RobotModel,
+    trajectory: &Trajectory,
+    timeline: &Timeline,
+) -> Result<ClearanceReport, CollisionError> {
+    if trajectory.joint_names() != robot.joint_names.as_slice() {
+        return Err(CollisionError::Joints {
+            expected: robot.joint_names.clone(),
+            found: trajectory.joint_names().to_vec(),
+        });
+    }
+    let robot_movers = robot
+        .elements
+        .iter()
+        .map(|e| Mover::new(e.levers.clone(), robot))
+        .collect();
+    let scene_elements = world
+        .bodies
+        .iter()
+        .map(|b| match &b.named.body {
+            Body::Surface(id) => b
+                .elements
+                .iter()
+                .map(|e| cut_at_stand(&world.scene().surfaces[id.0], robot).unwrap_or(e.clone()))
+                .collect(),
+            _ => b.elements.clone(),
+        })
+        .collect();
+    let mut checker = Checker {
+        world,
+        robot,
+        trajectory,
+        robot_movers,
+        scene_elements,
+        exempt: Vec::new(),
+        queries: 0,
+    };
+    checker.exempt = checker.start_exemptions();
+    let mut collisions = Vec::new();
+    let mut segments = Vec::new();
+    for interval in &timeline.intervals {
+        let (clearance, found) = checker.interval(interval);
+        segments.push(clearance);
+        collisions.extend(found);
+    }
+    if !collisions.is_empty() {
+        collisions.sort_by(|a: &Collision, b: &Collision| a.time.total_cmp(&b.time));
+        return Err(CollisionError::Collisions(collisions));
+    }
+    let exempt = checker
+        .exempt
+        .iter()
+        .map(|&(r, s)| (checker.robot_named(r), world.bodies[s].named.clone()))
+        .collect();
+    Ok(ClearanceReport {
+        segments,
+        exempt,
+        queries: checker.queries,
+    })
+}
+
+/// A support surface of the scene has no edges, but the robot stands beside it, not in it: the
+/// surface is cut by the plane (normal to it) through the front of the robot's stationary body
+/// (the elements on the chain's base frame: Fetch's base and fixed torso, Nextage's stand), facing
+/// from the robot's base toward the world origin, where the task takes place. `None` when that
+/// direction is undefined (the base right below the world origin); the surface stays unbounded.
+fn cut_at_stand(surface: &lfoc_check::checked::Surface, robot: &RobotModel) -> Option<Element> {
+    let n = surface.normal.into_inner();
+    let base = robot.world_from_base.translation.vector;
+    let flat = |v: lfoc_core::geometry::Vec3| v - n * n.dot(&v);
+    let toward = [
+        flat(-base),
+        flat(robot.world_from_base.rotation * lfoc_core::geometry::Vec3::x()),
+    ]
+    .into_iter()
+    .find(|v| v.norm() > 1e-6)?
+    .normalize();
+    let front = robot
+        .elements
+        .iter()
+        .filter(|e| e.frame == 0)
+        .map(|e| {
+            let pose = robot.world_from_base * e.frame_from_shape;
+            e.element.extent_along(&pose, &toward)
+        })
+        .fold(toward.dot(&base), f64::max);
+    Some(Element::cut_surface(surface, toward, front))
+}
+
+impl Checker<'_> {
+    fn robot_named(&self, body: usize) -> Named {
+        Named {
+            body: Body::Link(self.robot.bodies[body].clone()),
+            name: self.robot.bodies[body].clone(),
+        }
+    }
+
+    /// Robot bodies that at the trajectory's start already overlap an unbounded surface (they
+    /// stand beside it: a `Surface` has no edge in the scene IR).
+    fn start_exemptions(&self) -> Vec<(usize, usize)> {
+        let (q, _, _) = self.trajectory.sample(0.0);
+        let frames = self.robot.frames(&q);
+        let mut exempt = Vec::new();
+        for (s, elements) in self.scene_elements.iter().enumerate() {
+            for surface in elements.iter().filter(|e| e.is_surface()) {
+                for e in &self.robot.elements {
+                    let pose = self.robot.world_from_base * frames[e.frame] * e.frame_from_shape;
+                    let d = signed_distance(
+                        &pose,
+                        &e.element.geometry,
+                        &surface.body_from_shape,
+                        &surface.geometry,
+                    )
+                    .unwrap_or(f64::INFINITY);
+                    if d < -CONTACT_TOLERANCE && !exempt.contains(&(e.body, s)) {
+                        exempt.push((e.body, s));
+                    }
+                }
+            }
+        }
+        exempt.sort();
+        exempt
+    }
+
+    fn interval(&mut self, iv: &Interval) -> (Clearance, Vec<Collision>) {
+        let held_body = iv.held.as_ref().map(|h| Body::of_grasped(h.what));
+        let held_index = held_body
+            .as_ref()
+            .and_then(|b| self.world.bodies.iter().position(|s| &s.named.body == b));
+        let held_elements: &[Element] = held_index.map_or(&[], |i| &self.world.bodies[i].elements);
+        let last_from_held = iv.held.as_ref().map_or(Pose::identity(), |h| {
+            self.robot.last_from_tool * h.tool_from_object
+        });
+        let held_movers: Vec<Mover> = held_elements
+            .iter()
+            .map(|e| {
+                let levers = self.robot.levers(
+                    self.robot.dof(),
+                    &(last_from_held * e.body_from_shape),
+                    e.radius,
+                );
+                Mover::new(levers, self.robot)
+            })
+            .collect();
+        let scene_poses: Vec<Vec<Pose>> = self
+            .world
+            .bodies
+            .iter()
+            .zip(&self.scene_elements)
+            .map(|(b, elements)| {
+                let p = self.world.place(&b.named.body, &iv.state);
+                elements.iter().map(|e| p * e.body_from_shape).collect()
+            })
+            .collect();
+        let mut pairs = self.pairs(iv, held_index, &held_movers);
+        let mut clearance = Clearance {
+            segment: iv.segment,
+            label: iv.label.clone(),
+            origin: iv.origin,
+            distance: None,
+            exact: false,
+            pair: None,
+            time: iv.start,
+        };
+        let mut found: BTreeMap<(Body, Body), Collision> = BTreeMap::new();
+        let mut t = iv.start;
+        loop {
+            let placed = self.place(t, &last_from_held, held_elements);
+            for pair in pairs.iter_mut().filter(|p| p.next <= t) {
+                self.queries += 1;
+                let (pa, ea) = self.side(pair.a, &placed, &scene_poses, held_elements);
+                let (pb, eb) = self.side(pair.b, &placed, &scene_poses, held_elements);
+                let bound = ea.distance_bound(&pa, eb, &pb);
+                let exact = bound < EXACT_RANGE;
+                let d = if exact {
+                    signed_distance(&pa, &ea.geometry, &pb, &eb.geometry).unwrap_or(bound)
+                } else {
+                    bound
+                };
+                let better = match clearance.distance {
+                    None => true,
+                    Some(best) => {
+                        (exact && !clearance.exact) || (exact == clearance.exact && d < best)
+                    }
+                };
+                if better {
+                    clearance.distance = Some(d);
+                    clearance.exact = exact;
+                    clearance.pair = Some((self.named(pair.a, iv), self.named(pair.b, iv)));
+                    clearance.time = t;
+                }
+                if d < -CONTACT_TOLERANCE {
+                    let (a, b) = (self.named(pair.a, iv), self.named(pair.b, iv));
+                    let entry = found
+                        .entry((a.body.clone(), b.body.clone()))
+                        .or_insert_with(|| Collision {
+                            time: t,
+                            deepest_time: t,
+                            depth: -d,
+                            a,
+                            b,
+                            segment: iv.segment,
+                            label: iv.label.clone(),
+                            origin: iv.origin,
+                        });
+                    if -d > entry.depth {
+                        entry.depth = -d;
+                        entry.deepest_time = t;
+                    }
+                }
+                let m = &pair.motion;
+                let step = safe_step(
+                    d.max(0.0) + CONTACT_TOLERANCE,
+                    m.speed(&placed.qd),
+                    m.accel,
+                    m.top,
+                );
+                pair.next = t + step.max(MIN_STEP);
+            }
+            if t >= iv.end {
+                break;
+            }
+            let next = pairs.iter().map(|p| p.next).fold(f64::INFINITY, f64::min);
+            t = next.min(iv.end);
+        }
+        (clearance, found.into_values().collect())
+    }
+
+    /// The pairs checked in an interval, each due at the interval's start, with the bound on
+    /// how fast their distance can change: a robot or held element against the static scene
+    /// moves with all its levers; two robot elements (or a held one and a link) move relative to
+    /// each other only by the joints between their frames.
+    fn pairs(&self, iv: &Interval, held_index: Option<usize>, held: &[Mover]) -> Vec<Pair> {
+        let robot = self.robot;
+        let mut pairs = Vec::new();
+        let push = |pairs: &mut Vec<Pair>, a, b, motion| {
+            pairs.push(Pair {
+                a,
+                b,
+                next: iv.start,
+                motion,
+            })
+        };
+        let held_body = held_index.map(|i| self.world.bodies[i].named.body.clone());
+        for (s, body) in self.world.bodies.iter().enumerate() {
+            if Some(s) == held_index {
+                continue;
+            }
+            let scene_body = &body.named.body;
+            for (k, element) in self.scene_elements[s].iter().enumerate() {
+                for (i, e) in robot.elements.iter().enumerate() {
+                    let link = Body::Link(robot.bodies[e.body].clone());
+                    // A surface is cut at the front of the stationary body (frame 0), which
+                    // therefore touches it by construction.
+                    let stand = e.frame == 0 && element.is_surface();
+                    if stand || self.exempt.contains(&(e.body, s)) || iv.allows(&link, scene_body) {
+                        continue;
+                    }
+                    push(
+                        &mut pairs,
+                        Side::Robot(i),
+                        Side::Scene(s, k),
+                        self.robot_movers[i].clone(),
+                    );
+                }
+                if let Some(held_body) = &held_body {
+                    if !iv.allows(held_body, scene_body) {
+                        for (h, m) in held.iter().enumerate() {
+                            push(&mut pairs, Side::Held(h), Side::Scene(s, k), m.clone());
+                        }
+                    }
+                }
+            }
+        }
+        for (i, a) in robot.elements.iter().enumerate() {
+            for (j, b) in robot.elements.iter().enumerate().skip(i + 1) {
+                if robot.checks_pair(a.body, b.body) {
+                    let (low, high) = if a.frame <= b.frame { (a, b) } else { (b, a) };
+                    let motion = Mover::relative_to(&high.levers, low.frame, robot);
+                    push(&mut pairs, Side::Robot(i), Side::Robot(j), motion);
+                }
+            }
+            if let Some(held_body) = &held_body {
+                let link = Body::Link(robot.bodies[a.body].clone());
+                if !iv.allows(held_body, &link) {
+                    for (h, m) in held.iter().enumerate() {
+                        let motion = Mover::relative_to(&m.levers, a.frame, robot);
+                        push(&mut pairs, Side::Held(h), Side::Robot(i), motion);
+                    }
+                }
+            }
+        }
+        pairs
+    }
+
+    fn place(&self, t: f64, last_from_held: &Pose, held: &[Element]) -> Placed {
+        let (q, qd, _) = self.trajectory.sample(t);
+        let frames = self.robot.frames(&q);
+        let world_from_base = self.robot.world_from_base;
+        let robot = self
+            .robot
+            .elements
+            .iter()
+            .map(|e| world_from_base * frames[e.frame] * e.frame_from_shape)
+            .collect();
+        let world_from_held = world_from_base * frames[self.robot.dof()] * last_from_held;
+        Placed {
+            robot,
+            held: held
+                .iter()
+                .map(|e| world_from_held * e.body_from_shape)
+                .collect(),
+            qd,
+        }
+    }
+
+    /// Pose and element of one side of a pair.
+    fn side<'s>(
+        &'s self,
+        side: Side,
+        placed: &Placed,
+        scene_poses: &[Vec<Pose>],
+        held: &'s [Element],
+    ) -> (Pose, &'s Element) {
+        match side {
+            Side::Robot(i) => (placed.robot[i], &self.robot.elements[i].element),
+            Side::Held(h) => (placed.held[h], &held[h]),
+            Side::Scene(s, k) => (scene_poses[s][k], &self.scene_elements[s][k]),
+        }
+    }
+
+    fn named(&self, side: Side, iv: &Interval) -> Named {
+        match side {
+            Side::Robot(i) => self.robot_named(self.robot.elements[i].body),
+            Side::Held(_) => {
+                let body = Body::of_grasped(iv.held.as_ref().expect("held side").what);
+                self.world
+                    .body(&body)
+                    .map(|b| b.named.clone())
+                    .unwrap_or(Named {
+                        body,
+                        name: String::new(),
+                    })
+            }
+            Side::Scene(s, _) => self.world.bodies[s].named.clone(),
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! Collision checking is a pure function `(world, target, trajectory, timeline) ->
+//! Result<ClearanceReport, CollisionError>`: it proves that a timed joint trajectory keeps the
+//! robot, its hand and what the hand holds out of the scene and out of itself, except where the
+//! task means them to touch, or lists every collision with its time, bodies and depth.
+//!
+//! # The pieces
+//!
+//! - `scene.rs` — [`CollisionWorld`] from `checked::Scene`: surfaces (the material below the
+//!   plane, unless a fixture's top face carries them; the check cuts them at the front of the
+//!   robot's stationary body), objects (box, cylinder, superquadric as its bounding box),
+//!   fixtures and articulated fixtures (boxes, at the state of each task). Building it checks the
+//!   initial scene: a shape that cannot be built or an object already inside another body is a
+//!   [`SceneError`] before any motion is looked at.
+//! - `robot.rs` — [`RobotModel`] from a `Target`: the collision elements of every link and of the
+//!   hand on their chain frames, lever arms for the speed bound, and the self-collision pairs not
+//!   checked (adjacent links, the manifest's disabled pairs). A mesh, a degenerate or non-finite
+//!   shape is a [`RobotShapeError`] naming the link and element.
+//! - `timeline.rs` — [`Timeline`]: per hand-plan segment, the time interval, where the scene is,
+//!   what the hand holds (`tool_from_object`) and which contacts the task allows, derived from the
+//!   plan (held, touched) and the checker's states (supports).
+//! - `check.rs` — conservative advancement per pair of elements; the module doc there gives the
+//!   argument that no overlap deeper than [`CONTACT_TOLERANCE`] is missed between checks.
+//! - `report.rs` — [`Collision`], [`ClearanceReport`] and their diagnostics.
+//! - `parry.rs` — the one module naming `parry3d_f64`.
+//!
+//! # How lowering calls it
+//!
+//! ```text
+//! let world = CollisionWorld::new(&program.scene)?;                  // once per program
+//! let ends = segment_end_times(plan.segments.len(), &waypoint_segments, traj.waypoint_times());
+//! let timeline = Timeline::from_plan(&program, &plan, &ends, &world)?;
+//! let report = collision::check(&world, &target, &traj, &timeline)?;  // ClearanceReport
+//! ```
+//!
+//! Accepted: a hand path over a shelf board, reported with its smallest clearance per segment.
+//! Rejected: the same path straight through the board gives a `Collision` whose `b` is
+//! `fixture "shelf_board"`, with the instant and the penetration depth (tests/collision.rs).
+
+mod check;
+mod element;
+mod parry;
+mod report;
+mod robot;
+mod scene;
+mod timeline;
+
+pub use check::check_model;
+pub use element::{Body, Named, ShapeProblem};
+pub use report::{scene_diagnostic, Clearance, ClearanceReport, Collision, CollisionError};
+pub use robot::{RobotModel, RobotShapeError};
+pub use scene::{articulated_pose, CollisionWorld, SceneError};
+pub use timeline::{segment_end_times, Held, Interval, Timeline, TimelineError};
+
+use lfoc_robot::target::Target;
+use crate::trajectory::Trajectory;
+
+/// Overlap (m) up to which two bodies count as touching, not colliding; also the depth below
+/// which the check may miss an overlap between its samples, and the gap within which a held
+/// object counts as resting on a support.
+pub const CONTACT_TOLERANCE: f64 = 1e-3;
+
+/// Pairs whose bounding spheres are farther apart than this (m) are advanced on the sphere
+/// bound alone; closer pairs get the exact distance.
+pub const EXACT_RANGE: f64 = 0.10;
+
+/// Check `trajectory` of `target` in `world` over `timeline`: the clearance summary per segment,
+/// or every collision.
+pub fn check(
+    world: &CollisionWorld,
+    target: &Target,
+    trajectory: &Trajectory,
+    timeline: &Timeline,
+) -> Result<ClearanceReport, CollisionError> {
+    let robot = RobotModel::new(target)?;
+    check_model(world, &robot, trajectory, timeline)
+}

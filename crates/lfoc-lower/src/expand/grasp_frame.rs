@@ -1,0 +1,268 @@
+//! The grasp pose rule: where the tool frame sits on what it grasps. Robot-agnostic and
+//! deterministic: it depends only on the approach direction, the target's shape and pose, the
+//! grasp type and one hand number (`precision_depth`).
+//!
+//! - **z**: the tool +z axis is the approach direction `a` (unit, world), pointing from the hand
+//!   into the target.
+//! - **origin**: on the approach line through the target's centre. Power (passive) grasp: the
+//!   centre, so that the hand envelops the object. Precision (active) grasp: `precision_depth`
+//!   past the face the hand meets, clamped to the centre, where the fingertips pinch. Hook/platform
+//!   (lazy) grasp: on the face the hand meets (depth 0), where the hook or palm bears. A handle is a
+//!   point: the origin is the handle point for every grasp type.
+//! - **x** (the rotation about `a`): tool +x is the wrap axis, the axis of a held cylinder in
+//!   the hand convention of `stdlib/hands/` (+z out of the palm, +x along the knuckle row, +y =
+//!   z × x toward the fingertips). The rule is the one a person uses: the held object's longest
+//!   extent across the approach lies along the palm, and the fingers close across the narrowest.
+//!   Candidates are the object's x, y, z axes, each projected onto the plane normal to `a`
+//!   (projections shorter than 1e-6 are dropped; at most one of three orthogonal axes vanishes,
+//!   so there is always a candidate and the frame is never undefined). The object's width along
+//!   a candidate is its chord through the centre. (World axes are no candidates for an object:
+//!   the chord of a yawed box along a world axis is longer than its sides, and would win.) The widest candidate wins; within 1e-6 m
+//!   of the widest, the one most aligned with world z wins, then the one most aligned with world
+//!   y (so a cylinder seen from above, whose x and y axes tie, wraps along the one nearer world
+//!   y).
+//! - **sign of x** (which way the forearm comes from): the forearm lies behind the palm (tool −z)
+//!   and below the fingers' base (tool −y). The sign makes the fingertips y = z × x point down
+//!   (y · world z < 0), so the forearm comes from above, never from below. When y is horizontal
+//!   (a side grasp on an upright object, or any grasp from straight above) the fingertips point
+//!   toward world +y, so the forearm of the right hand comes from the workspace's right (world
+//!   −y, the side of a right arm facing +x); when y ⊥ world y as well, toward world +x (the
+//!   forearm from world −x). Components within 1e-9 of zero count as zero.
+//! - **a handle** has no shape: the candidates are world x and y (projected as above; they cannot
+//!   both vanish), all of width 0, so the tie rules choose.
+//! - **y** = z × x completes the right-handed frame.
+//! - **rolls** ([`grasp_rolls`]): the rule above fixes the rotation of the hand about the
+//!   approach line, but a task program does not (its grasp says approach and grasp type only), so
+//!   the hand plan lists the rolls a robot may use instead, in the order to try them. First the
+//!   *equivalent* ones, which map the target onto itself and so give the very same grasp: 0
+//!   always; π when the approach runs along a symmetry axis of the shape (a box or superquadric
+//!   face normal, a cylinder's axis or any direction across it); ±π/2 as well when the two
+//!   extents across the approach are equal (a cylinder from its end, a square face); a handle
+//!   point is taken as a round bar, so all four. Then the other multiples of π/4 by size (π/4,
+//!   −π/4, π/2, …): the same approach and grasp type with the hand turned, as a person tilts the
+//!   hand to take a cup low on a table. Retargeting takes the first that the robot reaches
+//!   without collision, and says which.
+//!
+//! Example: a 6 × 4 × 10 cm box standing upright, approached from above (`a = −z`): the widths
+//! across are 6 cm (object x), 4 cm (object y); x = ± the object's x axis (the wrap axis along
+//! the 6 cm side, the fingers close across the 4 cm), signed so that y points toward world +y.
+//! The cup of `examples/shelf.lfo` (r 3.5 cm, h 12 cm, upright) approached along +x: the 12 cm
+//! height is widest, so x = world −z and y = world +y: a side grasp, the forearm from the right.
+
+use lfoc_check::checked::{GraspType, Shape};
+use lfoc_core::geometry::{Matrix3, Pose, Quat, Translation3, Unit, Vec3};
+use nalgebra::Rotation3;
+
+/// Below this, a projected candidate axis is degenerate.
+const DEGENERATE: f64 = 1e-6;
+/// Widths within this (m) of the widest tie.
+const WIDTH_TIE: f64 = 1e-6;
+/// Alignments and sign components within this of each other (or of zero) tie.
+const ALIGN_TIE: f64 = 1e-9;
+/// How close (cosine) an approach must be to a shape's axis, or to across it, to count as along it.
+const SYMMETRY_TIE: f64 = 1e-9;
+
+/// What a grasp closes on.
+#[derive(Clone, Copy, Debug)]
+pub enum GraspTarget<'a> {
+    Object {
+        shape: &'a Shape,
+        world_from_object: &'a Pose,
+    },
+    /// A handle point (world, m).
+    Handle { point: Vec3 },
+}
+
+/// The tool pose of a grasp (`world_from_tool`), by the rule in the module docs.
+/// `approach` is a unit vector in the world frame; `precision_depth` is in metres.
+pub fn grasp_pose(
+    approach: &Unit<Vec3>,
+    target: GraspTarget<'_>,
+    grasp_type: GraspType,
+    precision_depth: f64,
+) -> Pose {
+    let a = approach.into_inner();
+    let (origin, x) = match target {
+        GraspTarget::Handle { point } => (point, wrap_axis(&a, &[], |_| 0.0)),
+        GraspTarget::Object {
+            shape,
+            world_from_object,
+        } => {
+            let object_from_world = world_from_object.rotation.inverse();
+            let width = |d: &Vec3| 2.0 * ray_extent(shape, &(object_from_world * d));
+            let centre = world_from_object.translation.vector;
+            // The face the hand meets is where the ray from the centre back toward the hand exits.
+            let to_face = ray_extent(shape, &(object_from_world * (-a)));
+            let depth_from_centre = match grasp_type {
+                GraspType::Passive => 0.0,
+                GraspType::Active => (to_face - precision_depth).max(0.0),
+                GraspType::Lazy => to_face,
+            };
+            let axes: Vec<Vec3> = (0..3)
+                .map(|i| world_from_object.rotation * Vec3::ith(i, 1.0))
+                .collect();
+            (centre - a * depth_from_centre, wrap_axis(&a, &axes, width))
+        }
+    };
+    let y = a.cross(&x);
+    let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, a]));
+    Pose::from_parts(
+        Translation3::from(origin),
+        Quat::from_rotation_matrix(&rotation),
+    )
+}
+
+/// The rolls about the approach (rad, in the order retargeting tries them) and how many of them,
+/// from the first, are equivalent (the same grasp), by the rule in the module docs; the first is
+/// always 0.
+pub fn grasp_rolls(approach: &Unit<Vec3>, target: GraspTarget<'_>) -> (Vec<f64>, usize) {
+    use std::f64::consts::FRAC_PI_4;
+    let mut rolls = symmetry_rolls(approach, target);
+    let equivalent = rolls.len();
+    for k in [1, -1, 2, -2, 3, -3, 4] {
+        let roll = f64::from(k) * FRAC_PI_4;
+        let known = rolls
+            .iter()
+            .any(|r| lfoc_robot::ik::wrap_angle(r - roll).abs() < 1e-9);
+        if !known {
+            rolls.push(roll);
+        }
+    }
+    (rolls, equivalent)
+}
+
+/// The rolls that map the grasp onto an equivalent one (rule in the module docs).
+fn symmetry_rolls(approach: &Unit<Vec3>, target: GraspTarget<'_>) -> Vec<f64> {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let a = approach.into_inner();
+    let (half_turn, quarter_turn) = match target {
+        GraspTarget::Handle { .. } => (true, true),
+        GraspTarget::Object {
+            shape,
+            world_from_object,
+        } => {
+            let local = world_from_object.rotation.inverse() * a;
+            let along = |i: usize| local[i].abs() > 1.0 - SYMMETRY_TIE;
+            let equal = |u: f64, v: f64| (u - v).abs() <= WIDTH_TIE;
+            match *shape {
+                Shape::Box { size } => symmetric_about_axis(&along, &equal, size),
+                Shape::Superquadric { semi_axes, .. } => {
+                    symmetric_about_axis(&along, &equal, semi_axes)
+                }
+                Shape::Cylinder { radius, height } => {
+                    if along(2) {
+                        (true, true)
+                    } else if local.z.abs() < SYMMETRY_TIE {
+                        (true, equal(2.0 * radius, height))
+                    } else {
+                        (false, false)
+                    }
+                }
+            }
+        }
+    };
+    let mut rolls = vec![0.0];
+    if quarter_turn {
+        rolls.extend([FRAC_PI_2, -FRAC_PI_2]);
+    }
+    if half_turn {
+        rolls.push(PI);
+    }
+    rolls
+}
+
+/// Half- and quarter-turn symmetry of a centred box-like shape with extents `size` (object
+/// frame) about the object axis the approach runs `along`, if any.
+fn symmetric_about_axis(
+    along: &dyn Fn(usize) -> bool,
+    equal: &dyn Fn(f64, f64) -> bool,
+    size: Vec3,
+) -> (bool, bool) {
+    match (0..3).find(|&i| along(i)) {
+        Some(i) => {
+            let (u, v) = ((i + 1) % 3, (i + 2) % 3);
+            (true, equal(size[u], size[v]))
+        }
+        None => (false, false),
+    }
+}
+
+/// The wrap axis: among `object_axes` (world x, y when there are none) projected onto the
+/// plane normal to `a`, the widest by `width`, ties to the most world-z-aligned, then the most world-y-aligned;
+/// signed so that y = a × x points down, else toward world +y, else toward world +x.
+fn wrap_axis(a: &Vec3, object_axes: &[Vec3], width: impl Fn(&Vec3) -> f64) -> Vec3 {
+    let world = [Vec3::x(), Vec3::y()];
+    let axes = if object_axes.is_empty() {
+        &world[..]
+    } else {
+        object_axes
+    };
+    let candidates: Vec<(Vec3, f64)> = axes
+        .iter()
+        .filter_map(|v| project(v, a))
+        .map(|d| (d, width(&d)))
+        .collect();
+    let widest = candidates
+        .iter()
+        .map(|(_, w)| *w)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut best: Option<Vec3> = None;
+    for (d, w) in &candidates {
+        if *w < widest - WIDTH_TIE {
+            continue;
+        }
+        // Strictly better alignment (world z, then world y) replaces; ties keep the earlier.
+        let better = match best {
+            None => true,
+            Some(b) => {
+                let (dz, bz) = (d.z.abs(), b.z.abs());
+                dz > bz + ALIGN_TIE || (dz >= bz - ALIGN_TIE && d.y.abs() > b.y.abs() + ALIGN_TIE)
+            }
+        };
+        if better {
+            best = Some(*d);
+        }
+    }
+    // World x and y cannot both be parallel to `a`, so `candidates` is never empty.
+    let d = best.unwrap_or_else(Vec3::x);
+    let fingertips = a.cross(&d);
+    let sign = [-fingertips.z, fingertips.y, fingertips.x]
+        .into_iter()
+        .find(|c| c.abs() > ALIGN_TIE)
+        .map_or(1.0, f64::signum);
+    d * sign
+}
+
+/// The unit projection of `v` onto the plane normal to the unit `a`, if it is not degenerate.
+fn project(v: &Vec3, a: &Vec3) -> Option<Vec3> {
+    let p = v - a * a.dot(v);
+    let n = p.norm();
+    (n > DEGENERATE).then(|| p / n)
+}
+
+/// Distance (m) from the shape's centre to its boundary along the unit direction `u` (object
+/// frame): the ray–surface intersection, exact for all three shapes. For a superquadric the
+/// inside-outside function `F` is homogeneous, `F(t·u) = t^(2/e1) F(u)`, so `t = F(u)^(−e1/2)`.
+pub fn ray_extent(shape: &Shape, u: &Vec3) -> f64 {
+    let limit = |half: f64, c: f64| {
+        if c.abs() > 1e-12 {
+            half / c.abs()
+        } else {
+            f64::INFINITY
+        }
+    };
+    match *shape {
+        Shape::Box { size } => (0..3)
+            .map(|i| limit(size[i] / 2.0, u[i]))
+            .fold(f64::INFINITY, f64::min),
+        Shape::Cylinder { radius, height } => {
+            let radial = (u.x * u.x + u.y * u.y).sqrt();
+            limit(radius, radial).min(limit(height / 2.0, u.z))
+        }
+        Shape::Superquadric { semi_axes, e1, e2 } => {
+            let term = |i: usize, e: f64| (u[i] / semi_axes[i]).abs().powf(2.0 / e);
+            let f = (term(0, e2) + term(1, e2)).powf(e2 / e1) + term(2, e1);
+            f.powf(-e1 / 2.0)
+        }
+    }
+}

@@ -1,0 +1,47 @@
+//! `HandSpec`: the little that expansion needs to know of a hand model. The models themselves
+//! live in `stdlib/hands/<model>.toml` and are loaded elsewhere; whoever loads one builds this.
+
+use lfoc_check::checked::GraspType;
+
+/// Posture names of one hand model, per role, and one grasp-geometry number.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HandSpec {
+    /// Hand model name; must equal the program's `hand` declaration.
+    pub model: String,
+    /// The open preshape, before a grasp and after a release.
+    pub open: String,
+    /// Enveloping power grasp (passive force closure).
+    pub power: String,
+    /// Fingertip precision grasp (active force closure).
+    pub precision: String,
+    /// Hook / platform grasp (lazy closure).
+    pub hook: String,
+    /// How far past the face it meets the tool origin of a precision grasp lies (m): where the
+    /// fingertips pinch. See `grasp_frame`.
+    pub precision_depth: f64,
+}
+
+impl HandSpec {
+    /// A hand whose postures are named `open`, `power`, `precision`, `hook`, with a 1.5 cm
+    /// precision depth.
+    pub fn with_standard_names(model: impl Into<String>) -> HandSpec {
+        HandSpec {
+            model: model.into(),
+            open: "open".to_string(),
+            power: "power".to_string(),
+            precision: "precision".to_string(),
+            hook: "hook".to_string(),
+            precision_depth: 0.015,
+        }
+    }
+
+    /// The posture the hand closes to for a grasp type (lfo_theory.md §5: passive → power,
+    /// active → precision, lazy → hook).
+    pub fn posture_for(&self, grasp_type: GraspType) -> &str {
+        match grasp_type {
+            GraspType::Passive => &self.power,
+            GraspType::Active => &self.precision,
+            GraspType::Lazy => &self.hook,
+        }
+    }
+}

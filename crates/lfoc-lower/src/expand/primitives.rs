@@ -1,0 +1,628 @@
+//! The fixed vocabulary of motion primitives that skills are written in. Each primitive reads the
+//! hand's state (where the tool is, its posture, what it holds), the task's parameters and the
+//! checked world state, appends segments to the plan and updates the hand's state. Geometry only:
+//! feasibility was settled by the checker.
+
+use lfoc_check::checked::{
+    Articulated, FixtureJoint, GraspType, Grasped, Program, SurfaceId, Task, Value, WorldState,
+};
+use lfoc_core::geometry::{is_finite3, Pose, Translation3, Unit, Vec3};
+use crate::plan::{
+    rotation_about, CartesianMotion, GraspRolls, GuardedMotion, Holding, Motion, OrientationRule,
+    Path, PostureChange, Segment, StopCondition,
+};
+
+use super::error::ExpandErrorKind as Kind;
+use super::grasp_frame::{grasp_pose, grasp_rolls, GraspTarget};
+use super::hand::HandSpec;
+use super::skills::{Arg, GraspTypeName, ParamRef, PostureName, Primitive, StopName};
+
+type Result<T> = std::result::Result<T, Kind>;
+
+/// Below this (m, rad) two poses or points are the same.
+const SAME: f64 = 1e-12;
+
+/// What the hand is doing between primitives.
+#[derive(Clone, Debug)]
+pub(crate) struct HandState {
+    /// Where the tool is; `None` until the first primitive places the hand.
+    pub pose: Option<Pose>,
+    pub posture: String,
+    pub holding: Option<Holding>,
+    /// What the hand just let go of: the next motion starts touching it.
+    pub released: Option<Grasped>,
+    /// The grasps approached so far, with their equivalent rolls.
+    pub grasps: Vec<GraspRolls>,
+}
+
+/// One primitive of one task's skill, with what it may read.
+pub(crate) struct Step<'a> {
+    pub program: &'a Program,
+    pub task: &'a Task,
+    pub hand: &'a HandSpec,
+    pub primitive: &'a Primitive,
+}
+
+impl Step<'_> {
+    /// Run the primitive: append its segments to `out` and update `state`.
+    pub fn run(&self, state: &mut HandState, out: &mut Vec<Segment>) -> Result<()> {
+        match self.primitive {
+            Primitive::Approach {
+                direction,
+                back,
+                grasp_type,
+            } => self.approach(state, out, direction, back, grasp_type),
+            Primitive::Translate {
+                direction,
+                distance,
+            }
+            | Primitive::Depart {
+                direction,
+                distance,
+            } => {
+                let start = self.pose(state)?;
+                let offset =
+                    self.direction(direction, "direction")?.into_inner() * self.length(distance)?;
+                let end = translated(&start, &offset);
+                self.emit(state, out, self.primitive.name(), line(start, end), None);
+                Ok(())
+            }
+            Primitive::Through { via } => {
+                let points = self.points(via)?;
+                self.carry(state, out, "through", points)
+            }
+            Primitive::Wipe { on, via } => {
+                let surface = self.surface(on)?;
+                let points = self.points(via)?;
+                self.wipe(state, out, surface, points)
+            }
+            Primitive::GuardedPlace {
+                face,
+                short,
+                step,
+                max_steps,
+                stop,
+            } => {
+                let descent = -self.direction(face, "face")?;
+                let short = self.length(short)?;
+                let step = self.length(step)?;
+                let stop = match stop {
+                    StopName::Contact => StopCondition::Contact,
+                };
+                self.guarded_place(state, out, descent, short, step, *max_steps, stop)
+            }
+            Primitive::Posture { to } => self.posture(state, out, *to),
+            Primitive::Slide {} => self.slide(state, out),
+            Primitive::Rotate {
+                axis,
+                centre,
+                angle,
+            } => {
+                let start = self.pose(state)?;
+                let axis = self.direction(axis, "axis")?;
+                let centre = self.position(centre)?;
+                let angle = self.angle(angle)?;
+                let end = rotation_about(&axis, &centre, angle) * start;
+                let motion = Motion::Cartesian(CartesianMotion {
+                    start,
+                    end,
+                    path: Path::Arc {
+                        axis,
+                        centre,
+                        angle,
+                    },
+                    orientation: OrientationRule::Rigid,
+                });
+                self.emit(state, out, "rotate", motion, None);
+                Ok(())
+            }
+        }
+    }
+
+    /// Transit to the pre-pose (unless the hand is already there or nowhere yet), then straight
+    /// in to the grasp pose.
+    fn approach(
+        &self,
+        state: &mut HandState,
+        out: &mut Vec<Segment>,
+        direction: &Arg<[f64; 3]>,
+        back: &Arg<f64>,
+        grasp_type: &Arg<GraspTypeName>,
+    ) -> Result<()> {
+        let target = self.task.target.ok_or(Kind::NoTarget {
+            primitive: self.name(),
+        })?;
+        if state.holding.is_some() {
+            return Err(self.holding_error("nothing", state));
+        }
+        let approach = self.direction(direction, "direction")?;
+        let back = self.length(back)?;
+        let grasp_type = self.grasp_type(grasp_type)?;
+        let scene = &self.program.scene;
+        let before = &self.task.before;
+        let grasp_target = match target {
+            Grasped::Object(id) => GraspTarget::Object {
+                shape: &scene.objects[id.0].shape,
+                world_from_object: &before.objects[id.0],
+            },
+            Grasped::Handle(id) => GraspTarget::Handle {
+                point: handle_point(&scene.articulated[id.0], before.articulated[id.0]),
+            },
+        };
+        let grasp = grasp_pose(
+            &approach,
+            grasp_target,
+            grasp_type,
+            self.hand.precision_depth,
+        );
+        let (angles, equivalent) = grasp_rolls(&approach, grasp_target);
+        let pre = translated(&grasp, &(-approach.into_inner() * back));
+        let mut transit = None;
+        match state.pose {
+            None => state.pose = Some(pre),
+            Some(current) if !same_pose(&current, &pre) => {
+                transit = Some(out.len());
+                self.emit(state, out, "transit", line(current, pre), None);
+            }
+            Some(_) => {}
+        }
+        state.grasps.push(GraspRolls {
+            origin: self.task.origin,
+            first: out.len(),
+            transit,
+            angles,
+            equivalent,
+        });
+        self.emit(state, out, "approach", line(pre, grasp), Some(target));
+        Ok(())
+    }
+
+    /// Close on the task's target (`grasp`) or open (`open`); closing starts holding, opening
+    /// ends it.
+    fn posture(
+        &self,
+        state: &mut HandState,
+        out: &mut Vec<Segment>,
+        to: PostureName,
+    ) -> Result<()> {
+        let pose = self.pose(state)?;
+        let (name, touching) = match to {
+            PostureName::Grasp => {
+                if state.holding.is_some() {
+                    return Err(self.holding_error("nothing", state));
+                }
+                let (what, grasp_type): (Grasped, GraspType) =
+                    self.task.after.held.ok_or_else(|| Kind::HeldMismatch {
+                        expected: "nothing".to_string(),
+                        found: "a grasp".to_string(),
+                    })?;
+                let world_from_object = world_from_held(self.program, what, &self.task.before);
+                state.holding = None;
+                let name = self.hand.posture_for(grasp_type).to_string();
+                self.emit_posture(state, out, pose, name, Some(what));
+                state.holding = Some(Holding {
+                    what,
+                    tool_from_object: pose.inverse() * world_from_object,
+                });
+                return Ok(());
+            }
+            PostureName::Open => {
+                let touching = state.holding.take().map(|h| h.what);
+                (self.hand.open.clone(), touching)
+            }
+        };
+        self.emit_posture(state, out, pose, name, touching);
+        state.released = touching;
+        Ok(())
+    }
+
+    fn emit_posture(
+        &self,
+        state: &mut HandState,
+        out: &mut Vec<Segment>,
+        pose: Pose,
+        to: String,
+        touching: Option<Grasped>,
+    ) {
+        if state.posture == to {
+            return;
+        }
+        let motion = Motion::Posture(PostureChange {
+            from: std::mem::replace(&mut state.posture, to.clone()),
+            to,
+            world_from_tool: pose,
+        });
+        self.emit(state, out, "posture", motion, touching);
+    }
+
+    /// Carry the held object's origin through `points` (or, holding nothing, the tool origin),
+    /// orientation kept.
+    fn carry(
+        &self,
+        state: &mut HandState,
+        out: &mut Vec<Segment>,
+        step: &str,
+        points: Vec<Vec3>,
+    ) -> Result<()> {
+        let start = self.pose(state)?;
+        if points.is_empty() {
+            return Err(Kind::NoViaPoints {
+                primitive: self.name(),
+            });
+        }
+        // With the orientation constant, the tool origin is the object origin plus a fixed offset.
+        let offset = match state.holding {
+            Some(h) => start.rotation * h.tool_from_object.inverse().translation.vector,
+            None => Vec3::zeros(),
+        };
+        let mut corners: Vec<Vec3> = Vec::new();
+        for p in points {
+            let tool = p + offset;
+            let last = corners.last().unwrap_or(&start.translation.vector);
+            if (tool - last).norm() > SAME {
+                corners.push(tool);
+            }
+        }
+        let end_position = corners.pop().unwrap_or(start.translation.vector);
+        let end = Pose::from_parts(Translation3::from(end_position), start.rotation);
+        let path = if corners.is_empty() {
+            Path::Line
+        } else {
+            Path::Polyline { via: corners }
+        };
+        let motion = Motion::Cartesian(CartesianMotion {
+            start,
+            end,
+            path,
+            orientation: OrientationRule::Keep,
+        });
+        self.emit(state, out, step, motion, None);
+        Ok(())
+    }
+
+    /// Through `points` projected onto the plane parallel to the surface through the held
+    /// object's centre: the object slides on the surface without leaving or entering it.
+    fn wipe(
+        &self,
+        state: &mut HandState,
+        out: &mut Vec<Segment>,
+        surface: SurfaceId,
+        points: Vec<Vec3>,
+    ) -> Result<()> {
+        let start = self.pose(state)?;
+        let holding = match state.holding {
+            Some(
+                h @ Holding {
+                    what: Grasped::Object(_),
+                    ..
+                },
+            ) => h,
+            _ => return Err(self.holding_error("an object", state)),
+        };
+        let normal = self.program.scene.surfaces[surface.0].normal.into_inner();
+        let centre = (start * holding.tool_from_object).translation.vector;
+        let projected = points
+            .into_iter()
+            .map(|p| p - normal * normal.dot(&(p - centre)))
+            .collect();
+        self.carry(state, out, "wipe", projected)
+    }
+
+    /// Straight to `short` before the landing pose (`Task::after`), then the guarded descent.
+    #[allow(clippy::too_many_arguments)]
+    fn guarded_place(
+        &self,
+        state: &mut HandState,
+        out: &mut Vec<Segment>,
+        descent: Unit<Vec3>,
+        short: f64,
+        step: f64,
+        max_steps: u32,
+        stop: StopCondition,
+    ) -> Result<()> {
+        let start = self.pose(state)?;
+        let holding = match state.holding {
+            Some(
+                h @ Holding {
+                    what: Grasped::Object(_),
+                    ..
+                },
+            ) => h,
+            _ => return Err(self.holding_error("an object", state)),
+        };
+        let world_from_object = world_from_held(self.program, holding.what, &self.task.after);
+        let landing = world_from_object * holding.tool_from_object.inverse();
+        let d = descent.into_inner();
+        let travel = d.dot(&(landing.translation.vector - start.translation.vector));
+        if travel < short {
+            return Err(Kind::GuardedTooShort {
+                descent: travel,
+                short,
+            });
+        }
+        let count = ((short / step) - 1e-9).ceil().max(1.0) as usize;
+        if count > max_steps as usize {
+            return Err(Kind::TooManySteps {
+                steps: count,
+                step,
+                max_steps,
+            });
+        }
+        let above = translated(&landing, &(-d * short));
+        self.emit(state, out, "place-short", line(start, above), None);
+        let mut steps: Vec<Pose> = (1..count)
+            .map(|k| translated(&above, &(d * (k as f64 * step))))
+            .collect();
+        steps.push(landing);
+        let motion = Motion::Guarded(GuardedMotion {
+            start: above,
+            direction: descent,
+            step,
+            steps,
+            max_steps,
+            max_travel: max_steps as f64 * step,
+            stop,
+        });
+        self.emit(state, out, "guarded", motion, None);
+        Ok(())
+    }
+
+    /// Along the held drawer handle's rail, by the change of the fixture's state.
+    fn slide(&self, state: &mut HandState, out: &mut Vec<Segment>) -> Result<()> {
+        let start = self.pose(state)?;
+        let (id, axis) = match state.holding.map(|h| h.what) {
+            Some(Grasped::Handle(id)) => match self.program.scene.articulated[id.0].joint {
+                FixtureJoint::Prismatic { axis, .. } => (id, axis),
+                FixtureJoint::Revolute { .. } => {
+                    return Err(self.holding_error("a drawer (prismatic) handle", state))
+                }
+            },
+            _ => return Err(self.holding_error("a drawer (prismatic) handle", state)),
+        };
+        let change = self.task.after.articulated[id.0] - self.task.before.articulated[id.0];
+        let end = translated(&start, &(axis.into_inner() * change));
+        self.emit(state, out, "slide", line(start, end), None);
+        Ok(())
+    }
+
+    // --- emitting -----------------------------------------------------------------------------
+
+    fn emit(
+        &self,
+        state: &mut HandState,
+        out: &mut Vec<Segment>,
+        step: &str,
+        motion: Motion,
+        touching: Option<Grasped>,
+    ) {
+        let end = motion.end();
+        out.push(Segment {
+            origin: self.task.origin,
+            task_kind: self.task.kind.clone(),
+            step: step.to_string(),
+            motion,
+            rest_at_start: false,
+            rest_at_end: false,
+            holding: state.holding,
+            touching: touching.or(state.released.take()),
+        });
+        state.pose = Some(end);
+    }
+
+    // --- reading arguments --------------------------------------------------------------------
+
+    fn name(&self) -> &'static str {
+        self.primitive.name()
+    }
+
+    fn pose(&self, state: &HandState) -> Result<Pose> {
+        state.pose.ok_or(Kind::NoHandPose {
+            primitive: self.name(),
+        })
+    }
+
+    fn holding_error(&self, needs: &'static str, state: &HandState) -> Kind {
+        Kind::Holding {
+            primitive: self.name(),
+            needs,
+            holds: match state.holding.map(|h| h.what) {
+                None => "nothing",
+                Some(Grasped::Object(_)) => "an object",
+                Some(Grasped::Handle(_)) => "a handle",
+            },
+        }
+    }
+
+    /// A constant, the task's parameter, or the reference's default, converted by `read`.
+    fn resolve<T, U>(
+        &self,
+        arg: &Arg<T>,
+        expected: &'static str,
+        constant: impl Fn(&T) -> U,
+        read: impl Fn(&Value) -> Option<U>,
+    ) -> Result<U> {
+        let ParamRef { param, default } = match arg {
+            Arg::Const(c) => return Ok(constant(c)),
+            Arg::Param(p) => p,
+        };
+        match (self.task.params.get(param), default) {
+            (Some(value), _) => read(value).ok_or_else(|| Kind::ParameterType {
+                primitive: self.name(),
+                param: param.clone(),
+                expected,
+                found: value_kind(value),
+            }),
+            (None, Some(d)) => Ok(constant(d)),
+            (None, None) => Err(Kind::MissingParameter {
+                primitive: self.name(),
+                param: param.clone(),
+            }),
+        }
+    }
+
+    fn direction(&self, arg: &Arg<[f64; 3]>, field: &'static str) -> Result<Unit<Vec3>> {
+        let v = self.resolve(arg, "a direction", to_vec, |v| match v {
+            Value::Direction(d) => Some(d.into_inner()),
+            _ => None,
+        })?;
+        let norm = v.norm();
+        if is_finite3(&v) && norm > 1e-9 {
+            Ok(Unit::new_normalize(v))
+        } else {
+            Err(Kind::ZeroDirection {
+                primitive: self.name(),
+                field,
+                norm,
+            })
+        }
+    }
+
+    fn length(&self, arg: &Arg<f64>) -> Result<f64> {
+        self.resolve(
+            arg,
+            "a length",
+            |c| *c,
+            |v| match v {
+                Value::Length(x) => Some(*x),
+                _ => None,
+            },
+        )
+    }
+
+    fn angle(&self, arg: &Arg<f64>) -> Result<f64> {
+        self.resolve(
+            arg,
+            "an angle",
+            |c| *c,
+            |v| match v {
+                Value::Angle(x) => Some(*x),
+                _ => None,
+            },
+        )
+    }
+
+    fn position(&self, arg: &Arg<[f64; 3]>) -> Result<Vec3> {
+        self.resolve(arg, "a position", to_vec, |v| match v {
+            Value::Position(p) => Some(*p),
+            _ => None,
+        })
+    }
+
+    fn points(&self, arg: &Arg<Vec<[f64; 3]>>) -> Result<Vec<Vec3>> {
+        self.resolve(
+            arg,
+            "a list of points",
+            |c| c.iter().map(to_vec).collect(),
+            |v| match v {
+                Value::Points(p) => Some(p.clone()),
+                _ => None,
+            },
+        )
+    }
+
+    fn grasp_type(&self, arg: &Arg<GraspTypeName>) -> Result<GraspType> {
+        let constant = |c: &GraspTypeName| match c {
+            GraspTypeName::Passive => GraspType::Passive,
+            GraspTypeName::Active => GraspType::Active,
+            GraspTypeName::Lazy => GraspType::Lazy,
+        };
+        self.resolve(arg, "a grasp type", constant, |v| match v {
+            Value::GraspType(g) => Some(*g),
+            _ => None,
+        })
+    }
+
+    /// A surface has no constant form: it is always the task's parameter.
+    fn surface(&self, reference: &ParamRef<()>) -> Result<SurfaceId> {
+        let param = &reference.param;
+        match self.task.params.get(param) {
+            Some(Value::Surface(s)) => Ok(*s),
+            Some(other) => Err(Kind::ParameterType {
+                primitive: self.name(),
+                param: param.clone(),
+                expected: "a surface",
+                found: value_kind(other),
+            }),
+            None => Err(Kind::MissingParameter {
+                primitive: self.name(),
+                param: param.clone(),
+            }),
+        }
+    }
+}
+
+fn to_vec(c: &[f64; 3]) -> Vec3 {
+    Vec3::new(c[0], c[1], c[2])
+}
+
+fn value_kind(value: &Value) -> &'static str {
+    match value {
+        Value::Object(_) => "an object",
+        Value::Surface(_) => "a surface",
+        Value::Fixture(_) => "a fixture",
+        Value::Direction(_) => "a direction",
+        Value::Length(_) => "a length",
+        Value::Angle(_) => "an angle",
+        Value::Scalar(_) => "a number",
+        Value::Position(_) => "a position",
+        Value::Points(_) => "a list of points",
+        Value::GraspType(_) => "a grasp type",
+        Value::Word(_) => "a word",
+    }
+}
+
+/// A straight motion; the orientation is kept when the ends agree, otherwise interpolated.
+fn line(start: Pose, end: Pose) -> Motion {
+    let orientation = if start.rotation.angle_to(&end.rotation) <= SAME {
+        OrientationRule::Keep
+    } else {
+        OrientationRule::Slerp
+    };
+    Motion::Cartesian(CartesianMotion {
+        start,
+        end,
+        path: Path::Line,
+        orientation,
+    })
+}
+
+fn translated(pose: &Pose, offset: &Vec3) -> Pose {
+    Pose::from_parts(
+        Translation3::from(pose.translation.vector + offset),
+        pose.rotation,
+    )
+}
+
+fn same_pose(a: &Pose, b: &Pose) -> bool {
+    (a.translation.vector - b.translation.vector).norm() <= SAME
+        && a.rotation.angle_to(&b.rotation) <= SAME
+}
+
+/// The pose of a held object, or of an articulated fixture's body, in a world state.
+pub(crate) fn world_from_held(program: &Program, what: Grasped, state: &WorldState) -> Pose {
+    match what {
+        Grasped::Object(id) => state.objects[id.0],
+        Grasped::Handle(id) => {
+            let fixture = &program.scene.articulated[id.0];
+            joint_motion(fixture, state.articulated[id.0]) * fixture.world_from_body
+        }
+    }
+}
+
+/// The handle point of an articulated fixture at a joint state (world, m).
+fn handle_point(fixture: &Articulated, joint_state: f64) -> Vec3 {
+    joint_motion(fixture, joint_state)
+        .transform_point(&fixture.handle.into())
+        .coords
+}
+
+/// The rigid motion of the fixture's body from joint state 0 to `joint_state`.
+fn joint_motion(fixture: &Articulated, joint_state: f64) -> Pose {
+    match fixture.joint {
+        FixtureJoint::Prismatic { axis, .. } => Pose::from_parts(
+            Translation3::from(axis.into_inner() * joint_state),
+            Default::default(),
+        ),
+        FixtureJoint::Revolute { axis, origin, .. } => rotation_about(&axis, &origin, joint_state),
+    }
+}

@@ -1,0 +1,11 @@
+//! Lowering: a checked program and a robot target to a timed, collision-checked joint
+//! trajectory. Expansion through the skill library (which knows the hand only through
+//! `HandSpec`), the hand plan, retargeting, timing, collision checking over time and emission.
+
+pub mod collision;
+pub mod emit;
+pub mod expand;
+pub mod plan;
+pub mod retarget;
+pub mod timing;
+pub mod trajectory;

@@ -1,0 +1,716 @@
+//! Retargeting is a function `(plan::HandPlan, robot::Target) -> plan::JointPath`: it puts the
+//! robot-agnostic hand plan onto one robot's joints, or says with numbers which point of which
+//! task it cannot reach.
+//!
+//! # Algorithm
+//!
+//! 1. **First configuration.** The plan's initial tool pose is solved by IK on the chain from
+//!    the robot base to the hand's tool frame. When the plan's start hint carries the
+//!    demonstration's Labanotation (upper arm, forearm), the solve runs inside that symbol
+//!    pair's joint box (`robot::laban`), applied to the manifest's *configurational* joints only,
+//!    from the box's centre: the body-role division (lfo_theory.md §4) in its simplest form —
+//!    the shoulder and elbow imitate the demonstration, the positional joints (Fetch's torso)
+//!    and the orientational ones (the wrist) are left free to meet the task's position and hand
+//!    orientation. The boxes are narrow (a tenth of a radian or two per joint), so with four of
+//!    Fetch's eight joints held in one the remaining four rarely meet a 6-D pose; then the solve
+//!    is repeated without the box from its centre, which keeps the arm near the demonstrated
+//!    posture, and `JointPath::laban_respected` says whether the solution's limb directions
+//!    still classify into the demonstrated cells. Without a hint the solve starts mid-range.
+//! 2. **Cartesian segments** are cut into `n = max(⌈L / 5 cm⌉, ⌈θ / 10°⌉, 1)` equal pieces of
+//!    path parameter (`L` the tool-origin path length, `θ` the turn). Each piece end is solved
+//!    seeded from the previous solution. The piece is accepted when (a) no joint moves by more
+//!    than `MAX_JOINT_STEP` (0.35 rad or 5 cm), and (b) the straight joint-space line between the
+//!    two configurations stays within `MAX_DEVIATION_POSITION` (5 mm) and
+//!    `MAX_DEVIATION_ORIENTATION` (2°) of the Cartesian path, checked by forward kinematics at a
+//!    quarter, half and three quarters of the piece against `CartesianMotion::pose_at` at the
+//!    same parameter. Otherwise the piece is halved and both halves are solved afresh, the
+//!    second seeded from the first's end (so a point that landed on another IK branch is
+//!    re-solved from its neighbour), down to `MAX_DEPTH` halvings; a piece still failing there
+//!    is a `JointFlip` or `Deviation` error.
+//! 3. **Guarded descents** are the straight line from their start to the nominal landing, with a
+//!    point at each precomputed 5 mm goal (pieces checked as above); the configurations at the
+//!    goals are kept in `JointPath::guarded` for the emitter.
+//! 4. **Posture changes** add one point: the arm where it is, the fingers at the target
+//!    posture (values from the target's hand file).
+//! 5. **Continuous joints** are unwrapped after every solve: `q = q_prev + wrap(q − q_prev)`.
+//! 6. **Stops** are set at both ends of the path and wherever the plan's segments rest.
+//!
+//! An unreachable point reports the best residual of the solver; when following the path from
+//! the previous point ends with a joint pinned at a limit, that joint is named (the program asks
+//! for more range than the robot has).
+
+mod error;
+
+pub use error::{RetargetError, RetargetErrorKind};
+
+use lfoc_check::checked::TaskOrigin;
+use lfoc_core::geometry::{Pose, Translation3};
+use crate::plan::{GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment};
+use lfoc_robot::chain::{Chain, JointKind};
+use lfoc_robot::ik::{self, IkBudget, IkError, IkRequest, IkSolver};
+use lfoc_robot::laban::LabanRanges;
+use lfoc_robot::target::Target;
+
+/// Longest piece of a Cartesian path between two IK points (m).
+pub const MAX_PIECE_LENGTH: f64 = 0.05;
+/// Largest turn of the tool between two IK points (rad, 10°).
+pub const MAX_PIECE_ROTATION: f64 = 0.174_532_925_199_432_95;
+/// Largest deviation of joint-space interpolation from the Cartesian path (m, and rad = 2°).
+pub const MAX_DEVIATION_POSITION: f64 = 0.005;
+pub const MAX_DEVIATION_ORIENTATION: f64 = 0.034_906_585_039_886_59;
+/// Retargeting holds the straight joint-space line to this fraction of the deviation bounds:
+/// time parameterisation joins the points by splines, not lines, and the rest of the bound is
+/// theirs (the compile pipeline measures the timed motion and refines where it is exceeded).
+pub const PLANNING_FRACTION: f64 = 0.5;
+/// Bound on the change of one joint between neighbouring points (rad for rotary joints).
+pub const MAX_JOINT_STEP: f64 = 0.35;
+/// The same bound for prismatic joints (m).
+pub const MAX_PRISMATIC_STEP: f64 = 0.05;
+/// IK keeps every limited joint this far inside its limits (rad or m), so that the splines
+/// through the points cannot overshoot a limit the points sit on.
+pub const LIMIT_MARGIN: f64 = 1e-3;
+/// Halvings of a piece before it is declared a flip or a deviation (5 cm / 2¹⁰ ≈ 0.05 mm).
+pub const MAX_DEPTH: u32 = 10;
+/// Budget of the first solve inside the Labanotation box (iterations, restarts).
+const LABAN_BOX_ITERATIONS: usize = 400;
+const LABAN_BOX_RESTARTS: usize = 8;
+/// Restarts allowed when solving a path point from its neighbour: a restart lands on a random
+/// branch, which the step bound rejects, so many are useless.
+const PATH_RESTARTS: usize = 20;
+
+/// The `k`-th seed (k ≥ 1) of the other first configurations: joint `j` at the fraction
+/// `frac(0.5 + k·α_j)` of its range (`inner`; ±π for continuous joints), with `α_j` the
+/// fractional parts of the square roots of the primes (a Weyl sequence: deterministic, and its
+/// points spread over the whole box).
+pub fn start_seed(inner: &[(f64, f64)], k: usize) -> Vec<f64> {
+    const PRIMES: [f64; 12] = [2., 3., 5., 7., 11., 13., 17., 19., 23., 29., 31., 37.];
+    inner
+        .iter()
+        .enumerate()
+        .map(|(j, &(lo, hi))| {
+            let (lo, hi) = if lo.is_finite() && hi.is_finite() {
+                (lo, hi)
+            } else {
+                (-std::f64::consts::PI, std::f64::consts::PI)
+            };
+            let alpha = PRIMES[j % PRIMES.len()].sqrt().fract();
+            let f = (0.5 + k as f64 * alpha).fract();
+            lo + f * (hi - lo)
+        })
+        .collect()
+}
+
+/// Retarget `plan` onto `target` (prepares a [`Retargeter`]; reuse one for many plans).
+pub fn retarget(plan: &HandPlan, target: &Target) -> Result<JointPath, RetargetError> {
+    Retargeter::new(target.clone())?.retarget(plan)
+}
+
+/// What retargeting prepares once per target: the chain to the tool frame, the IK solver and
+/// (on first need) the Labanotation ranges.
+pub struct Retargeter {
+    target: Target,
+    chain: Chain,
+    solver: IkSolver,
+    base_from_world: Pose,
+    laban: Option<LabanRanges>,
+    /// The joint limits shrunk by `LIMIT_MARGIN` (continuous joints unbounded).
+    inner: Vec<(f64, f64)>,
+}
+
+/// The state of one retargeting run.
+struct Run<'p> {
+    points: Vec<JointPoint>,
+    max_deviation: (f64, f64),
+    seg_index: usize,
+    seg: &'p Segment,
+}
+
+impl Retargeter {
+    pub fn new(target: Target) -> Result<Self, RetargetError> {
+        let mut chain = target.chain.clone();
+        chain.last_from_tip *= target.tip_from_tool();
+        let solver = IkSolver::new(&chain).map_err(|e| whole_target(e.to_string()))?;
+        let inner = chain
+            .joints
+            .iter()
+            .map(|j| {
+                if !j.is_limited() {
+                    (f64::NEG_INFINITY, f64::INFINITY)
+                } else if j.upper - j.lower > 4.0 * LIMIT_MARGIN {
+                    (j.lower + LIMIT_MARGIN, j.upper - LIMIT_MARGIN)
+                } else {
+                    (j.lower, j.upper)
+                }
+            })
+            .collect();
+        Ok(Retargeter {
+            inner,
+            base_from_world: target.world_from_base.inverse(),
+            target,
+            chain,
+            solver,
+            laban: None,
+        })
+    }
+
+    /// Derive the Labanotation ranges now (tens of milliseconds) rather than at the first plan
+    /// with a Labanotation hint.
+    pub fn prepare_laban(&mut self) {
+        if self.laban.is_none() {
+            self.laban = Some(self.target.laban_ranges());
+        }
+    }
+
+    pub fn target(&self) -> &Target {
+        &self.target
+    }
+
+    /// The chain from the robot base to the hand's tool frame.
+    pub fn tool_chain(&self) -> &Chain {
+        &self.chain
+    }
+
+    /// World pose of the tool frame at arm configuration `q` (arm joints only, or more).
+    pub fn world_from_tool(&self, q: &[f64]) -> Pose {
+        self.target.world_from_base * self.chain.base_from_tip(&q[..self.chain.dof()])
+    }
+
+    pub fn retarget(&mut self, plan: &HandPlan) -> Result<JointPath, RetargetError> {
+        self.retarget_from(plan, 0)
+    }
+
+    /// [`Retargeter::retarget`] from another first configuration: `start = 0` is the rule of
+    /// step 1 of the module doc; `start = k > 0` solves the first pose from the `k`-th point of
+    /// a fixed low-discrepancy sequence over the joint ranges ([`start_seed`]), which lands on
+    /// another IK branch when there is one. Deterministic for each `k`.
+    pub fn retarget_from(
+        &mut self,
+        plan: &HandPlan,
+        variant: usize,
+    ) -> Result<JointPath, RetargetError> {
+        let hand = self.target.hand.clone();
+        if plan.hand_model != hand.name {
+            return Err(whole_plan(
+                plan,
+                RetargetErrorKind::HandMismatch {
+                    plan: plan.hand_model.clone(),
+                    target: hand.name.clone(),
+                },
+            ));
+        }
+        let dof = self.chain.dof();
+        let fingers = self.posture(plan, &plan.initial_posture, 0)?;
+        let (q0, laban_respected) = self.first_configuration(plan, variant)?;
+        let mut joint_names: Vec<String> = self
+            .chain
+            .joint_names()
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        joint_names.extend(hand.joint_names().iter().map(|s| s.to_string()));
+        let mut start = q0;
+        start.extend_from_slice(&fingers);
+        let mut points = vec![JointPoint {
+            q: start,
+            stop: true,
+            segment: 0,
+            s: 0.0,
+        }];
+        let mut segments = Vec::with_capacity(plan.segments.len());
+        let mut guarded = Vec::new();
+        let mut max_deviation = (0.0_f64, 0.0_f64);
+        for (i, seg) in plan.segments.iter().enumerate() {
+            let first = points.len() - 1;
+            points[first].stop |= seg.rest_at_start;
+            let mut run = Run {
+                points,
+                max_deviation,
+                seg_index: i,
+                seg,
+            };
+            match &seg.motion {
+                Motion::Cartesian(m) => {
+                    let turn = match &m.path {
+                        crate::plan::Path::Arc { angle, .. } => angle.abs(),
+                        _ => m.start.rotation.angle_to(&m.end.rotation),
+                    };
+                    let n = ((m.length() / MAX_PIECE_LENGTH).ceil())
+                        .max((turn / MAX_PIECE_ROTATION).ceil())
+                        .max(1.0) as usize;
+                    let pose_at = |s: f64| m.pose_at(s);
+                    for k in 1..=n {
+                        let sa = (k - 1) as f64 / n as f64;
+                        let sb = k as f64 / n as f64;
+                        self.advance(&mut run, &pose_at, sa, sb, 0)?;
+                    }
+                }
+                Motion::Guarded(g) => {
+                    let landing = seg.motion.end();
+                    let travel = landing.translation.vector - g.start.translation.vector;
+                    let total = travel.norm();
+                    let start = g.start;
+                    let pose_at = |s: f64| {
+                        Pose::from_parts(
+                            Translation3::from(start.translation.vector + travel * s),
+                            start.rotation,
+                        )
+                    };
+                    let mut steps = Vec::with_capacity(g.steps.len());
+                    let mut sa = 0.0;
+                    for goal in &g.steps {
+                        let along = (goal.translation.vector - start.translation.vector).norm();
+                        let sb = if total > 0.0 {
+                            (along / total).min(1.0)
+                        } else {
+                            1.0
+                        };
+                        self.advance(&mut run, &pose_at, sa, sb, 0)?;
+                        steps.push(run.points[run.points.len() - 1].q.clone());
+                        sa = sb;
+                    }
+                    guarded.push(GuardedJoints { segment: i, steps });
+                }
+                Motion::Posture(p) => {
+                    let to = self.posture(plan, &p.to, i)?;
+                    let last = run.points.len() - 1;
+                    run.points[last].stop = true;
+                    let mut q = run.points[last].q.clone();
+                    q[dof..].copy_from_slice(&to);
+                    run.points.push(JointPoint {
+                        q,
+                        stop: true,
+                        segment: i,
+                        s: 1.0,
+                    });
+                }
+            }
+            points = run.points;
+            max_deviation = run.max_deviation;
+            let last = points.len() - 1;
+            points[last].stop |= seg.rest_at_end;
+            segments.push(JointSegment { first, last });
+        }
+        let last = points.len() - 1;
+        points[last].stop = true;
+        Ok(JointPath {
+            target: self.target.name.clone(),
+            start: variant,
+            joint_names,
+            arm_dof: dof,
+            points,
+            segments,
+            guarded,
+            max_deviation,
+            laban_respected,
+        })
+    }
+
+    fn posture(
+        &self,
+        plan: &HandPlan,
+        name: &str,
+        segment: usize,
+    ) -> Result<Vec<f64>, RetargetError> {
+        let hand = &self.target.hand;
+        hand.posture(name).map(|p| p.to_vec()).ok_or_else(|| {
+            let mut e = whole_plan(
+                plan,
+                RetargetErrorKind::UnknownPosture {
+                    posture: name.to_string(),
+                    hand: hand.name.clone(),
+                },
+            );
+            if let Some(seg) = plan.segments.get(segment) {
+                e.task = Some(seg.origin);
+                e.task_kind = seg.task_kind.clone();
+                e.segment = segment;
+                e.step = seg.step.clone();
+            }
+            e
+        })
+    }
+
+    /// The first arm configuration (step 1 of the module doc) and whether it honours the
+    /// demonstration's Labanotation.
+    fn first_configuration(
+        &mut self,
+        plan: &HandPlan,
+        start: usize,
+    ) -> Result<(Vec<f64>, bool), RetargetError> {
+        let base_from_tool = self.base_from_world * plan.initial_pose;
+        let mid = self.chain.mid_range();
+        let fail = |e: IkError, plan: &HandPlan| -> RetargetError {
+            let seg = plan.segments.first();
+            RetargetError {
+                task: seg.map(|s| s.origin),
+                task_kind: seg.map_or(String::new(), |s| s.task_kind.clone()),
+                segment: 0,
+                step: seg.map_or("start".to_string(), |s| s.step.clone()),
+                kind: Box::new(unreachable_kind(e, &plan.initial_pose, 0.0, None)),
+            }
+        };
+        if start > 0 {
+            let seed = start_seed(&self.inner, start);
+            let mut request = IkRequest::new(base_from_tool, &seed);
+            request.ranges = Some(&self.inner);
+            return match self.solver.solve(&request) {
+                Ok(solution) => {
+                    let kept = plan.initial_hint.laban.is_some_and(|hint| {
+                        let cell = (hint.upper_arm, hint.forearm);
+                        self.target.arm.classify(&self.target.chain, &solution.q) == Some(cell)
+                    });
+                    Ok((solution.q, kept))
+                }
+                Err(e) => Err(fail(e, plan)),
+            };
+        }
+        if let Some(hint) = plan.initial_hint.laban {
+            self.prepare_laban();
+            let cell = (hint.upper_arm, hint.forearm);
+            let ranges = self.laban.as_ref().and_then(|r| r.get(cell.0, cell.1));
+            if let Some(joint_box) = ranges {
+                let mut bounds: Vec<(f64, f64)> = self
+                    .chain
+                    .joints
+                    .iter()
+                    .zip(&joint_box.centre)
+                    .map(|(j, &c)| {
+                        if j.is_limited() {
+                            (j.lower, j.upper)
+                        } else {
+                            (c - std::f64::consts::PI, c + std::f64::consts::PI)
+                        }
+                    })
+                    .collect();
+                for &(j, lo, hi) in &joint_box.ranges {
+                    if self.target.roles.configurational.contains(&j) {
+                        bounds[j] = (lo, hi);
+                    }
+                }
+                for (b, inner) in bounds.iter_mut().zip(&self.inner) {
+                    *b = (b.0.max(inner.0), b.1.min(inner.1));
+                }
+                let centre = joint_box.centre.clone();
+                let mut request = IkRequest::new(base_from_tool, &centre);
+                request.ranges = Some(&bounds);
+                // The box is small: if a few attempts inside it fail, more rarely succeed.
+                request.budget = IkBudget {
+                    max_iterations: LABAN_BOX_ITERATIONS,
+                    max_restarts: LABAN_BOX_RESTARTS,
+                    ..IkBudget::default()
+                };
+                if let Ok(solution) = self.solver.solve(&request) {
+                    return Ok((solution.q, true));
+                }
+                let mut request = IkRequest::new(base_from_tool, &centre);
+                request.ranges = Some(&self.inner);
+                return match self.solver.solve(&request) {
+                    Ok(solution) => {
+                        let kept =
+                            self.target.arm.classify(&self.target.chain, &solution.q) == Some(cell);
+                        Ok((solution.q, kept))
+                    }
+                    Err(e) => Err(fail(e, plan)),
+                };
+            }
+        }
+        let mut request = IkRequest::new(base_from_tool, &mid);
+        request.ranges = Some(&self.inner);
+        match self.solver.solve(&request) {
+            Ok(solution) => Ok((solution.q, false)),
+            Err(e) => Err(fail(e, plan)),
+        }
+    }
+
+    /// Extend the run from its last point (at `sa`) to `sb`, halving the piece as step 2 of the
+    /// module doc says.
+    fn advance(
+        &mut self,
+        run: &mut Run,
+        pose_at: &dyn Fn(f64) -> Pose,
+        sa: f64,
+        sb: f64,
+        depth: u32,
+    ) -> Result<(), RetargetError> {
+        let dof = self.chain.dof();
+        let previous = run.points[run.points.len() - 1].q.clone();
+        let qa = &previous[..dof];
+        let want = pose_at(sb);
+        let qb = self.solve_from(qa, &want).map_err(|e| {
+            let at_limit = self.limit_pinning(qa, &want);
+            self.error(run, unreachable_kind(e, &want, sb, at_limit))
+        })?;
+        let (joint, step, bound) = self.largest_step(qa, &qb);
+        let (position, orientation) = if step <= bound {
+            self.deviation(qa, &qb, pose_at, sa, sb)
+        } else {
+            (f64::INFINITY, f64::INFINITY)
+        };
+        let ok = step <= bound
+            && position <= PLANNING_FRACTION * MAX_DEVIATION_POSITION
+            && orientation <= PLANNING_FRACTION * MAX_DEVIATION_ORIENTATION;
+        if ok {
+            run.max_deviation.0 = run.max_deviation.0.max(position);
+            run.max_deviation.1 = run.max_deviation.1.max(orientation);
+            let mut q = qb;
+            q.extend_from_slice(&previous[dof..]);
+            run.points.push(JointPoint {
+                q,
+                stop: false,
+                segment: run.seg_index,
+                s: sb,
+            });
+            return Ok(());
+        }
+        if depth >= MAX_DEPTH {
+            let kind = if step > bound {
+                RetargetErrorKind::JointFlip {
+                    joint: self.chain.joints[joint].name.clone(),
+                    step,
+                    bound,
+                    s: sb,
+                }
+            } else {
+                RetargetErrorKind::Deviation {
+                    position,
+                    orientation,
+                    s: sb,
+                }
+            };
+            return Err(self.error(run, kind));
+        }
+        let sm = 0.5 * (sa + sb);
+        self.advance(run, pose_at, sa, sm, depth + 1)?;
+        self.advance(run, pose_at, sm, sb, depth + 1)
+    }
+
+    /// `path` with one more point in the middle (by path parameter) of each interval
+    /// `k → k + 1` named in `intervals`, solved seeded from point `k`: what the compile pipeline
+    /// asks for where the timed motion leaves the Cartesian path by more than the bounds.
+    /// Intervals inside posture changes are ignored.
+    pub fn refine(
+        &mut self,
+        plan: &HandPlan,
+        path: &JointPath,
+        intervals: &[usize],
+    ) -> Result<JointPath, RetargetError> {
+        let dof = self.chain.dof();
+        let mut points = Vec::with_capacity(path.points.len() + intervals.len());
+        let mut new_index = Vec::with_capacity(path.points.len());
+        for (k, point) in path.points.iter().enumerate() {
+            new_index.push(points.len());
+            points.push(point.clone());
+            if !intervals.contains(&k) || k + 1 >= path.points.len() {
+                continue;
+            }
+            let next = &path.points[k + 1];
+            let seg_index = next.segment;
+            let seg = &plan.segments[seg_index];
+            let sa = if point.segment == seg_index {
+                point.s
+            } else {
+                0.0
+            };
+            let sm = 0.5 * (sa + next.s);
+            let Some(want) = path_pose(&seg.motion, sm) else {
+                continue;
+            };
+            let q = self
+                .solve_from(&point.q[..dof], &want)
+                .map_err(|e| RetargetError {
+                    task: Some(seg.origin),
+                    task_kind: seg.task_kind.clone(),
+                    segment: seg_index,
+                    step: seg.step.clone(),
+                    kind: Box::new(unreachable_kind(e, &want, sm, None)),
+                })?;
+            let mut full = q;
+            full.extend_from_slice(&next.q[dof..]);
+            points.push(JointPoint {
+                q: full,
+                stop: false,
+                segment: seg_index,
+                s: sm,
+            });
+        }
+        let segments = path
+            .segments
+            .iter()
+            .map(|s| JointSegment {
+                first: new_index[s.first],
+                last: new_index[s.last],
+            })
+            .collect();
+        Ok(JointPath {
+            points,
+            segments,
+            ..path.clone()
+        })
+    }
+
+    /// IK for a world tool pose seeded from `seed`, with continuous joints unwrapped against it.
+    fn solve_from(&mut self, seed: &[f64], world_from_tool: &Pose) -> Result<Vec<f64>, IkError> {
+        let mut request = IkRequest::new(self.base_from_world * world_from_tool, seed);
+        request.ranges = Some(&self.inner);
+        request.budget = IkBudget {
+            max_restarts: PATH_RESTARTS,
+            ..IkBudget::default()
+        };
+        let mut q = self.solver.solve(&request)?.q;
+        for (j, joint) in self.chain.joints.iter().enumerate() {
+            if joint.kind == JointKind::Continuous {
+                q[j] = seed[j] + ik::wrap_angle(q[j] - seed[j]);
+            }
+        }
+        Ok(q)
+    }
+
+    /// When the path cannot be followed from `seed`: the joint pinned at a limit by the attempt
+    /// from the seed alone, if any.
+    fn limit_pinning(
+        &mut self,
+        seed: &[f64],
+        world_from_tool: &Pose,
+    ) -> Option<(String, f64, f64, f64)> {
+        let mut request = IkRequest::new(self.base_from_world * world_from_tool, seed);
+        request.ranges = Some(&self.inner);
+        request.budget = IkBudget {
+            max_restarts: 0,
+            ..IkBudget::default()
+        };
+        let best = match self.solver.solve(&request) {
+            Err(IkError::NotReached { best, .. }) => best,
+            _ => return None,
+        };
+        self.chain
+            .joints
+            .iter()
+            .zip(&best)
+            .zip(&self.inner)
+            .find(|((j, &q), &(lo, hi))| {
+                j.is_limited() && ((q - lo).abs() < 1e-6 || (q - hi).abs() < 1e-6)
+            })
+            .map(|((j, q), _)| (j, q))
+            .map(|(j, &q)| (j.name.clone(), q, j.lower, j.upper))
+    }
+
+    /// The joint that moves most between `a` and `b` relative to its bound: (index, step, bound).
+    fn largest_step(&self, a: &[f64], b: &[f64]) -> (usize, f64, f64) {
+        let mut worst = (0, 0.0, MAX_JOINT_STEP);
+        let mut worst_ratio = -1.0;
+        for (j, joint) in self.chain.joints.iter().enumerate() {
+            let bound = if joint.kind == JointKind::Prismatic {
+                MAX_PRISMATIC_STEP
+            } else {
+                MAX_JOINT_STEP
+            };
+            let step = (b[j] - a[j]).abs();
+            if step / bound > worst_ratio {
+                worst_ratio = step / bound;
+                worst = (j, step, bound);
+            }
+        }
+        worst
+    }
+
+    /// Largest deviation (m, rad) of the joint-space line from `a` to `b` from the Cartesian
+    /// path between `sa` and `sb`, at a quarter, half and three quarters.
+    fn deviation(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        pose_at: &dyn Fn(f64) -> Pose,
+        sa: f64,
+        sb: f64,
+    ) -> (f64, f64) {
+        let mut q = vec![0.0; a.len()];
+        let mut worst = (0.0_f64, 0.0_f64);
+        for t in [0.25, 0.5, 0.75] {
+            for j in 0..a.len() {
+                q[j] = a[j] + t * (b[j] - a[j]);
+            }
+            let got = self.world_from_tool(&q);
+            let want = pose_at(sa + t * (sb - sa));
+            worst.0 = worst
+                .0
+                .max((got.translation.vector - want.translation.vector).norm());
+            worst.1 = worst.1.max(got.rotation.angle_to(&want.rotation));
+        }
+        worst
+    }
+
+    fn error(&self, run: &Run, kind: RetargetErrorKind) -> RetargetError {
+        RetargetError {
+            task: Some(run.seg.origin),
+            task_kind: run.seg.task_kind.clone(),
+            segment: run.seg_index,
+            step: run.seg.step.clone(),
+            kind: Box::new(kind),
+        }
+    }
+}
+
+/// The tool pose at parameter `s` of a Cartesian segment or a guarded descent (the straight line
+/// from its start to the nominal landing); `None` for a posture change.
+pub fn path_pose(motion: &Motion, s: f64) -> Option<Pose> {
+    match motion {
+        Motion::Cartesian(m) => Some(m.pose_at(s)),
+        Motion::Guarded(g) => {
+            let travel = motion.end().translation.vector - g.start.translation.vector;
+            Some(Pose::from_parts(
+                Translation3::from(g.start.translation.vector + travel * s.clamp(0.0, 1.0)),
+                g.start.rotation,
+            ))
+        }
+        Motion::Posture(_) => None,
+    }
+}
+
+fn unreachable_kind(
+    e: IkError,
+    want: &Pose,
+    s: f64,
+    at_limit: Option<(String, f64, f64, f64)>,
+) -> RetargetErrorKind {
+    match e {
+        IkError::NotReached {
+            position_error,
+            orientation_error,
+            ..
+        } => RetargetErrorKind::Unreachable {
+            point: want.translation.vector,
+            s,
+            position_error,
+            orientation_error,
+            at_limit,
+        },
+        other => RetargetErrorKind::Ik(other.to_string()),
+    }
+}
+
+fn whole_target(reason: String) -> RetargetError {
+    RetargetError {
+        task: None,
+        task_kind: String::new(),
+        segment: 0,
+        step: String::new(),
+        kind: Box::new(RetargetErrorKind::Ik(reason)),
+    }
+}
+
+fn whole_plan(plan: &HandPlan, kind: RetargetErrorKind) -> RetargetError {
+    let first: Option<TaskOrigin> = plan.segments.first().map(|s| s.origin);
+    RetargetError {
+        task: first,
+        task_kind: plan
+            .segments
+            .first()
+            .map_or(String::new(), |s| s.task_kind.clone()),
+        segment: 0,
+        step: plan
+            .segments
+            .first()
+            .map_or(String::new(), |s| s.step.clone()),
+        kind: Box::new(kind),
+    }
+}

@@ -1,0 +1,214 @@
+//! End-to-end benchmark of `lfoc compile`, in process:
+//! `cargo run --release -p lfoc --example bench_compile [RUNS]`.
+//!
+//! For each demonstration (examples/place_on_plate.lfo, examples/shelf.lfo) on each bundled
+//! robot, and for a generated 200-task program (40 cycles of grasp, ptg11, stg12, ptg13,
+//! release shuttling a box between two spots) on Fetch, it reports the median over `RUNS`
+//! (default 50) of every stage: parse, check, expand, IK (retargeting, with the refinements
+//! the deviation check asks for), timing (every time parameterisation of the refinement loop)
+//! and the deviation check, the collision check (building the collision world, the timeline
+//! and checking the trajectory against the scene and the robot itself), and emit (JSON), all
+//! for the candidate `lfoc compile` chooses; `search` is the whole choice (`cli::compile::choose`:
+//! every candidate tried, the chosen one included), and `total` is parse + check + expand +
+//! search + emit, what one compile costs. Loading a target and deriving its Labanotation
+//! ranges happen once per target, outside the runs, and are reported separately.
+//!
+
+use std::time::{Duration, Instant};
+
+use lfoc::check;
+use lfoc::cli::compile::{
+    choose, collision_stage, emit_stage, expand_stage, interval_deviations, retarget_stage,
+    time_stage, Options, MAX_REFINEMENTS,
+};
+use lfoc::library::Library;
+use lfoc::retarget::{Retargeter, MAX_DEVIATION_ORIENTATION, MAX_DEVIATION_POSITION};
+use lfoc::robot::target::Target;
+use lfoc::syntax;
+use lfoc::world::DiskWorld;
+
+const STAGES: [&str; 9] = [
+    "parse",
+    "check",
+    "expand",
+    "IK",
+    "timing",
+    "deviation",
+    "collision",
+    "emit",
+    "search",
+];
+
+fn median(mut xs: Vec<Duration>) -> Duration {
+    xs.sort();
+    xs[xs.len() / 2]
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn generated(cycles: usize) -> String {
+    let mut s = String::from(
+        "scene {\n  table = surface plane +z 0 m;\n  box = object box(6 cm, 4 cm, 10 cm) at (0, -0.1, 0.05) on table upright +z;\n}\n\nhand right shadow_lite;\n\n",
+    );
+    for c in 0..cycles {
+        let to = if c % 2 == 0 {
+            "(0.05, 0.1, 0.13)"
+        } else {
+            "(0, -0.1, 0.13)"
+        };
+        s.push_str(&format!(
+            "grasp box passive approach -z;\nptg11 up 10 cm;\nstg12 via [(0.02, -0.02, 0.16), {to}];\nptg13 onto table surface +z;\nrelease depart +z;\n"
+        ));
+    }
+    s
+}
+
+/// One compile with per-stage times; returns them and the output length.
+fn run_once(
+    source: &str,
+    library: &Library,
+    r: &mut Retargeter,
+) -> Result<([Duration; 9], usize), String> {
+    let mut t = [Duration::ZERO; 9];
+    let clock = Instant::now();
+    let (ast, diagnostics) = syntax::parse(source, library);
+    t[0] = clock.elapsed();
+    assert!(!lfoc::diag::has_errors(&diagnostics), "{diagnostics:?}");
+    let clock = Instant::now();
+    let checked = check::check(source, &ast, library, check::Options::default());
+    t[1] = clock.elapsed();
+    let program = checked.program.expect("the program checks");
+    let clock = Instant::now();
+    let hand_plan = expand_stage(&program, r.target()).expect("expands");
+    t[2] = clock.elapsed();
+    // The whole search (every candidate, the chosen one included), then the chosen candidate
+    // stage by stage.
+    let clock = Instant::now();
+    let chosen = choose(&program, r, &hand_plan).map_err(|d| d[0].message.clone())?;
+    t[8] = clock.elapsed();
+    let plan = chosen.plan;
+    let clock = Instant::now();
+    let mut path = retarget_stage(&program, r, &plan, chosen.choice.start)
+        .map_err(|d| d[0].message.clone())?;
+    t[3] += clock.elapsed();
+    let mut round = 0;
+    let (trajectory, deviation) = loop {
+        let clock = Instant::now();
+        let trajectory = time_stage(r.target(), &plan, &path).expect("times");
+        t[4] += clock.elapsed();
+        let clock = Instant::now();
+        let d = interval_deviations(r, &plan, &path, &trajectory);
+        t[5] += clock.elapsed();
+        let worst = d
+            .iter()
+            .fold((0.0f64, 0.0f64), |w, x| (w.0.max(x.1), w.1.max(x.2)));
+        let over: Vec<usize> = d
+            .iter()
+            .filter(|x| x.1 > MAX_DEVIATION_POSITION || x.2 > MAX_DEVIATION_ORIENTATION || x.3)
+            .map(|x| x.0)
+            .collect();
+        if over.is_empty() || round == MAX_REFINEMENTS {
+            break (trajectory, worst);
+        }
+        let clock = Instant::now();
+        path = r.refine(&plan, &path, &over).expect("refines");
+        t[3] += clock.elapsed();
+        round += 1;
+    };
+    let clock = Instant::now();
+    let clearance = collision_stage(&program, r.target(), &plan, &path, &trajectory)
+        .map_err(|(d, _)| d[0].message.clone())?;
+    t[6] = clock.elapsed();
+    let clock = Instant::now();
+    let text = emit_stage(
+        r.target(),
+        &plan,
+        &path,
+        &trajectory,
+        deviation,
+        &clearance,
+        &Options::default(),
+    );
+    t[7] = clock.elapsed();
+    Ok((t, text.len()))
+}
+
+fn main() {
+    let runs: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(50);
+    let library = Library::standard();
+    let read = |name: &str| {
+        #[allow(clippy::disallowed_methods)]
+        std::fs::read_to_string(format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR")))
+            .expect("example")
+    };
+    let plate = read("place_on_plate.lfo");
+    let shelf = read("shelf.lfo");
+    let big = generated(40);
+    println!("{runs} runs per case, median ms per stage, one core\n");
+    print!("{:<22}", "case");
+    for s in STAGES {
+        print!("{s:>10}");
+    }
+    println!("{:>10}{:>10}", "total", "bytes");
+    for target_name in ["fetch", "nextage"] {
+        let clock = Instant::now();
+        let target = Target::load(&DiskWorld, target_name).expect("target");
+        let load = clock.elapsed();
+        let clock = Instant::now();
+        let mut r = Retargeter::new(target).expect("chain");
+        r.prepare_laban();
+        let prepare = clock.elapsed();
+        println!(
+            "{target_name}: load target {:.2} ms, Labanotation ranges {:.2} ms (once per target)",
+            ms(load),
+            ms(prepare)
+        );
+        let mut cases = vec![
+            ("place_on_plate", plate.as_str()),
+            ("shelf", shelf.as_str()),
+        ];
+        if target_name == "fetch" {
+            cases.push(("generated 200 tasks", big.as_str()));
+        }
+        for (name, source) in cases {
+            let mut per_stage: Vec<Vec<Duration>> = vec![Vec::new(); 9];
+            let mut totals = Vec::new();
+            let mut bytes = 0;
+            let n = if name.starts_with("generated") {
+                runs.div_ceil(5).max(3)
+            } else {
+                runs
+            };
+            let mut failed = None;
+            for _ in 0..n {
+                match run_once(source, &library, &mut r) {
+                    Ok((t, b)) => {
+                        bytes = b;
+                        totals.push(t[0] + t[1] + t[2] + t[8] + t[7]);
+                        for (k, d) in t.iter().enumerate() {
+                            per_stage[k].push(*d);
+                        }
+                    }
+                    Err(message) => {
+                        failed = Some(message);
+                        break;
+                    }
+                }
+            }
+            if let Some(message) = failed {
+                println!("  {name:<20} does not lower: {message}");
+                continue;
+            }
+            print!("  {name:<20}");
+            for s in per_stage {
+                print!("{:>10.3}", ms(median(s)));
+            }
+            println!("{:>10.3}{:>10}", ms(median(totals)), bytes);
+        }
+    }
+}
