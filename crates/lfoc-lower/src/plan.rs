@@ -12,7 +12,7 @@
 //! The plan fixes each grasp up to its roll about the approach line: `grasps` lists, per grasp,
 //! the rolls about tool +z a robot may use (the target's symmetries first).
 //! into the one a robot executes with one of them per grasp; retargeting chooses (see
-//! `cli::compile::lower`), and the hand plan printed by `--emit hand-plan` is the unrolled one.
+//! `pipeline::lower`), and the hand plan printed by `--emit hand-plan` is the unrolled one.
 
 use std::fmt::Write as _;
 

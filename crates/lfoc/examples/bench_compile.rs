@@ -8,7 +8,7 @@
 //! the deviation check asks for), timing (every time parameterisation of the refinement loop)
 //! and the deviation check, the collision check (building the collision world, the timeline
 //! and checking the trajectory against the scene and the robot itself), and emit (JSON), all
-//! for the candidate `lfoc compile` chooses; `search` is the whole choice (`cli::compile::choose`:
+//! for the candidate `lfoc compile` chooses; `search` is the whole choice (`lfoc_lower::pipeline::choose`:
 //! every candidate tried, the chosen one included), and `total` is parse + check + expand +
 //! search + emit, what one compile costs. Loading a target and deriving its Labanotation
 //! ranges happen once per target, outside the runs, and are reported separately.
@@ -17,7 +17,7 @@
 use std::time::{Duration, Instant};
 
 use lfoc::check;
-use lfoc::cli::compile::{
+use lfoc::lower::pipeline::{
     choose, collision_stage, emit_stage, expand_stage, interval_deviations, retarget_stage,
     time_stage, Options, MAX_REFINEMENTS,
 };

@@ -7,6 +7,7 @@ pub use lfoc_check as check;
 pub use lfoc_check::{checked, contact};
 pub use lfoc_core::{diag, geometry, laban, rng, span, world};
 pub use lfoc_import as import;
+pub use lfoc_lower as lower;
 pub use lfoc_lower::{collision, emit, expand, plan, retarget, timing, trajectory};
 pub use lfoc_observe as observe;
 pub use lfoc_robot as robot;

@@ -8,7 +8,7 @@
 mod programs;
 
 use lfoc::checked::Program;
-use lfoc::cli::compile::{
+use lfoc::lower::pipeline::{
     expand_stage, joint_limits, lower, EmitKind, Options, Output, SceneEstimates,
 };
 use lfoc::emit::{Format, Joints};
@@ -170,8 +170,8 @@ fn the_robot_chooses_the_grasp_roll_and_says_so() {
     // collision-free, and the output records it.
     let program = place_on_plate();
     let mut r = retargeter("nextage");
-    let plan = lfoc::cli::compile::expand_stage(&program, r.target()).unwrap();
-    let chosen = lfoc::cli::compile::choose(&program, &mut r, &plan).expect("collision-free");
+    let plan = lfoc::lower::pipeline::expand_stage(&program, r.target()).unwrap();
+    let chosen = lfoc::lower::pipeline::choose(&program, &mut r, &plan).expect("collision-free");
     assert_eq!(plan.grasps.len(), 1);
     let angles = chosen.choice.angles(&plan);
     assert_ne!(
@@ -789,7 +789,7 @@ fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
     ))
     .unwrap();
     let errors =
-        lfoc::cli::compile::compile(&source, &mut retargeter("fetch"), &Options::default())
+        lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
             .expect_err("collision");
     let carry = source.find("stg12").unwrap();
     assert!(

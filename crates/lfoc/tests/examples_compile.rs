@@ -3,7 +3,7 @@
 //! Tests read the examples directly; the core reads through `World`.
 #![allow(clippy::disallowed_methods)]
 
-use lfoc::cli::compile::{compile, Options};
+use lfoc::lower::pipeline::{compile_with, Options};
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
@@ -40,7 +40,7 @@ fn every_example_compiles_on_every_bundled_target() {
         let mut retargeter = Retargeter::new(target).expect("bundled chain");
         for file in &files {
             let source = std::fs::read_to_string(file).expect("example readable");
-            match compile(&source, &mut retargeter, &Options::default()) {
+            match compile_with(&source, &mut retargeter, &Options::default()) {
                 Ok(output) => assert!(
                     output.trajectory.is_some() && !output.text.is_empty(),
                     "{name} {}: no trajectory emitted",

@@ -23,7 +23,8 @@ use lfoc::rng::SplitMix64;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use lfoc::cli::{compile, render};
+use lfoc::cli::render;
+use lfoc::lower::pipeline as compile;
 use lfoc::diag::Diagnostic;
 use lfoc::import::{self, error, Format, Imported};
 use lfoc::library::Library;
@@ -327,7 +328,7 @@ fn the_shelf_plan_checks_clean_and_compiles_on_both_robots() {
         let mut retargeter =
             Retargeter::new(Target::load(&DiskWorld, target).expect("the bundled target loads"))
                 .expect("the target's arm chain");
-        let output = compile::compile(
+        let output = compile::compile_with(
             &imported.text,
             &mut retargeter,
             &compile::Options::default(),

@@ -771,7 +771,7 @@ fn cli_writes_the_program_or_nothing() {
 fn observed_programs_compile_on_both_robots() {
     // What observation writes is what `lfoc compile` lowers: each round-tripped demonstration
     // compiles, reachable and collision-free, on every bundled target.
-    use lfoc::cli::compile::{compile, Options};
+    use lfoc::lower::pipeline::{compile_with, Options};
     use lfoc::retarget::Retargeter;
     use lfoc::robot::target::Target;
     let demos = [
@@ -803,7 +803,7 @@ fn observed_programs_compile_on_both_robots() {
         for target in Target::bundled_names() {
             let t = Target::load(&lfoc::world::DiskWorld, target).expect("bundled target");
             let mut r = Retargeter::new(t).expect("chain");
-            if let Err(d) = compile(&text, &mut r, &Options::default()) {
+            if let Err(d) = compile_with(&text, &mut r, &Options::default()) {
                 let at = d[0].labels.first().map_or("", |l| l.message.as_str());
                 failures.push(format!(
                     "{name} on {target}: {} ({at})\n{text}",

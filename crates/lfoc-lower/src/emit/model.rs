@@ -57,7 +57,7 @@ pub struct Document {
     pub summary: Summary,
 }
 
-/// What the hand plan left to this robot and what was chosen (`cli::compile::choose`).
+/// What the hand plan left to this robot and what was chosen (`pipeline::choose`).
 #[derive(Serialize)]
 pub struct ChoiceOut {
     /// The first configuration's variant: 0 is the rule's own (`Retargeter::retarget_from`).

@@ -29,7 +29,7 @@ pub fn solve(
 
 /// The arm's limits as `lfoc compile` times with them (its first joints; the fingers follow).
 pub fn limits(target: &Target) -> Vec<JointLimits> {
-    let mut limits = lfoc::cli::compile::joint_limits(target);
+    let mut limits = lfoc::lower::pipeline::joint_limits(target);
     limits.truncate(target.joint_names().len());
     limits
 }

@@ -1,0 +1,243 @@
+//! The search over what the hand plan leaves to the robot: each grasp's roll about its approach
+//! axis and the arm's first configuration.
+
+use lfoc_check::checked;
+use lfoc_core::diag::Diagnostic;
+
+use super::stages::{collision_stage, refine_and_time, Failure};
+use crate::collision::ClearanceReport;
+use crate::plan::{HandPlan, JointPath};
+use crate::retarget::Retargeter;
+use crate::trajectory::Trajectory;
+
+/// What the hand plan leaves to each robot: the roll of every grasp among its equivalent ones
+/// (`plan::GraspRolls`, by index) and the first configuration (`Retargeter::retarget_from`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Choice {
+    /// Index into `plan.grasps[g].angles` per grasp.
+    pub rolls: Vec<usize>,
+    pub start: usize,
+}
+
+impl Choice {
+    /// `start 0, rolls [45°, 0°]`: the choice in words, for diagnostics.
+    pub fn describe(&self, plan: &HandPlan) -> String {
+        let rolls: Vec<String> = self
+            .angles(plan)
+            .iter()
+            .map(|a| format!("{:.0}°", a.to_degrees()))
+            .collect();
+        format!("start {}, rolls [{}]", self.start, rolls.join(", "))
+    }
+
+    /// The roll angles (rad) this choice gives the grasps of `plan`.
+    pub fn angles(&self, plan: &HandPlan) -> Vec<f64> {
+        plan.grasps
+            .iter()
+            .zip(&self.rolls)
+            .map(|(g, &k)| g.angles[k])
+            .collect()
+    }
+}
+
+/// Other first configurations tried after the rule's own (`Retargeter::retarget_from`).
+pub const START_VARIANTS: usize = 2;
+/// Most candidates `choose` lowers before it gives up.
+pub const MAX_ATTEMPTS: usize = 48;
+
+/// One plan lowered onto one robot.
+pub struct Chosen {
+    /// The plan the robot executes: the hand plan with the chosen grasp rolls.
+    pub plan: HandPlan,
+    pub choice: Choice,
+    pub path: JointPath,
+    pub trajectory: Trajectory,
+    pub deviation: (f64, f64),
+    pub clearance: ClearanceReport,
+}
+
+
+/// Lower `plan` with the first choice that is reachable, within the deviation bounds and
+/// collision-free.
+///
+/// The hand plan fixes every grasp up to its target's symmetry about the approach line and
+/// leaves the arm's first configuration to the robot. The search walks those choices like an
+/// odometer, most significant digit first: the start variant, then grasp 0's roll, grasp 1's, …
+/// A candidate that fails at segment `f` blames the grasp whose segments hold `f` (a transit
+/// belongs to the grasp it leads to) and advances that grasp's roll, resetting the later ones;
+/// a grasp out of rolls carries into the one before it, and grasp 0 into the start variant.
+/// The first candidate is the plan's own rule with start 0, so a program that lowers as written
+/// lowers exactly as before. When all candidates fail (or `MAX_ATTEMPTS` are spent), the error
+/// is that of the candidate that got furthest (`Failure::progress`; the first of those on a tie),
+/// with a note of how many candidates were tried: an error in the grasp that no roll repairs is
+/// reported on the grasp, and a joint limit three tasks later is not hidden behind it.
+pub fn choose(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+) -> Result<Chosen, Vec<Diagnostic>> {
+    let counts: Vec<usize> = plan.grasps.iter().map(|g| g.angles.len().max(1)).collect();
+    let mut choice = Choice {
+        rolls: vec![0; counts.len()],
+        start: 0,
+    };
+    let mut furthest: Option<Failure> = None;
+    let mut attempts = 0;
+    // One line per failed candidate, for the note of the final error.
+    let mut tried: Vec<String> = Vec::new();
+    loop {
+        attempts += 1;
+        let rolled = plan.rolled(&choice.angles(plan));
+        match attempt(program, retargeter, &rolled, choice.start) {
+            Ok((path, trajectory, deviation, clearance)) => {
+                return Ok(Chosen {
+                    plan: rolled,
+                    choice,
+                    path,
+                    trajectory,
+                    deviation,
+                    clearance,
+                })
+            }
+            Err(failure) => {
+                let blamed = blamed_grasp(plan, failure.segment);
+                tried.push(format!(
+                    "{}: {}",
+                    choice.describe(plan),
+                    failure
+                        .diagnostics
+                        .first()
+                        .map_or("failed", |d| d.message.as_str())
+                ));
+                if furthest
+                    .as_ref()
+                    .map_or(true, |f| failure.progress() > f.progress())
+                {
+                    furthest = Some(failure);
+                }
+                if attempts >= MAX_ATTEMPTS || !advance(&mut choice, &counts, blamed) {
+                    break;
+                }
+            }
+        }
+    }
+    let mut diagnostics = furthest.map_or_else(Vec::new, |f| f.diagnostics);
+    if attempts > 1 {
+        if let Some(d) = diagnostics.first_mut() {
+            d.notes.push(format!(
+                "lfoc tried {attempts} choices of grasp roll about the approach axis and of the \
+                 arm's first configuration on {}; none was reachable and collision-free, and \
+                 this is the one that got furthest",
+                retargeter.target().name
+            ));
+            let shown = tried.len().min(TRIED_SHOWN);
+            let mut list = String::from("candidates tried:");
+            for line in &tried[..shown] {
+                list.push_str("\n  ");
+                list.push_str(line);
+            }
+            if tried.len() > shown {
+                list.push_str(&format!("\n  … and {} more", tried.len() - shown));
+            }
+            d.notes.push(list);
+        }
+    }
+    Err(diagnostics)
+}
+
+/// How many failed candidates the final error lists.
+pub const TRIED_SHOWN: usize = 12;
+
+/// The grasp whose segments hold segment `f` (a transit counts for the grasp it leads to), or
+/// `None` before the first grasp.
+fn blamed_grasp(plan: &HandPlan, f: usize) -> Option<usize> {
+    plan.grasps
+        .iter()
+        .rposition(|g| g.transit.unwrap_or(g.first) <= f)
+}
+
+/// Advance the odometer at digit `blamed` (see [`choose`]); false when every choice is spent.
+fn advance(choice: &mut Choice, counts: &[usize], blamed: Option<usize>) -> bool {
+    let mut digit = blamed;
+    while let Some(g) = digit {
+        for later in &mut choice.rolls[g + 1..] {
+            *later = 0;
+        }
+        if choice.rolls[g] + 1 < counts[g] {
+            choice.rolls[g] += 1;
+            return true;
+        }
+        choice.rolls[g] = 0;
+        digit = g.checked_sub(1);
+    }
+    for roll in &mut choice.rolls {
+        *roll = 0;
+    }
+    if choice.start < START_VARIANTS {
+        choice.start += 1;
+        return true;
+    }
+    false
+}
+
+/// Lower one candidate: retarget from start variant `start`, time, refine, check collisions.
+fn attempt(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    start: usize,
+) -> Result<(JointPath, Trajectory, (f64, f64), ClearanceReport), Failure> {
+    let (path, trajectory, deviation) = refine_and_time(program, retargeter, plan, start)?;
+    let clearance = collision_stage(program, retargeter.target(), plan, &path, &trajectory)
+        .map_err(|(diagnostics, segment)| Failure {
+            diagnostics,
+            segment,
+            timed: true,
+        })?;
+    Ok((path, trajectory, deviation, clearance))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{advance, Choice, START_VARIANTS};
+
+    fn choice(rolls: &[usize], start: usize) -> Choice {
+        Choice {
+            rolls: rolls.to_vec(),
+            start,
+        }
+    }
+
+    #[test]
+    fn the_blamed_grasp_advances_and_later_ones_reset() {
+        let counts = [2, 3, 2];
+        let mut c = choice(&[0, 0, 1], 0);
+        assert!(advance(&mut c, &counts, Some(1)));
+        assert_eq!(c, choice(&[0, 1, 0], 0));
+        assert!(advance(&mut c, &counts, Some(1)));
+        assert_eq!(c, choice(&[0, 2, 0], 0));
+        // Grasp 1 is out of rolls: it carries into grasp 0.
+        assert!(advance(&mut c, &counts, Some(1)));
+        assert_eq!(c, choice(&[1, 0, 0], 0));
+    }
+
+    #[test]
+    fn grasp_zero_out_of_rolls_carries_into_the_start_variant() {
+        let counts = [2];
+        let mut c = choice(&[1], 0);
+        assert!(advance(&mut c, &counts, Some(0)));
+        assert_eq!(c, choice(&[0], 1));
+        // A failure before the first grasp blames no grasp: the next start variant.
+        assert!(advance(&mut c, &counts, None));
+        assert_eq!(c, choice(&[0], 2));
+    }
+
+    #[test]
+    fn the_search_ends_when_every_choice_is_spent() {
+        let counts = [2];
+        let mut c = choice(&[1], START_VARIANTS);
+        assert!(!advance(&mut c, &counts, Some(0)));
+        let mut none = choice(&[], START_VARIANTS);
+        assert!(!advance(&mut none, &[], None));
+    }
+}

@@ -1,0 +1,163 @@
+//! The pipeline as one library call: source text and a target to the output text, through
+//! parse → check → expand → choose (retarget → time → collision check, per candidate) → emit.
+//!
+//! [`compile`] is the entry point for any front end (the command line, a preview, a batch
+//! runner): it reads the target through a [`World`] and returns the output or the
+//! diagnostics, and never touches the terminal or the file system itself. [`compile_with`]
+//! takes a target already loaded (a benchmark or a batch compiles many programs on one
+//! target), and [`lower`] starts from a checked program. The stages are in `stages`, the search
+//! over grasp rolls and first configurations in `choose`, scene estimates in `estimates`.
+
+mod choose;
+mod estimates;
+mod stages;
+
+pub use choose::{choose, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHOWN};
+pub use estimates::SceneEstimates;
+pub use stages::{
+    collision_stage, emit_stage, expand_stage, hand_spec, interval_deviations, joint_limits,
+    retarget_stage, time_stage, FINGER_ACCELERATION_PER_VELOCITY, MAX_REFINEMENTS,
+};
+
+use lfoc_check as check;
+use lfoc_check::checked;
+use lfoc_core::diag::{self, Diagnostic};
+use lfoc_core::geometry::Pose;
+use lfoc_core::world::World;
+use lfoc_robot::target::Target;
+use lfoc_syntax::library::Library;
+
+use crate::collision::ClearanceReport;
+use crate::emit::{Format, Joints};
+use crate::plan::{HandPlan, JointPath};
+use crate::retarget::Retargeter;
+use crate::trajectory::Trajectory;
+
+/// What to print: the timed trajectory, or the robot-agnostic hand plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EmitKind {
+    HandPlan,
+    Trajectory,
+}
+
+/// What `compile` and `lower` need besides the program.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    pub format: Format,
+    pub emit: EmitKind,
+    pub joints: Joints,
+    /// Execution-time object poses (already parsed).
+    pub scene: Option<SceneEstimates>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            format: Format::Json,
+            emit: EmitKind::Trajectory,
+            joints: Joints::All,
+            scene: None,
+        }
+    }
+}
+
+/// One compile, as data: what `lfoc compile` is asked.
+#[derive(Clone, Debug)]
+pub struct Request<'a> {
+    /// The program's source text.
+    pub source: &'a str,
+    /// A bundled robot's name or a directory with a `manifest.toml`, read through the world.
+    pub target: &'a str,
+    /// Where the robot base stands in the world, replacing the manifest's placement.
+    pub base: Option<Pose>,
+    pub options: Options,
+}
+
+/// The result of lowering one program.
+#[derive(Clone, Debug)]
+pub struct Output {
+    pub text: String,
+    pub plan: HandPlan,
+    /// `None` with `--emit hand-plan`.
+    pub path: Option<JointPath>,
+    pub trajectory: Option<Trajectory>,
+    /// Largest deviation (m, rad) of the timed tool motion from the Cartesian path.
+    pub deviation: (f64, f64),
+    /// The smallest clearance per segment; `None` with `--emit hand-plan`.
+    pub clearance: Option<ClearanceReport>,
+    /// The grasp rolls and first configuration the target was lowered with (`Choice::default()`
+    /// with `--emit hand-plan`).
+    pub choice: Choice,
+}
+
+/// Load the request's target through `world`, then [`compile_with`].
+pub fn compile(world: &dyn World, request: &Request) -> Result<Output, Vec<Diagnostic>> {
+    let mut target = Target::load(world, request.target).map_err(|e| vec![e.to_diagnostic()])?;
+    if let Some(base) = request.base {
+        target.world_from_base = base;
+    }
+    let mut retargeter = Retargeter::new(target).map_err(|e| vec![e.to_diagnostic(None)])?;
+    compile_with(request.source, &mut retargeter, &request.options)
+}
+
+/// Source text to output on a loaded target: parse, apply scene estimates, check, then
+/// [`lower`].
+pub fn compile_with(
+    source: &str,
+    retargeter: &mut Retargeter,
+    options: &Options,
+) -> Result<Output, Vec<Diagnostic>> {
+    let library = Library::standard();
+    let (mut program, diagnostics) = lfoc_syntax::parse(source, &library);
+    if diag::has_errors(&diagnostics) {
+        return Err(diagnostics);
+    }
+    if let Some(scene) = &options.scene {
+        scene.apply(&mut program).map_err(|d| vec![d])?;
+    }
+    let checked = check::check(source, &program, &library, check::Options::default());
+    match checked.program {
+        Some(p) if !diag::has_errors(&checked.diagnostics) => lower(&p, retargeter, options),
+        _ => Err(checked.diagnostics),
+    }
+}
+
+/// A checked program to the output text: expand → choose (retarget → time → collision check,
+/// per candidate) → emit.
+pub fn lower(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    options: &Options,
+) -> Result<Output, Vec<Diagnostic>> {
+    let plan = expand_stage(program, retargeter.target())?;
+    if options.emit == EmitKind::HandPlan {
+        return Ok(Output {
+            text: plan.to_text(),
+            plan,
+            path: None,
+            trajectory: None,
+            deviation: (0.0, 0.0),
+            clearance: None,
+            choice: Choice::default(),
+        });
+    }
+    let lowered = choose(program, retargeter, &plan)?;
+    let text = emit_stage(
+        retargeter.target(),
+        &lowered.plan,
+        &lowered.path,
+        &lowered.trajectory,
+        lowered.deviation,
+        &lowered.clearance,
+        options,
+    );
+    Ok(Output {
+        text,
+        plan: lowered.plan,
+        path: Some(lowered.path),
+        trajectory: Some(lowered.trajectory),
+        deviation: lowered.deviation,
+        clearance: Some(lowered.clearance),
+        choice: lowered.choice,
+    })
+}

@@ -1,0 +1,396 @@
+//! The named stage functions of lowering, each from one IR to the next, which the search
+//! (`choose`) runs per candidate and the benchmark times one by one.
+
+use lfoc_check::checked;
+use lfoc_core::diag::Diagnostic;
+use lfoc_core::geometry::Pose;
+use lfoc_robot as robot;
+use lfoc_robot::target::Target;
+
+use super::Options;
+use crate::collision::{
+    self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline,
+};
+use crate::emit::{self, Lowered};
+use crate::expand::{self, HandSpec, SkillLibrary};
+use crate::plan::{HandPlan, JointPath};
+use crate::retarget::{
+    path_pose, RetargetError, RetargetErrorKind, Retargeter, MAX_DEVIATION_ORIENTATION,
+    MAX_DEVIATION_POSITION,
+};
+use crate::timing::{self, JointLimits, Waypoint};
+use crate::trajectory::Trajectory;
+
+/// Finger joints have no acceleration limit in the hand files: they may reach full speed in
+/// 1/5 s (acceleration = 5 s⁻¹ × velocity limit).
+pub const FINGER_ACCELERATION_PER_VELOCITY: f64 = 5.0;
+
+/// Why one candidate failed: its diagnostics, the first plan segment at fault, and whether the
+/// motion was found and timed (the failure is a collision).
+pub(super) struct Failure {
+    pub(super) diagnostics: Vec<Diagnostic>,
+    pub(super) segment: usize,
+    pub(super) timed: bool,
+}
+
+impl Failure {
+    /// How far the candidate got: a collision is further than any retargeting or timing
+    /// failure (the robot can make that motion), then by segment.
+    pub(super) fn progress(&self) -> (bool, usize) {
+        (self.timed, self.segment)
+    }
+}
+
+/// The hand's posture names as expansion needs them, from the target's hand file.
+pub fn hand_spec(target: &Target) -> HandSpec {
+    let mut spec = HandSpec::with_standard_names(target.hand.name.clone());
+    let name = |g: robot::hand::GraspType, fallback: &str| {
+        target
+            .hand
+            .grasps
+            .get(&g)
+            .cloned()
+            .unwrap_or_else(|| fallback.to_string())
+    };
+    spec.power = name(robot::hand::GraspType::Passive, &spec.power);
+    spec.precision = name(robot::hand::GraspType::Active, &spec.precision);
+    spec.hook = name(robot::hand::GraspType::Lazy, &spec.hook);
+    spec
+}
+
+/// Skill expansion with the standard skills and the target's hand.
+pub fn expand_stage(
+    program: &checked::Program,
+    target: &Target,
+) -> Result<HandPlan, Vec<Diagnostic>> {
+    let skills = SkillLibrary::standard()
+        .map_err(|e| vec![Diagnostic::error("lfoc::stdlib::skills", e.to_string())])?;
+    expand::expand(program, &skills, &hand_spec(target)).map_err(|e| vec![e.to_diagnostic()])
+}
+
+pub fn retarget_stage(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    start: usize,
+) -> Result<JointPath, Vec<Diagnostic>> {
+    retargeter
+        .retarget_from(plan, start)
+        .map_err(|e| vec![retarget_diagnostic(program, &e, retargeter.target())])
+}
+
+/// A retargeting error as a diagnostic, with the help naming the task parameter to change.
+fn retarget_diagnostic(
+    program: &checked::Program,
+    e: &RetargetError,
+    target: &Target,
+) -> Diagnostic {
+    e.to_diagnostic(parameter_help(program, e, &target.name))
+}
+
+/// Which task parameter to change, for a retargeting error.
+fn parameter_help(program: &checked::Program, e: &RetargetError, target: &str) -> Option<String> {
+    let task = program.tasks.get(e.task?.index)?;
+    let params: Vec<String> = task
+        .params
+        .keys()
+        .filter(|k| !matches!(k.as_str(), "laban" | "start" | "end" | "hand"))
+        .map(|k| format!("`{k}`"))
+        .collect();
+    let what = if params.is_empty() {
+        "the poses of the objects it acts on".to_string()
+    } else {
+        format!("its {}", params.join(", "))
+    };
+    Some(match &*e.kind {
+        RetargetErrorKind::Unreachable { at_limit: Some((joint, ..)), .. } => format!(
+            "this {} asks for more travel of `{joint}` than {target} has: change {what} so the motion needs less (or split it into shorter tasks)",
+            task.spelling
+        ),
+        RetargetErrorKind::Unreachable { .. } => format!(
+            "move this {} within {target}'s reach: change {what}, or place the robot with --base",
+            task.spelling
+        ),
+        RetargetErrorKind::JointFlip { .. } | RetargetErrorKind::Deviation { .. } => format!(
+            "the path of this {} passes a singularity of {target}: change {what} so it passes further from it",
+            task.spelling
+        ),
+        RetargetErrorKind::HandMismatch { .. } | RetargetErrorKind::UnknownPosture { .. } => {
+            "declare the hand the target carries (`lfoc targets` lists them)".to_string()
+        }
+        RetargetErrorKind::Ik(_) => return None,
+    })
+}
+
+/// The joint limits of the timed path: the arm's from the manifest, the fingers' from the
+/// hand file (acceleration `FINGER_ACCELERATION_PER_VELOCITY` × velocity).
+pub fn joint_limits(target: &Target) -> Vec<JointLimits> {
+    let mut limits: Vec<JointLimits> = target
+        .joint_names()
+        .iter()
+        .zip(
+            target
+                .velocity_limits()
+                .iter()
+                .zip(target.acceleration_limits()),
+        )
+        .map(|(name, (&v, &a))| JointLimits {
+            name: name.to_string(),
+            velocity: v,
+            acceleration: a,
+        })
+        .collect();
+    limits.extend(target.hand.joints.iter().map(|j| JointLimits {
+        name: j.name.clone(),
+        velocity: j.velocity,
+        acceleration: FINGER_ACCELERATION_PER_VELOCITY * j.velocity,
+    }));
+    limits
+}
+
+pub fn time_stage(
+    target: &Target,
+    plan: &HandPlan,
+    path: &JointPath,
+) -> Result<Trajectory, Vec<Diagnostic>> {
+    let waypoints: Vec<Waypoint> = path
+        .points
+        .iter()
+        .map(|p| Waypoint {
+            q: p.q.clone(),
+            stop: p.stop,
+        })
+        .collect();
+    timing::parameterise(&waypoints, &joint_limits(target)).map_err(|e| {
+        let waypoint = match &e {
+            timing::TimingError::LengthMismatch { waypoint, .. }
+            | timing::TimingError::NonFinite { waypoint, .. } => Some(*waypoint),
+            _ => None,
+        };
+        let segment = waypoint.and_then(|w| path.points.get(w)).map(|p| p.segment);
+        let mut d = Diagnostic::error(
+            "lfoc::timing",
+            format!("time parameterisation on {} failed: {e}", target.name),
+        );
+        if let Some(seg) = segment.and_then(|s| plan.segments.get(s)) {
+            d = d.with_label(
+                seg.origin.span,
+                format!("while timing this {}", seg.task_kind),
+            );
+        }
+        vec![d]
+    })
+}
+
+/// How often the pipeline refines the joint path where the timed motion leaves the Cartesian
+/// path by more than the bounds, before it reports the deviation as an error.
+pub const MAX_REFINEMENTS: usize = 4;
+
+/// Retarget from start variant `start`, time, and refine until the timed tool motion stays
+/// within the deviation bounds: the joint path, its trajectory and the largest deviation (m, rad)
+/// measured on it.
+pub(super) fn refine_and_time(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    start: usize,
+) -> Result<(JointPath, Trajectory, (f64, f64)), Failure> {
+    let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
+        segment: e.segment,
+        timed: false,
+        diagnostics: vec![retarget_diagnostic(program, &e, retargeter.target())],
+    };
+    let mut path = retargeter
+        .retarget_from(plan, start)
+        .map_err(|e| retarget_failure(e, retargeter))?;
+    let mut round = 0;
+    loop {
+        let trajectory =
+            time_stage(retargeter.target(), plan, &path).map_err(|diagnostics| Failure {
+                diagnostics,
+                segment: 0,
+                timed: false,
+            })?;
+        let deviations = interval_deviations(retargeter, plan, &path, &trajectory);
+        let worst = deviations
+            .iter()
+            .fold((0.0_f64, 0.0_f64), |w, d| (w.0.max(d.1), w.1.max(d.2)));
+        let over: Vec<usize> = deviations
+            .iter()
+            .filter(|d| d.1 > MAX_DEVIATION_POSITION || d.2 > MAX_DEVIATION_ORIENTATION || d.3)
+            .map(|d| d.0)
+            .collect();
+        if over.is_empty() {
+            return Ok((path, trajectory, worst));
+        }
+        if round == MAX_REFINEMENTS {
+            let k = over[0];
+            let segment = path.points[k + 1].segment;
+            let seg = &plan.segments[segment];
+            let d = deviations.iter().find(|d| d.0 == k).copied();
+            let (position, orientation, beyond) = d.map_or((0.0, 0.0, false), |d| (d.1, d.2, d.3));
+            let within =
+                position <= MAX_DEVIATION_POSITION && orientation <= MAX_DEVIATION_ORIENTATION;
+            let message = if beyond && within {
+                format!(
+                    "{} ({} step): between two path points the timed motion takes an arm joint past its position limit, still after {MAX_REFINEMENTS} refinements",
+                    seg.task_kind, seg.step
+                )
+            } else {
+                format!(
+                    "{} ({} step): the timed motion leaves the Cartesian path by {:.4} m and {:.2}° (bounds {} m, {:.1}°) after {MAX_REFINEMENTS} refinements",
+                    seg.task_kind, seg.step, position, orientation.to_degrees(), MAX_DEVIATION_POSITION, MAX_DEVIATION_ORIENTATION.to_degrees()
+                )
+            };
+            return Err(Failure {
+                segment,
+                timed: false,
+                diagnostics: vec![Diagnostic::error("lfoc::retarget::deviation", message)
+                    .with_label(seg.origin.span, "in this task")
+                    .with_help(
+                        "the path passes close to a joint limit or a singularity here; move the task's positions or change its direction",
+                    )],
+            });
+        }
+        path = retargeter
+            .refine(plan, &path, &over)
+            .map_err(|e| retarget_failure(e, retargeter))?;
+        round += 1;
+    }
+}
+
+/// Deviation (m, rad) of the timed tool motion from the Cartesian path per interval
+/// `k → k + 1` of neighbouring path points in a Cartesian or guarded segment: the tool pose at
+/// a quarter, half and three quarters of the time between them against the nearest of nine
+/// samples of the path between their parameters; and whether an arm joint left its position
+/// limits at one of those instants (the splines through points near a limit can overshoot it).
+pub fn interval_deviations(
+    retargeter: &Retargeter,
+    plan: &HandPlan,
+    path: &JointPath,
+    trajectory: &Trajectory,
+) -> Vec<(usize, f64, f64, bool)> {
+    let chain = retargeter.tool_chain();
+    let times = trajectory.waypoint_times();
+    let dof = path.arm_dof;
+    let mut out = Vec::new();
+    for k in 0..path.points.len().saturating_sub(1) {
+        let next = &path.points[k + 1];
+        let motion = &plan.segments[next.segment].motion;
+        if path_pose(motion, 0.0).is_none() {
+            continue;
+        }
+        let sa = if path.points[k].segment == next.segment {
+            path.points[k].s
+        } else {
+            0.0
+        };
+        let samples: Vec<Pose> = (0..=8)
+            .filter_map(|j| path_pose(motion, sa + (next.s - sa) * j as f64 / 8.0))
+            .collect();
+        let (ta, tb) = (times[k], times[k + 1]);
+        let mut worst = (0.0_f64, 0.0_f64);
+        let mut beyond = false;
+        for f in [0.25, 0.5, 0.75] {
+            let (q, _, _) = trajectory.sample(ta + f * (tb - ta));
+            beyond |= !chain.within_limits(&q[..dof], 0.0);
+            let got = retargeter.world_from_tool(&q[..dof]);
+            let nearest = samples
+                .iter()
+                .map(|p| ((p.translation.vector - got.translation.vector).norm(), p))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            if let Some((d, p)) = nearest {
+                worst.0 = worst.0.max(d);
+                worst.1 = worst.1.max(p.rotation.angle_to(&got.rotation));
+            }
+        }
+        out.push((k, worst.0, worst.1, beyond));
+    }
+    out
+}
+
+/// Check the timed trajectory against the program's scene and the robot itself
+/// (`collision::check`, over the timeline built from the plan and the instant each segment ends
+/// on the trajectory): the clearance summary, or every collision as a diagnostic on its task.
+pub fn collision_stage(
+    program: &checked::Program,
+    target: &Target,
+    plan: &HandPlan,
+    path: &JointPath,
+    trajectory: &Trajectory,
+) -> Result<ClearanceReport, (Vec<Diagnostic>, usize)> {
+    let world = CollisionWorld::new(&program.scene)
+        .map_err(|e| (CollisionError::Scene(e).to_diagnostics(), 0))?;
+    let waypoint_segments: Vec<usize> = path.points.iter().map(|p| p.segment).collect();
+    let ends = segment_end_times(
+        plan.segments.len(),
+        &waypoint_segments,
+        trajectory.waypoint_times(),
+    );
+    let timeline = Timeline::from_plan(program, plan, &ends, &world).map_err(|e| {
+        // The plan and the trajectory come from the same program: this is a compiler bug.
+        let d = Diagnostic::error(
+            "lfoc::collision::timeline",
+            format!("cannot build the collision timeline: {e}"),
+        );
+        (vec![d], 0)
+    })?;
+    let arm = arm_trajectory(trajectory, path.arm_dof);
+    collision::check(&world, target, &arm, &timeline).map_err(|e| {
+        let segment = match &e {
+            CollisionError::Collisions(list) => list.iter().map(|c| c.segment).min().unwrap_or(0),
+            _ => 0,
+        };
+        (e.to_diagnostics(), segment)
+    })
+}
+
+/// The trajectory of the first `dof` joints (the arm chain): the collision model places the
+/// hand as one rigid body on the tip, so the finger joints do not move any collision element.
+fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
+    let pieces = trajectory
+        .pieces()
+        .iter()
+        .map(|p| crate::trajectory::Piece {
+            start: p.start,
+            duration: p.duration,
+            joints: p.joints[..dof].to_vec(),
+        })
+        .collect();
+    let (rest, _, _) = trajectory.sample(trajectory.duration());
+    Trajectory::new(
+        trajectory.joint_names()[..dof].to_vec(),
+        trajectory.waypoint_times().to_vec(),
+        pieces,
+        rest[..dof].to_vec(),
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn emit_stage(
+    target: &Target,
+    plan: &HandPlan,
+    path: &JointPath,
+    trajectory: &Trajectory,
+    deviation: (f64, f64),
+    clearance: &ClearanceReport,
+    options: &Options,
+) -> String {
+    let contact: Vec<String> = target
+        .hand
+        .contact_joints()
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let lowered = Lowered {
+        plan,
+        path,
+        trajectory,
+        deviation,
+        clearance,
+        contact_joints: &contact,
+        base_frame: &target.chain.base_link,
+    };
+    emit::emit(&lowered, options.format, options.joints)
+}
+
