@@ -8,6 +8,7 @@ pub mod emit;
 pub mod expand;
 pub mod pipeline;
 pub mod plan;
+pub mod planner;
 pub mod retarget;
 pub mod timing;
 pub mod trajectory;

@@ -203,7 +203,7 @@ pub fn check_model(
 /// (the elements on the chain's base frame: Fetch's base and fixed torso, Nextage's stand), facing
 /// from the robot's base toward the world origin, where the task takes place. `None` when that
 /// direction is undefined (the base right below the world origin); the surface stays unbounded.
-fn cut_at_stand(surface: &lfoc_check::checked::Surface, robot: &RobotModel) -> Option<Element> {
+pub(super) fn cut_at_stand(surface: &lfoc_check::checked::Surface, robot: &RobotModel) -> Option<Element> {
     let n = surface.normal.into_inner();
     let base = robot.world_from_base.translation.vector;
     let flat = |v: lfoc_core::geometry::Vec3| v - n * n.dot(&v);

@@ -37,6 +37,7 @@
 //! `fixture "shelf_board"`, with the instant and the penetration depth (tests/collision.rs).
 
 mod check;
+mod configuration;
 mod element;
 mod parry;
 mod report;
@@ -45,6 +46,9 @@ mod scene;
 mod timeline;
 
 pub use check::check_model;
+pub use configuration::{
+    joint_bounds, segment_interval, ConfigurationSpace, SpaceError, CONTINUOUS_RANGE,
+};
 pub use element::{Body, Named, ShapeProblem};
 pub use report::{scene_diagnostic, Clearance, ClearanceReport, Collision, CollisionError};
 pub use robot::{RobotModel, RobotShapeError};

@@ -1,0 +1,490 @@
+//! The collision world seen from joint space: [`ConfigurationSpace`] is the planner's
+//! `ConfigSpace` for one robot in one `CollisionWorld` at one moment of a plan (one timeline
+//! [`Interval`]: where the scene is, what the hand holds and where, which contacts the task
+//! allows). A configuration is valid when it is within the joint limits and no checked pair of
+//! collision elements overlaps by more than [`CONTACT_TOLERANCE`]; the pairs are the collision
+//! check's (`check.rs`): every robot element (links and hand) and every element of the held body
+//! against the scene, robot elements against each other except the pairs the robot model skips,
+//! and the held body against the links; minus the contacts the interval allows, the robot's
+//! stationary body against the surfaces cut at it, and the robot bodies that already overlap an
+//! unbounded surface at the reference configuration (`check.rs`'s start exemptions, with the
+//! trajectory's first configuration as the reference).
+//!
+//! # Why a valid motion is valid everywhere
+//!
+//! Along the segment `q(s) = a + s (b − a)`, `s ∈ [0, 1]`, a point of an element moves at most
+//! `Σ_j L_j |b_j − a_j|` per unit `s`, with `L_j` the element's lever arm for joint `j` from the
+//! robot model (the same bound the collision check uses over time, `check.rs`). So the distance
+//! of a pair changes by at most `r = Σ_j (L_j) |b_j − a_j|` per unit `s`, where the levers are the
+//! moving element's against the static scene and, between two robot elements (or a held element
+//! and a link), the farther element's for the joints between their frames only. A pair found `d`
+//! apart at `s` cannot overlap by more than the tolerance `δ` before `s + (d + δ) / r`; that is
+//! when it is looked at again. Each pair keeps its own schedule, far pairs (whose bounding
+//! spheres are more than `EXACT_RANGE` apart) on the sphere bound alone, so a segment costs a few
+//! exact distances where the robot comes close to something and almost nothing elsewhere. A step
+//! below `MIN_STEP` of the segment, or more than `MAX_PLACEMENTS` placements, is not trusted: the
+//! segment is rejected, never accepted unproven.
+
+use lfoc_check::checked::Program;
+use lfoc_core::geometry::Pose;
+use lfoc_robot::chain::JointKind;
+use lfoc_robot::target::Target;
+
+use super::check::cut_at_stand;
+use super::element::{Body, Element, Named};
+use super::parry::signed_distance;
+use super::robot::RobotModel;
+use super::scene::CollisionWorld;
+use super::timeline::{Interval, Timeline, TimelineError};
+use super::{CONTACT_TOLERANCE, EXACT_RANGE};
+use crate::plan::HandPlan;
+use crate::planner::{ConfigSpace, Conflict};
+
+/// Sampling range (rad) of a continuous joint: `[-CONTINUOUS_RANGE, CONTINUOUS_RANGE]`.
+pub const CONTINUOUS_RANGE: f64 = 2.0 * std::f64::consts::PI;
+
+/// The smallest step (fraction of a segment) the motion check trusts.
+const MIN_STEP: f64 = 1e-7;
+
+/// Most placements (forward kinematics) one motion check makes before it gives up (rejects).
+const MAX_PLACEMENTS: usize = 20_000;
+
+/// Why the space cannot be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SpaceError {
+    #[error("the collision model has joints {model:?}, the target {target:?}")]
+    Joints {
+        model: Vec<String>,
+        target: Vec<String>,
+    },
+    #[error("the reference configuration has {found} values for {expected} joints")]
+    Reference { expected: usize, found: usize },
+    #[error("the plan has {segments} segments, there is no segment {segment}")]
+    NoSegment { segment: usize, segments: usize },
+    #[error(transparent)]
+    Timeline(#[from] TimelineError),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    Robot(usize),
+    Held(usize),
+    /// Index into `ConfigurationSpace::scene`.
+    Scene(usize),
+}
+
+/// A checked pair and how fast its distance can change per unit joint motion of each joint.
+#[derive(Clone, Debug)]
+struct Pair {
+    a: Side,
+    b: Side,
+    levers: Vec<f64>,
+}
+
+/// One scene element where it is at this moment.
+#[derive(Clone, Debug)]
+struct SceneElement {
+    /// Index into `CollisionWorld::bodies`.
+    body: usize,
+    world_from_shape: Pose,
+    element: Element,
+}
+
+/// Every robot and held element placed at one configuration (world frame).
+struct Placed {
+    robot: Vec<Pose>,
+    held: Vec<Pose>,
+}
+
+/// The collision world at one moment of a plan, as a configuration space of the robot's chain.
+#[derive(Clone, Debug)]
+pub struct ConfigurationSpace<'a> {
+    world: &'a CollisionWorld,
+    robot: &'a RobotModel,
+    bounds: Vec<(f64, f64)>,
+    scene: Vec<SceneElement>,
+    /// The held body's index in the world and its elements, `frame_dof_from_shape`.
+    held_body: Option<usize>,
+    held: Vec<(Pose, Element)>,
+    pairs: Vec<Pair>,
+    /// (robot body, world body) pairs exempt at the reference configuration.
+    exempt: Vec<(usize, usize)>,
+}
+
+/// The timeline interval of plan segment `segment`: its world state, what it holds and the
+/// contacts it allows, derived as `Timeline::from_plan` derives them (times play no part).
+pub fn segment_interval(
+    program: &Program,
+    plan: &HandPlan,
+    segment: usize,
+    world: &CollisionWorld,
+) -> Result<Interval, SpaceError> {
+    let ends: Vec<f64> = (1..=plan.segments.len()).map(|k| k as f64).collect();
+    let mut timeline = Timeline::from_plan(program, plan, &ends, world)?;
+    if segment >= timeline.intervals.len() {
+        return Err(SpaceError::NoSegment {
+            segment,
+            segments: timeline.intervals.len(),
+        });
+    }
+    Ok(timeline.intervals.swap_remove(segment))
+}
+
+/// The joint bounds of `target`'s chain: its limits, `±CONTINUOUS_RANGE` for continuous joints.
+pub fn joint_bounds(target: &Target) -> Vec<(f64, f64)> {
+    target
+        .chain
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Continuous => (-CONTINUOUS_RANGE, CONTINUOUS_RANGE),
+            _ => (j.lower, j.upper),
+        })
+        .collect()
+}
+
+impl<'a> ConfigurationSpace<'a> {
+    /// The space of `target` (whose collision model is `robot`) in `world` during `moment`.
+    /// `reference` is the configuration the trajectory starts from, for the surface exemptions
+    /// the collision check makes from it; `None` exempts nothing.
+    pub fn new(
+        world: &'a CollisionWorld,
+        target: &Target,
+        robot: &'a RobotModel,
+        moment: &Interval,
+        reference: Option<&[f64]>,
+    ) -> Result<ConfigurationSpace<'a>, SpaceError> {
+        let names: Vec<String> = target.joint_names().iter().map(|s| s.to_string()).collect();
+        if names != robot.joint_names {
+            return Err(SpaceError::Joints {
+                model: robot.joint_names.clone(),
+                target: names,
+            });
+        }
+        if let Some(q) = reference.filter(|q| q.len() != robot.dof()) {
+            return Err(SpaceError::Reference {
+                expected: robot.dof(),
+                found: q.len(),
+            });
+        }
+        let mut scene = Vec::new();
+        for (s, body) in world.bodies.iter().enumerate() {
+            let place = world.place(&body.named.body, &moment.state);
+            for e in &body.elements {
+                let element = match &body.named.body {
+                    Body::Surface(id) => {
+                        cut_at_stand(&world.scene().surfaces[id.0], robot).unwrap_or(e.clone())
+                    }
+                    _ => e.clone(),
+                };
+                scene.push(SceneElement {
+                    body: s,
+                    world_from_shape: place * element.body_from_shape,
+                    element,
+                });
+            }
+        }
+        let held_body = moment.held.as_ref().and_then(|h| {
+            let body = Body::of_grasped(h.what);
+            world.bodies.iter().position(|b| b.named.body == body)
+        });
+        let held = match (&moment.held, held_body) {
+            (Some(h), Some(i)) => {
+                let last_from_held = robot.last_from_tool * h.tool_from_object;
+                world.bodies[i]
+                    .elements
+                    .iter()
+                    .map(|e| (last_from_held * e.body_from_shape, e.clone()))
+                    .collect()
+            }
+            _ => Vec::new(),
+        };
+        let mut space = ConfigurationSpace {
+            world,
+            robot,
+            bounds: joint_bounds(target),
+            scene,
+            held_body,
+            held,
+            pairs: Vec::new(),
+            exempt: Vec::new(),
+        };
+        if let Some(q) = reference {
+            space.exempt = space.exemptions(q);
+        }
+        space.pairs = space.checked_pairs(moment, &space.exempt);
+        Ok(space)
+    }
+
+    /// The robot bodies that overlap a (cut) surface at `reference`: they stand beside it, as
+    /// `check.rs` exempts them from the trajectory's first configuration on.
+    fn exemptions(&self, reference: &[f64]) -> Vec<(usize, usize)> {
+        let placed = self.place(reference);
+        let mut exempt = Vec::new();
+        for s in self.scene.iter().filter(|s| s.element.is_surface()) {
+            for (i, e) in self.robot.elements.iter().enumerate() {
+                let d = signed_distance(
+                    &placed.robot[i],
+                    &e.element.geometry,
+                    &s.world_from_shape,
+                    &s.element.geometry,
+                )
+                .unwrap_or(f64::INFINITY);
+                if d < -CONTACT_TOLERANCE && !exempt.contains(&(e.body, s.body)) {
+                    exempt.push((e.body, s.body));
+                }
+            }
+        }
+        exempt
+    }
+
+    fn checked_pairs(&self, moment: &Interval, exempt: &[(usize, usize)]) -> Vec<Pair> {
+        let robot = self.robot;
+        let relative = |levers: &[f64], frame: usize| -> Vec<f64> {
+            let mut l = levers.to_vec();
+            l.iter_mut().take(frame).for_each(|x| *x = 0.0);
+            l
+        };
+        let held_levers: Vec<Vec<f64>> = self
+            .held
+            .iter()
+            .map(|(pose, e)| robot.levers(robot.dof(), pose, e.radius))
+            .collect();
+        let held_named = self
+            .held_body
+            .map(|i| self.world.bodies[i].named.body.clone());
+        let mut pairs = Vec::new();
+        for (k, s) in self.scene.iter().enumerate() {
+            if Some(s.body) == self.held_body {
+                continue;
+            }
+            let scene_body = &self.world.bodies[s.body].named.body;
+            for (i, e) in robot.elements.iter().enumerate() {
+                let link = Body::Link(robot.bodies[e.body].clone());
+                let stand = e.frame == 0 && s.element.is_surface();
+                if stand || exempt.contains(&(e.body, s.body)) || moment.allows(&link, scene_body) {
+                    continue;
+                }
+                pairs.push(Pair {
+                    a: Side::Robot(i),
+                    b: Side::Scene(k),
+                    levers: e.levers.clone(),
+                });
+            }
+            if let Some(held) = &held_named {
+                if !moment.allows(held, scene_body) {
+                    for (h, levers) in held_levers.iter().enumerate() {
+                        pairs.push(Pair {
+                            a: Side::Held(h),
+                            b: Side::Scene(k),
+                            levers: levers.clone(),
+                        });
+                    }
+                }
+            }
+        }
+        for (i, a) in robot.elements.iter().enumerate() {
+            for (j, b) in robot.elements.iter().enumerate().skip(i + 1) {
+                if robot.checks_pair(a.body, b.body) {
+                    let (low, high) = if a.frame <= b.frame { (a, b) } else { (b, a) };
+                    pairs.push(Pair {
+                        a: Side::Robot(i),
+                        b: Side::Robot(j),
+                        levers: relative(&high.levers, low.frame),
+                    });
+                }
+            }
+            if let Some(held) = &held_named {
+                let link = Body::Link(robot.bodies[a.body].clone());
+                if !moment.allows(held, &link) {
+                    for (h, levers) in held_levers.iter().enumerate() {
+                        pairs.push(Pair {
+                            a: Side::Held(h),
+                            b: Side::Robot(i),
+                            levers: relative(levers, a.frame),
+                        });
+                    }
+                }
+            }
+        }
+        pairs
+    }
+
+    fn place(&self, q: &[f64]) -> Placed {
+        let frames = self.robot.frames(q);
+        let base = self.robot.world_from_base;
+        let robot = self
+            .robot
+            .elements
+            .iter()
+            .map(|e| base * frames[e.frame] * e.frame_from_shape)
+            .collect();
+        let last = base * frames[self.robot.dof()];
+        let held = self.held.iter().map(|(pose, _)| last * pose).collect();
+        Placed { robot, held }
+    }
+
+    fn side<'s>(&'s self, side: Side, placed: &'s Placed) -> (&'s Pose, &'s Element) {
+        match side {
+            Side::Robot(i) => (&placed.robot[i], &self.robot.elements[i].element),
+            Side::Held(h) => (&placed.held[h], &self.held[h].1),
+            Side::Scene(k) => (&self.scene[k].world_from_shape, &self.scene[k].element),
+        }
+    }
+
+    /// A lower bound on the signed distance (m) of `pair` at `placed`: exact when the bounding
+    /// spheres' bound is below `exact_below`, the bound otherwise.
+    fn distance(&self, pair: &Pair, placed: &Placed, exact_below: f64) -> f64 {
+        let (pa, ea) = self.side(pair.a, placed);
+        let (pb, eb) = self.side(pair.b, placed);
+        let bound = ea.distance_bound(pa, eb, pb);
+        if bound >= exact_below {
+            return bound;
+        }
+        signed_distance(pa, &ea.geometry, pb, &eb.geometry).unwrap_or(bound)
+    }
+
+    fn named(&self, side: Side) -> Named {
+        match side {
+            Side::Robot(i) => {
+                let name = self.robot.bodies[self.robot.elements[i].body].clone();
+                Named {
+                    body: Body::Link(name.clone()),
+                    name,
+                }
+            }
+            Side::Held(_) => {
+                let i = self.held_body.expect("a held side has a held body");
+                self.world.bodies[i].named.clone()
+            }
+            Side::Scene(k) => self.world.bodies[self.scene[k].body].named.clone(),
+        }
+    }
+
+    fn within_bounds(&self, q: &[f64]) -> bool {
+        q.len() == self.bounds.len()
+            && q.iter()
+                .zip(&self.bounds)
+                .all(|(x, &(lo, hi))| *x >= lo && *x <= hi)
+    }
+
+    /// The smallest distance (m) over the checked pairs at `q`, exact for pairs within
+    /// `EXACT_RANGE`, with the two bodies; `None` when no pair is checked.
+    pub fn clearance(&self, q: &[f64]) -> Option<(f64, Named, Named)> {
+        let placed = self.place(q);
+        let (pair, d) = self
+            .pairs
+            .iter()
+            .map(|p| (p, self.distance(p, &placed, EXACT_RANGE)))
+            .min_by(|x, y| x.1.total_cmp(&y.1))?;
+        Some((d, self.named(pair.a), self.named(pair.b)))
+    }
+
+    /// Per joint, the largest speed (m/s) of any point of the robot or of what it holds per unit
+    /// joint speed: the bound `L` with which a step of `d / L` from clearance `d` is safe.
+    pub fn lever_bound(&self) -> Vec<f64> {
+        let mut bound = vec![0.0; self.robot.dof()];
+        for p in &self.pairs {
+            for (b, l) in bound.iter_mut().zip(&p.levers) {
+                *b = f64::max(*b, *l);
+            }
+        }
+        bound
+    }
+
+    /// The robot bodies exempt from a surface (they overlap it at the reference configuration),
+    /// as `ClearanceReport::exempt` lists them.
+    pub fn exempt(&self) -> Vec<(Named, Named)> {
+        self.exempt
+            .iter()
+            .map(|&(r, s)| {
+                let name = self.robot.bodies[r].clone();
+                let robot = Named {
+                    body: Body::Link(name.clone()),
+                    name,
+                };
+                (robot, self.world.bodies[s].named.clone())
+            })
+            .collect()
+    }
+
+    /// How many pairs of elements the space checks.
+    pub fn pairs(&self) -> usize {
+        self.pairs.len()
+    }
+}
+
+impl ConfigSpace for ConfigurationSpace<'_> {
+    fn bounds(&self) -> &[(f64, f64)] {
+        &self.bounds
+    }
+
+    fn valid(&self, q: &[f64]) -> bool {
+        if !self.within_bounds(q) {
+            return false;
+        }
+        let placed = self.place(q);
+        self.pairs
+            .iter()
+            .all(|p| self.distance(p, &placed, -CONTACT_TOLERANCE) >= -CONTACT_TOLERANCE)
+    }
+
+    fn motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        if !self.within_bounds(a) || !self.within_bounds(b) {
+            return false;
+        }
+        let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+        let rates: Vec<f64> = self
+            .pairs
+            .iter()
+            .map(|p| p.levers.iter().zip(&delta).map(|(l, d)| l * d.abs()).sum())
+            .collect();
+        let mut next = vec![0.0_f64; self.pairs.len()];
+        let mut q = a.to_vec();
+        let mut s = 0.0_f64;
+        for _ in 0..MAX_PLACEMENTS {
+            for ((x, a), d) in q.iter_mut().zip(a).zip(&delta) {
+                *x = a + s * d;
+            }
+            let placed = self.place(&q);
+            let mut earliest = f64::INFINITY;
+            for ((p, rate), due) in self.pairs.iter().zip(&rates).zip(next.iter_mut()) {
+                if *due <= s {
+                    let d = self.distance(p, &placed, EXACT_RANGE);
+                    if d < -CONTACT_TOLERANCE {
+                        return false;
+                    }
+                    let step = if *rate > 0.0 {
+                        (d + CONTACT_TOLERANCE) / rate
+                    } else {
+                        f64::INFINITY
+                    };
+                    if step < MIN_STEP {
+                        return false;
+                    }
+                    *due = s + step;
+                }
+                earliest = earliest.min(*due);
+            }
+            if earliest > 1.0 {
+                return true;
+            }
+            s = earliest;
+        }
+        false
+    }
+
+    fn conflict(&self, q: &[f64]) -> Option<Conflict> {
+        let placed = self.place(q);
+        let (pair, d) = self
+            .pairs
+            .iter()
+            .map(|p| (p, self.distance(p, &placed, -CONTACT_TOLERANCE)))
+            .min_by(|x, y| x.1.total_cmp(&y.1))?;
+        (d < -CONTACT_TOLERANCE).then(|| Conflict {
+            a: self.named(pair.a).to_string(),
+            b: self.named(pair.b).to_string(),
+            depth: -d,
+        })
+    }
+}
