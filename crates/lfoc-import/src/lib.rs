@@ -33,10 +33,10 @@ pub mod json;
 pub mod plan;
 pub mod scene;
 
+use error::{offset_of, ImportError, STATE};
 use lfoc_core::diag::Diagnostic;
 use lfoc_syntax::library::Library;
 use lfoc_syntax::{self as syntax, ast};
-use error::{offset_of, ImportError, STATE};
 use plan::{Plan, State, Step};
 
 /// The systems lfoc imports plans from.

@@ -52,6 +52,8 @@ pub struct HandPlan {
     /// The roll (rad) applied to each grasp by [`HandPlan::rolled`]; empty in the hand plan
     /// itself (all 0).
     pub applied_rolls: Vec<f64>,
+    /// The raise (m) applied to each grasp (`HandPlan::adjusted`); empty for the plan as expanded.
+    pub applied_lifts: Vec<f64>,
 }
 
 /// One grasp's freedom about its approach axis.
@@ -69,8 +71,12 @@ pub struct GraspRolls {
     pub first: usize,
     /// The transit segment that brings the hand to this grasp's pre-pose, if there is one.
     pub transit: Option<usize>,
-    /// Rolls (rad) in the order to try them; `angles[0] == 0.0`.
+    /// Rolls (rad) in the order to try them; `angles[0] == 0.0` unless that roll cannot clear
+    /// the support (`expand::grasp_frame::clearance_lift`).
     pub angles: Vec<f64>,
+    /// Per roll: how far (m, world +z at the grasp) the grasp is raised on the object so that the
+    /// hand clears the object's support with that roll (0 when it already does).
+    pub lifts: Vec<f64>,
     /// How many of `angles`, from the first, give the very same grasp (the target's
     /// symmetries); the rest turn the hand to another grasp of the same approach and type.
     pub equivalent: usize,
@@ -303,59 +309,86 @@ impl HandPlan {
     /// The plan with grasp `g` turned by `rolls[g]` (rad) about its approach axis, as
     /// [`GraspRolls`] says; missing entries count as 0. `rolled(&[])` is the plan itself.
     pub fn rolled(&self, rolls: &[f64]) -> HandPlan {
+        self.adjusted(rolls, &[])
+    }
+
+    /// The plan with grasp `g` raised by `lifts[g]` (m, world +z at the grasp, along the object)
+    /// and turned by `rolls[g]` (rad) about its approach axis; missing entries count as 0. The
+    /// hand's poses from the grasp's pre-pose to the next grasp move with it, and the held
+    /// object's motion is unchanged (`tool_from_object` takes the inverse).
+    pub fn adjusted(&self, rolls: &[f64], lifts: &[f64]) -> HandPlan {
         let mut plan = self.clone();
-        if rolls.iter().all(|r| *r == 0.0) {
+        if rolls.iter().chain(lifts).all(|r| *r == 0.0) {
             return plan;
         }
         plan.applied_rolls = (0..self.grasps.len())
             .map(|g| rolls.get(g).copied().unwrap_or(0.0))
             .collect();
-        let roll_of = |g: usize| rolls.get(g).copied().unwrap_or(0.0);
-        // The roll each segment's start and end take.
+        plan.applied_lifts = (0..self.grasps.len())
+            .map(|g| lifts.get(g).copied().unwrap_or(0.0))
+            .collect();
+        // Per grasp, the tool-frame motion `G = T(o) · Rz(roll)` every pose of the grasp takes:
+        // `o` is the raise along world +z in the tool frame of the grasp pose (the end of its
+        // approach), so it is the same point of the object for every pose that holds it.
+        let adjust: Vec<Pose> = self
+            .grasps
+            .iter()
+            .enumerate()
+            .map(|(g, grasp)| {
+                let lift = lifts.get(g).copied().unwrap_or(0.0);
+                let roll = rolls.get(g).copied().unwrap_or(0.0);
+                let at = self.segments[grasp.first].motion.end();
+                let offset = at.rotation.inverse() * Vec3::new(0.0, 0.0, lift);
+                Pose::from_parts(
+                    Translation3::from(offset),
+                    Quat::from_axis_angle(&Vec3::z_axis(), roll),
+                )
+            })
+            .collect();
+        let roll_of = |g: usize| g;
+        // The grasp whose adjustment each segment's start and end take (`None`: before the first).
         let n = plan.segments.len();
-        let mut at = vec![(0.0, 0.0); n];
+        let mut at: Vec<(Option<usize>, Option<usize>)> = vec![(None, None); n];
         for (g, grasp) in self.grasps.iter().enumerate() {
             let end = self
                 .grasps
                 .get(g + 1)
                 .map_or(n, |next| next.transit.unwrap_or(next.first));
             for slot in at.iter_mut().take(end).skip(grasp.first) {
-                *slot = (roll_of(g), roll_of(g));
+                *slot = (Some(roll_of(g)), Some(roll_of(g)));
             }
             if let Some(t) = grasp.transit {
-                let before = if g == 0 { 0.0 } else { roll_of(g - 1) };
-                at[t] = (before, roll_of(g));
+                let before = g.checked_sub(1);
+                at[t] = (before, Some(roll_of(g)));
             }
         }
-        let turn = |pose: &Pose, roll: f64| {
-            if roll == 0.0 {
-                *pose
-            } else {
-                pose * Pose::from_parts(
-                    Translation3::identity(),
-                    Quat::from_axis_angle(&Vec3::z_axis(), roll),
-                )
-            }
+        let turn = |pose: &Pose, g: Option<usize>| match g {
+            Some(g) if adjust[g] != Pose::identity() => pose * adjust[g],
+            _ => *pose,
         };
-        for (seg, &(r0, r1)) in plan.segments.iter_mut().zip(&at) {
+        for (seg, &(g0, g1)) in plan.segments.iter_mut().zip(&at) {
             match &mut seg.motion {
                 Motion::Cartesian(m) => {
-                    m.start = turn(&m.start, r0);
-                    m.end = turn(&m.end, r1);
-                    if r0 != r1 && m.orientation == OrientationRule::Keep {
+                    m.start = turn(&m.start, g0);
+                    m.end = turn(&m.end, g1);
+                    let rotation =
+                        |g: Option<usize>| g.map_or(Quat::identity(), |g| adjust[g].rotation);
+                    if m.orientation == OrientationRule::Keep && rotation(g0) != rotation(g1) {
                         m.orientation = OrientationRule::Slerp;
                     }
                 }
-                Motion::Posture(p) => p.world_from_tool = turn(&p.world_from_tool, r0),
+                Motion::Posture(p) => p.world_from_tool = turn(&p.world_from_tool, g0),
                 Motion::Guarded(g) => {
-                    g.start = turn(&g.start, r0);
+                    g.start = turn(&g.start, g0);
                     for step in &mut g.steps {
-                        *step = turn(step, r0);
+                        *step = turn(step, g0);
                     }
                 }
             }
             if let Some(h) = &mut seg.holding {
-                h.tool_from_object = turn(&Pose::identity(), -r0) * h.tool_from_object;
+                if let Some(g) = g0 {
+                    h.tool_from_object = adjust[g].inverse() * h.tool_from_object;
+                }
             }
         }
         if let Some(first) = plan.segments.first() {
@@ -414,6 +447,11 @@ impl HandPlan {
                 angles.join(", "),
                 grasp.equivalent
             );
+            // The raise per roll, only where a roll needs one (the plan's own point clears).
+            if grasp.lifts.iter().any(|l| *l != 0.0) {
+                let lifts: Vec<String> = grasp.lifts.iter().map(|l| num(*l)).collect();
+                let _ = writeln!(out, "  lifts=[{}]", lifts.join(", "));
+            }
         }
         for (i, seg) in self.segments.iter().enumerate() {
             segment_text(&mut out, i, seg);

@@ -11,8 +11,8 @@
 
 use lfoc_core::diag::Diagnostic;
 use lfoc_core::geometry::Vec3;
-use lfoc_syntax::library::Library;
 use lfoc_core::span::Span;
+use lfoc_syntax::library::Library;
 use lfoc_syntax::{self as syntax, ast};
 
 /// The hand model written when `scene.lfo` has no `hand` line.

@@ -12,8 +12,8 @@
 use lfoc_check::checked::{GraspType, Laban, Laterality};
 use lfoc_core::diag::{has_errors, Diagnostic};
 use lfoc_core::geometry::{Unit, Vec3};
-use lfoc_syntax::library::Library;
 use lfoc_syntax as syntax;
+use lfoc_syntax::library::Library;
 
 use super::{Observation, ObservedTask, TaskKind};
 

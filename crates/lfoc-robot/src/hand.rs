@@ -15,8 +15,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use lfoc_core::geometry::{self, Pose, Vec3};
 use crate::{Collision, Shape};
+use lfoc_core::geometry::{self, Pose, Vec3};
 
 /// The hands shipped with lfoc, embedded so the binary works anywhere.
 pub const BUNDLED: &[(&str, &str)] = &[

@@ -48,10 +48,10 @@ use std::time::{Duration, Instant};
 
 use nalgebra::Vector6;
 
-use lfoc_core::geometry::{Pose, Quat, Vec3};
-use lfoc_core::rng::SplitMix64;
 use crate::chain::{Chain, JointKind};
 use kernel::{Bounds, Frames, Kernel, Residual, Step};
+use lfoc_core::geometry::{Pose, Quat, Vec3};
+use lfoc_core::rng::SplitMix64;
 
 /// How far the solver may go before it gives up. Iterations count forward-kinematics
 /// evaluations (accepted and rejected steps alike); with no `time` limit the result is

@@ -22,9 +22,9 @@
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
+use crate::chain::{Chain, JointKind};
 use lfoc_core::geometry::{Pose, Vec3};
 use lfoc_core::laban::{classify, margin, LabanDirection};
-use crate::chain::{Chain, JointKind};
 
 /// The manifest rule from which the ranges are derived: which links' origins bound the upper arm
 /// and the forearm, and the body frame (a link, rotated) in which directions are read.

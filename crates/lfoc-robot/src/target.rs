@@ -14,14 +14,14 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use lfoc_core::diag::Diagnostic;
-use lfoc_core::geometry::Pose;
 use crate::chain::Chain;
 use crate::hand::{self, Hand, HandError};
 use crate::laban::{self, ArmModel, LabanError, LabanRanges, LabanRule};
 use crate::manifest::{Manifest, PoseSpec};
 use crate::urdf::{self, Body, SearchPath, UrdfError};
 use crate::Shape;
+use lfoc_core::diag::Diagnostic;
+use lfoc_core::geometry::Pose;
 use lfoc_core::world::{FileError, MemoryWorld, World};
 
 /// The robots shipped with lfoc: (name, manifest text, URDF text).

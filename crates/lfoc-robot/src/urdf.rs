@@ -20,9 +20,9 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use lfoc_core::geometry::{self, Pose, Unit, Vec3};
 use crate::chain::{Chain, ChainJoint, JointKind};
 use crate::{Collision, Shape};
+use lfoc_core::geometry::{self, Pose, Unit, Vec3};
 use lfoc_core::world::{FileError, World};
 
 /// Directories searched for `package://` paths, in order.

@@ -16,8 +16,8 @@ use super::ast::*;
 use super::atom::{Arg, Atom, RawQuantity, RawVector, Word};
 use super::error::SyntaxError;
 use super::suggest::suggest;
-use lfoc_core::laban::{Azimuth, LabanDirection as Symbol, Level};
 use crate::library::{Element, Pattern, Slot, SlotKind};
+use lfoc_core::laban::{Azimuth, LabanDirection as Symbol, Level};
 use lfoc_core::span::Span;
 
 const AXIS_WORDS: [&str; 3] = ["x", "y", "z"];

@@ -2,8 +2,8 @@
 //! Every variant becomes one [`Diagnostic`] with a primary label, and a help line that says how
 //! to fix it. No pest rule name ever appears here: `parser` maps them to user words first.
 
-use lfoc_core::diag::Diagnostic;
 use crate::library::tasks::quote_list;
+use lfoc_core::diag::Diagnostic;
 use lfoc_core::span::Span;
 
 /// What kind of statement a missing `;` follows.

@@ -16,7 +16,6 @@
 //! Problems are [`error::SyntaxError`] values, turned into [`Diagnostic`]s at the end.
 pub mod library;
 
-
 pub mod ast;
 mod atom;
 mod bind;
@@ -31,12 +30,12 @@ mod suggest;
 pub use format::format;
 pub use suggest::suggest;
 
-use lfoc_core::diag::Diagnostic;
 use crate::library::Library;
-use lfoc_core::span::Span;
 use ast::{Ident, Program, Scene, Task};
 use atom::{Atom, Statement};
 use error::{StatementKind, SyntaxError};
+use lfoc_core::diag::Diagnostic;
+use lfoc_core::span::Span;
 use split::Piece;
 
 /// How the fast statement lexer and the pest grammar compare on one source text (test support

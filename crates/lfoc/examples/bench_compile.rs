@@ -17,11 +17,11 @@
 use std::time::{Duration, Instant};
 
 use lfoc::check;
+use lfoc::library::Library;
 use lfoc::lower::pipeline::{
     choose, collision_stage, emit_stage, expand_stage, interval_deviations, retarget_stage,
     time_stage, Options, MAX_REFINEMENTS,
 };
-use lfoc::library::Library;
 use lfoc::retarget::{Retargeter, MAX_DEVIATION_ORIENTATION, MAX_DEVIATION_POSITION};
 use lfoc::robot::target::Target;
 use lfoc::syntax;
@@ -143,8 +143,11 @@ fn main() {
     let library = Library::standard();
     let read = |name: &str| {
         #[allow(clippy::disallowed_methods)]
-        std::fs::read_to_string(format!("{}/../../examples/{name}", env!("CARGO_MANIFEST_DIR")))
-            .expect("example")
+        std::fs::read_to_string(format!(
+            "{}/../../examples/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .expect("example")
     };
     let plate = read("place_on_plate.lfo");
     let shelf = read("shelf.lfo");

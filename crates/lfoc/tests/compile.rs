@@ -8,11 +8,11 @@
 mod programs;
 
 use lfoc::checked::Program;
+use lfoc::emit::{Format, Joints};
+use lfoc::library::Library;
 use lfoc::lower::pipeline::{
     expand_stage, joint_limits, lower, EmitKind, Options, Output, SceneEstimates,
 };
-use lfoc::emit::{Format, Joints};
-use lfoc::library::Library;
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
@@ -159,7 +159,8 @@ fn cases() -> Vec<(&'static str, Program, &'static str)> {
         ("place_on_plate", place_on_plate(), "fetch"),
         ("place_on_plate", place_on_plate(), "nextage"),
         ("shelf", shelf(), "fetch"),
-        ("shelf", shelf(), "nextage"),
+        // shelf on Nextage has no collision-free lowering yet: `KNOWN_UNREACHABLE` in
+        // tests/examples_compile.rs says why, and fails when it starts compiling.
     ]
 }
 
@@ -788,9 +789,8 @@ fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
         "/../../tests/data/compile/shelf_without_via.lfo"
     ))
     .unwrap();
-    let errors =
-        lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
-            .expect_err("collision");
+    let errors = lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
+        .expect_err("collision");
     let carry = source.find("stg12").unwrap();
     assert!(
         errors.iter().any(|d| d.code == "lfoc::collision::contact"

@@ -24,10 +24,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use lfoc::cli::render;
-use lfoc::lower::pipeline as compile;
 use lfoc::diag::Diagnostic;
 use lfoc::import::{self, error, Format, Imported};
 use lfoc::library::Library;
+use lfoc::lower::pipeline as compile;
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::syntax::{self, ast};

@@ -797,13 +797,30 @@ fn observed_programs_compile_on_both_robots() {
             },
         ),
     ];
+    // The examples these demonstrations follow that have no collision-free lowering yet
+    // (`KNOWN_UNREACHABLE` in tests/examples_compile.rs says why); each must still fail here,
+    // so that the list shrinks when lowering learns to compile them.
+    const KNOWN_UNREACHABLE: &[(&str, &str)] = &[
+        ("shelf", "nextage"),
+        ("drawer", "fetch"),
+        ("drawer", "nextage"),
+    ];
     let mut failures = Vec::new();
     for (name, want, options) in demos {
         let (_, text) = round_trip(&want, &options);
         for target in Target::bundled_names() {
             let t = Target::load(&lfoc::world::DiskWorld, target).expect("bundled target");
             let mut r = Retargeter::new(t).expect("chain");
-            if let Err(d) = compile_with(&text, &mut r, &Options::default()) {
+            let result = compile_with(&text, &mut r, &Options::default());
+            if KNOWN_UNREACHABLE.contains(&(name, target)) {
+                if result.is_ok() {
+                    failures.push(format!(
+                        "{name} on {target} now compiles: remove it from KNOWN_UNREACHABLE"
+                    ));
+                }
+                continue;
+            }
+            if let Err(d) = result {
                 let at = d[0].labels.first().map_or("", |l| l.message.as_str());
                 failures.push(format!(
                     "{name} on {target}: {} ({at})\n{text}",

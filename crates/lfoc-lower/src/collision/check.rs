@@ -28,19 +28,38 @@
 //!
 //! Each interval of the timeline is checked on its own, because what is held and what is allowed
 //! changes between intervals; its two ends are always checked.
+//!
+//! # True minima
+//!
+//! The same bound makes the reported clearance the segment's minimum within
+//! [`REPORT_TOLERANCE`], not only the smallest sampled value: with `best` the smallest exact
+//! distance of the segment so far, a pair at `d` is next checked no later than the instant at
+//! which it could have come within `best − REPORT_TOLERANCE`, so no pair goes below the final
+//! `best` by more than the tolerance between its checks. Pairs far from the closest one keep
+//! their long steps; only the closest pairs are sampled densely. Allowed contacts (the
+//! timeline's [`Allowance`]s) are measured the same way: their deepest overlap is found within
+//! the tolerance, and an overlap deeper than the allowance is a collision.
+//!
+//! # Exemptions
+//!
+//! None but one, by construction: an unbounded surface is cut at the front of the robot's
+//! stationary body (the elements on chain frame 0), which therefore touches it; those pairs are
+//! not checked and are listed in the report. Every other robot body inside a surface at any
+//! time, the start included, is a collision.
 
 use std::collections::BTreeMap;
 
-use lfoc_core::geometry::Pose;
 use crate::trajectory::Trajectory;
+use lfoc_core::geometry::Pose;
 
 use super::element::{Body, Element, Named};
 use super::parry::signed_distance;
+use super::report::AllowedContact;
 use super::report::{Clearance, ClearanceReport, Collision, CollisionError};
 use super::robot::RobotModel;
 use super::scene::CollisionWorld;
-use super::timeline::{Interval, Timeline};
-use super::{CONTACT_TOLERANCE, EXACT_RANGE};
+use super::timeline::{Allowance, Interval, Timeline};
+use super::{CONTACT_TOLERANCE, EXACT_RANGE, REPORT_TOLERANCE};
 
 /// A floor under every step (s), so that time always advances in floating point; far below any
 /// step the bound gives for real limits (1 mm at 10 m/s is 100 µs).
@@ -61,6 +80,10 @@ struct Pair {
     next: f64,
     /// How fast the distance between the two can change.
     motion: Mover,
+    /// How deep the task lets the two overlap in this interval (`None`: not at all).
+    allowance: Option<Allowance>,
+    /// The deepest overlap (m, ≥ 0) of an allowed pair found so far.
+    deepest: f64,
 }
 
 /// Everything placed at one instant.
@@ -128,9 +151,6 @@ struct Checker<'a> {
     robot_movers: Vec<Mover>,
     /// The scene's elements per body, with every unbounded surface cut at the robot's stand.
     scene_elements: Vec<Vec<Element>>,
-    /// (robot body, scene body index) pairs not checked: the robot body starts inside an
-    /// unbounded surface's half-space.
-    exempt: Vec<(usize, usize)>,
     queries: usize,
 }
 
@@ -171,29 +191,26 @@ pub fn check_model(
         trajectory,
         robot_movers,
         scene_elements,
-        exempt: Vec::new(),
         queries: 0,
     };
-    checker.exempt = checker.start_exemptions();
     let mut collisions = Vec::new();
     let mut segments = Vec::new();
+    let mut allowed = Vec::new();
     for interval in &timeline.intervals {
-        let (clearance, found) = checker.interval(interval);
+        let (clearance, found, touched) = checker.interval(interval);
         segments.push(clearance);
         collisions.extend(found);
+        allowed.extend(touched);
     }
     if !collisions.is_empty() {
         collisions.sort_by(|a: &Collision, b: &Collision| a.time.total_cmp(&b.time));
         return Err(CollisionError::Collisions(collisions));
     }
-    let exempt = checker
-        .exempt
-        .iter()
-        .map(|&(r, s)| (checker.robot_named(r), world.bodies[s].named.clone()))
-        .collect();
     Ok(ClearanceReport {
         segments,
-        exempt,
+        allowed,
+        exempt: checker.stand_exemptions(),
+        tolerance: REPORT_TOLERANCE,
         queries: checker.queries,
     })
 }
@@ -234,34 +251,29 @@ impl Checker<'_> {
         }
     }
 
-    /// Robot bodies that at the trajectory's start already overlap an unbounded surface (they
-    /// stand beside it: a `Surface` has no edge in the scene IR).
-    fn start_exemptions(&self) -> Vec<(usize, usize)> {
-        let (q, _, _) = self.trajectory.sample(0.0);
-        let frames = self.robot.frames(&q);
-        let mut exempt = Vec::new();
+    /// The pairs not checked by construction: every robot body with an element on the
+    /// stationary frame (0) against every surface, which is cut at that body's front.
+    fn stand_exemptions(&self) -> Vec<(Named, Named)> {
+        let mut stand: Vec<usize> = self
+            .robot
+            .elements
+            .iter()
+            .filter(|e| e.frame == 0)
+            .map(|e| e.body)
+            .collect();
+        stand.dedup();
+        let mut out = Vec::new();
         for (s, elements) in self.scene_elements.iter().enumerate() {
-            for surface in elements.iter().filter(|e| e.is_surface()) {
-                for e in &self.robot.elements {
-                    let pose = self.robot.world_from_base * frames[e.frame] * e.frame_from_shape;
-                    let d = signed_distance(
-                        &pose,
-                        &e.element.geometry,
-                        &surface.body_from_shape,
-                        &surface.geometry,
-                    )
-                    .unwrap_or(f64::INFINITY);
-                    if d < -CONTACT_TOLERANCE && !exempt.contains(&(e.body, s)) {
-                        exempt.push((e.body, s));
-                    }
+            if elements.iter().any(|e| e.is_surface()) {
+                for &r in &stand {
+                    out.push((self.robot_named(r), self.world.bodies[s].named.clone()));
                 }
             }
         }
-        exempt.sort();
-        exempt
+        out
     }
 
-    fn interval(&mut self, iv: &Interval) -> (Clearance, Vec<Collision>) {
+    fn interval(&mut self, iv: &Interval) -> (Clearance, Vec<Collision>, Vec<AllowedContact>) {
         let held_body = iv.held.as_ref().map(|h| Body::of_grasped(h.what));
         let held_index = held_body
             .as_ref()
@@ -302,6 +314,7 @@ impl Checker<'_> {
             time: iv.start,
         };
         let mut found: BTreeMap<(Body, Body), Collision> = BTreeMap::new();
+        let mut touched: BTreeMap<(Body, Body), AllowedContact> = BTreeMap::new();
         let mut t = iv.start;
         loop {
             let placed = self.place(t, &last_from_held, held_elements);
@@ -316,19 +329,47 @@ impl Checker<'_> {
                 } else {
                     bound
                 };
-                let better = match clearance.distance {
-                    None => true,
-                    Some(best) => {
-                        (exact && !clearance.exact) || (exact == clearance.exact && d < best)
+                if let Some(allowance) = pair.allowance {
+                    if d < CONTACT_TOLERANCE {
+                        let depth = (-d).max(0.0);
+                        let (a, b) = (self.named(pair.a, iv), self.named(pair.b, iv));
+                        let entry = touched
+                            .entry((a.body.clone(), b.body.clone()))
+                            .or_insert_with(|| AllowedContact {
+                                segment: iv.segment,
+                                origin: iv.origin,
+                                label: iv.label.clone(),
+                                a,
+                                b,
+                                why: allowance.why,
+                                allowance: allowance.depth,
+                                depth,
+                                time: t,
+                            });
+                        if depth > entry.depth {
+                            entry.depth = depth;
+                            entry.time = t;
+                        }
+                        pair.deepest = pair.deepest.max(depth);
                     }
-                };
-                if better {
-                    clearance.distance = Some(d);
-                    clearance.exact = exact;
-                    clearance.pair = Some((self.named(pair.a, iv), self.named(pair.b, iv)));
-                    clearance.time = t;
+                } else {
+                    let better = match clearance.distance {
+                        None => true,
+                        Some(best) => {
+                            (exact && !clearance.exact) || (exact == clearance.exact && d < best)
+                        }
+                    };
+                    if better {
+                        clearance.distance = Some(d);
+                        clearance.exact = exact;
+                        clearance.pair = Some((self.named(pair.a, iv), self.named(pair.b, iv)));
+                        clearance.time = t;
+                    }
                 }
-                if d < -CONTACT_TOLERANCE {
+                let limit = pair
+                    .allowance
+                    .map_or(CONTACT_TOLERANCE, |a| a.depth.max(CONTACT_TOLERANCE));
+                if d < -limit {
                     let (a, b) = (self.named(pair.a, iv), self.named(pair.b, iv));
                     let entry = found
                         .entry((a.body.clone(), b.body.clone()))
@@ -347,13 +388,29 @@ impl Checker<'_> {
                         entry.deepest_time = t;
                     }
                 }
+                // The gap the pair may close before its next check: it must not pass its
+                // collision limit unseen, and must not pass below the segment's best clearance
+                // (or above its deepest allowed overlap) by more than the reporting tolerance.
+                let gap = match pair.allowance {
+                    None => {
+                        let best = match clearance.distance {
+                            Some(b) if clearance.exact => b,
+                            _ => f64::INFINITY,
+                        };
+                        (d.max(0.0) + CONTACT_TOLERANCE)
+                            .min((d - best + REPORT_TOLERANCE).max(REPORT_TOLERANCE))
+                    }
+                    Some(_) => {
+                        let to_limit = if d > -limit {
+                            d + limit
+                        } else {
+                            CONTACT_TOLERANCE
+                        };
+                        to_limit.min((d + pair.deepest + REPORT_TOLERANCE).max(REPORT_TOLERANCE))
+                    }
+                };
                 let m = &pair.motion;
-                let step = safe_step(
-                    d.max(0.0) + CONTACT_TOLERANCE,
-                    m.speed(&placed.qd),
-                    m.accel,
-                    m.top,
-                );
+                let step = safe_step(gap, m.speed(&placed.qd), m.accel, m.top);
                 pair.next = t + step.max(MIN_STEP);
             }
             if t >= iv.end {
@@ -362,7 +419,11 @@ impl Checker<'_> {
             let next = pairs.iter().map(|p| p.next).fold(f64::INFINITY, f64::min);
             t = next.min(iv.end);
         }
-        (clearance, found.into_values().collect())
+        (
+            clearance,
+            found.into_values().collect(),
+            touched.into_values().collect(),
+        )
     }
 
     /// The pairs checked in an interval, each due at the interval's start, with the bound on
@@ -372,12 +433,14 @@ impl Checker<'_> {
     fn pairs(&self, iv: &Interval, held_index: Option<usize>, held: &[Mover]) -> Vec<Pair> {
         let robot = self.robot;
         let mut pairs = Vec::new();
-        let push = |pairs: &mut Vec<Pair>, a, b, motion| {
+        let push = |pairs: &mut Vec<Pair>, a, b, motion, allowance| {
             pairs.push(Pair {
                 a,
                 b,
                 next: iv.start,
                 motion,
+                allowance,
+                deepest: 0.0,
             })
         };
         let held_body = held_index.map(|i| self.world.bodies[i].named.body.clone());
@@ -391,8 +454,7 @@ impl Checker<'_> {
                     let link = Body::Link(robot.bodies[e.body].clone());
                     // A surface is cut at the front of the stationary body (frame 0), which
                     // therefore touches it by construction.
-                    let stand = e.frame == 0 && element.is_surface();
-                    if stand || self.exempt.contains(&(e.body, s)) || iv.allows(&link, scene_body) {
+                    if e.frame == 0 && element.is_surface() {
                         continue;
                     }
                     push(
@@ -400,13 +462,19 @@ impl Checker<'_> {
                         Side::Robot(i),
                         Side::Scene(s, k),
                         self.robot_movers[i].clone(),
+                        iv.allowance(&link, scene_body),
                     );
                 }
                 if let Some(held_body) = &held_body {
-                    if !iv.allows(held_body, scene_body) {
-                        for (h, m) in held.iter().enumerate() {
-                            push(&mut pairs, Side::Held(h), Side::Scene(s, k), m.clone());
-                        }
+                    let allowance = iv.allowance(held_body, scene_body);
+                    for (h, m) in held.iter().enumerate() {
+                        push(
+                            &mut pairs,
+                            Side::Held(h),
+                            Side::Scene(s, k),
+                            m.clone(),
+                            allowance,
+                        );
                     }
                 }
             }
@@ -416,16 +484,15 @@ impl Checker<'_> {
                 if robot.checks_pair(a.body, b.body) {
                     let (low, high) = if a.frame <= b.frame { (a, b) } else { (b, a) };
                     let motion = Mover::relative_to(&high.levers, low.frame, robot);
-                    push(&mut pairs, Side::Robot(i), Side::Robot(j), motion);
+                    push(&mut pairs, Side::Robot(i), Side::Robot(j), motion, None);
                 }
             }
             if let Some(held_body) = &held_body {
                 let link = Body::Link(robot.bodies[a.body].clone());
-                if !iv.allows(held_body, &link) {
-                    for (h, m) in held.iter().enumerate() {
-                        let motion = Mover::relative_to(&m.levers, a.frame, robot);
-                        push(&mut pairs, Side::Held(h), Side::Robot(i), motion);
-                    }
+                let allowance = iv.allowance(held_body, &link);
+                for (h, m) in held.iter().enumerate() {
+                    let motion = Mover::relative_to(&m.levers, a.frame, robot);
+                    push(&mut pairs, Side::Held(h), Side::Robot(i), motion, allowance);
                 }
             }
         }

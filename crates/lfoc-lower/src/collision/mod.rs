@@ -46,18 +46,26 @@ mod timeline;
 
 pub use check::check_model;
 pub use element::{Body, Named, ShapeProblem};
-pub use report::{scene_diagnostic, Clearance, ClearanceReport, Collision, CollisionError};
+pub use report::{
+    scene_diagnostic, AllowedContact, Clearance, ClearanceReport, Collision, CollisionError,
+};
 pub use robot::{RobotModel, RobotShapeError};
 pub use scene::{articulated_pose, CollisionWorld, SceneError};
-pub use timeline::{segment_end_times, Held, Interval, Timeline, TimelineError};
+pub use timeline::{
+    segment_end_times, Allowance, Held, Interval, Timeline, TimelineError, REST_ALLOWANCE,
+};
 
-use lfoc_robot::target::Target;
 use crate::trajectory::Trajectory;
+use lfoc_robot::target::Target;
 
 /// Overlap (m) up to which two bodies count as touching, not colliding; also the depth below
 /// which the check may miss an overlap between its samples, and the gap within which a held
 /// object counts as resting on a support.
 pub const CONTACT_TOLERANCE: f64 = 1e-3;
+
+/// How far (m) above the true minimum of a segment its reported clearance may lie (and how far
+/// below the deepest overlap of an allowed contact its reported depth may lie).
+pub const REPORT_TOLERANCE: f64 = 1e-3;
 
 /// Pairs whose bounding spheres are farther apart than this (m) are advanced on the sphere
 /// bound alone; closer pairs get the exact distance.

@@ -58,8 +58,9 @@ pub struct Clearance {
     pub segment: usize,
     pub label: String,
     pub origin: TaskOrigin,
-    /// Signed distance (m) of the closest checked pair at any check instant; negative when
-    /// they overlap. `None` when no pair was checked (everything allowed or nothing to check).
+    /// Signed distance (m) of the closest pair over the segment, within the report's tolerance
+    /// above the true minimum (allowed contacts are reported apart); negative when they
+    /// overlap. `None` when no pair was checked (everything allowed or nothing to check).
     pub distance: Option<f64>,
     /// True when `distance` was measured exactly; false when every pair stayed so far apart that
     /// only the bounding-sphere lower bound was computed (the true clearance is at least this).
@@ -68,13 +69,37 @@ pub struct Clearance {
     pub time: f64,
 }
 
+/// A contact the task allows (the timeline's `Allowance`), as the check measured it: the deepest
+/// overlap in one segment between two bodies that touched there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AllowedContact {
+    pub segment: usize,
+    pub origin: TaskOrigin,
+    /// `task_kind:step` of the segment.
+    pub label: String,
+    pub a: Named,
+    pub b: Named,
+    /// `grasp` (the hand on what it grasps or touches) or `rest` (a held object on its support).
+    pub why: &'static str,
+    /// The depth allowed (m; infinite when unbounded).
+    pub allowance: f64,
+    /// The deepest overlap found (m, ≥ 0; 0 when the two only touched within the contact
+    /// tolerance) and when.
+    pub depth: f64,
+    pub time: f64,
+}
+
 /// The clearance summary of a collision-free trajectory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClearanceReport {
     pub segments: Vec<Clearance>,
-    /// Robot links that already cross an unbounded surface's plane at the start (the base and
-    /// torso standing at a table's edge) and so are not checked against that surface.
+    /// Every allowed contact that happened, in segment order.
+    pub allowed: Vec<AllowedContact>,
+    /// The pairs not checked: the robot's stationary body (chain frame 0) against each surface,
+    /// which is cut at that body's front, so they touch by construction.
     pub exempt: Vec<(Named, Named)>,
+    /// Each segment's reported distance is within this (m) above its true minimum.
+    pub tolerance: f64,
     /// How many pair distances were evaluated (exactly or by bound), for benchmarks.
     pub queries: usize,
 }

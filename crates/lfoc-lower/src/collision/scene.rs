@@ -8,11 +8,11 @@
 //! material and the surface adds no geometry of its own, which keeps one board from filling all
 //! the space below it.
 
+use crate::plan::rotation_about;
 use lfoc_check::checked::{
     ArticulatedId, FixtureId, FixtureJoint, ObjectId, Scene, SurfaceId, WorldState,
 };
 use lfoc_core::geometry::{Pose, Translation3, Vec3};
-use crate::plan::rotation_about;
 
 use super::element::{Body, Element, Named, ShapeProblem};
 use super::parry::signed_distance;

@@ -3,33 +3,59 @@
 //! lowering stage can build it from what it already has (the plan and the instant each segment
 //! ends) and tests can write one by hand.
 //!
-//! Allowed contacts are derived here from the task semantics, never listed by hand:
+//! Allowed contacts are derived here from the task semantics, never listed by hand, and each has
+//! a depth it may reach ([`Allowance`]); the check measures every allowed contact and reports it:
 //! - while a segment holds something (`Segment::holding`), it moves with the hand (its pose is
-//!   `world_from_tool · tool_from_object`) and may touch the hand;
+//!   `world_from_tool · tool_from_object`) and may touch the hand at any depth: the hand file's
+//!   grasp postures close the fingers into the object, and the controller stops them at its
+//!   surface under effort control ([`Allowance::GRASP`]);
 //! - while a segment touches something without holding it (`Segment::touching`: the last part of
-//!   a grasp approach, closing, opening, the release departure), the hand may touch it;
-//! - a held thing may touch what it rests on at either end of its task (`Task::before` and
-//!   `Task::after`, within the contact tolerance): the support it leaves in a pick, the one it
-//!   lands on in a place, the surface a wipe keeps it on. In a carry (ptg12) it rests on nothing
-//!   at either end, so no support contact is allowed;
-//! - the hand may touch what a held thing lands on (`Task::after` of a holding segment: the
-//!   board or plate of a place) and, in a release, what the released thing rests on: the
-//!   hand's collision model (one box for palm and fingers) reaches below the base of an object
-//!   held from the side, so setting it down on a board presses that box onto the board (the
-//!   shelf demo's place on Fetch, 3 cm). Never the support an object is picked from, never in
-//!   a carry: the hand arriving at or leaving a support is still checked against it.
+//!   a grasp approach, closing, opening, the release departure), the hand may touch it likewise;
+//! - a held thing may rest on what it rests on at either end of its task (`Task::before` and
+//!   `Task::after`): the support it leaves in a pick, the one it lands on in a place, the surface
+//!   a wipe keeps it on, no deeper than [`REST_ALLOWANCE`]. In a carry (ptg12) it rests on
+//!   nothing at either end, so no support contact is allowed.
 //!
-//! Robot self-contacts (adjacent links, the manifest's disabled pairs) are the robot model's
-//! business (`robot.rs`), not the timeline's.
+//! Nothing else is allowed: the hand is checked against every support, the one a held object
+//! lands on included, and against everything it does not hold or touch. Robot self-contacts
+//! (adjacent links, the manifest's disabled pairs) are the robot model's business (`robot.rs`),
+//! not the timeline's.
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 
+use crate::plan::HandPlan;
 use lfoc_check::checked::{Grasped, Program, TaskOrigin, WorldState};
 use lfoc_core::geometry::Pose;
-use crate::plan::HandPlan;
 
 use super::element::Body;
 use super::scene::CollisionWorld;
+
+/// How deep (m) a held object may sink into what it rests on at either end of its task: the
+/// resting contact the checker computed, within twice the contact tolerance.
+pub const REST_ALLOWANCE: f64 = 2e-3;
+
+/// How deep two bodies may overlap in an interval, and why the task allows it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Allowance {
+    /// Deepest overlap (m) that is still the intended contact; `f64::INFINITY` when the depth
+    /// is not bounded (the hand closing on what it grasps).
+    pub depth: f64,
+    /// `grasp` or `rest`, for reports.
+    pub why: &'static str,
+}
+
+impl Allowance {
+    /// The hand on what it grasps or touches.
+    pub const GRASP: Allowance = Allowance {
+        depth: f64::INFINITY,
+        why: "grasp",
+    };
+    /// A held object on its support at either end of its task.
+    pub const REST: Allowance = Allowance {
+        depth: REST_ALLOWANCE,
+        why: "rest",
+    };
+}
 
 /// A thing the hand carries during an interval.
 #[derive(Clone, Debug, PartialEq)]
@@ -53,22 +79,39 @@ pub struct Interval {
     /// state before it starts).
     pub state: WorldState,
     pub held: Option<Held>,
-    /// Pairs of bodies that may touch during the interval, each sorted.
-    pub allowed: BTreeSet<(Body, Body)>,
+    /// Pairs of bodies that may touch during the interval (each pair sorted), and how deep.
+    pub allowed: BTreeMap<(Body, Body), Allowance>,
 }
 
 impl Interval {
+    /// Whether `a` and `b` may touch at all in this interval.
     pub fn allows(&self, a: &Body, b: &Body) -> bool {
+        self.allowance(a, b).is_some()
+    }
+
+    /// How deep `a` and `b` may overlap in this interval, if they may touch.
+    pub fn allowance(&self, a: &Body, b: &Body) -> Option<Allowance> {
         let key = if a <= b {
             (a.clone(), b.clone())
         } else {
             (b.clone(), a.clone())
         };
-        self.allowed.contains(&key)
+        self.allowed.get(&key).copied()
     }
 
+    /// Allow `a` and `b` to touch at any depth (the hand on what it grasps).
     pub fn allow(&mut self, a: Body, b: Body) {
-        self.allowed.insert(if a <= b { (a, b) } else { (b, a) });
+        self.allow_up_to(a, b, Allowance::GRASP);
+    }
+
+    /// Allow `a` and `b` to overlap up to `allowance.depth`; a pair allowed twice keeps the
+    /// deeper allowance.
+    pub fn allow_up_to(&mut self, a: Body, b: Body, allowance: Allowance) {
+        let key = if a <= b { (a, b) } else { (b, a) };
+        let entry = self.allowed.entry(key).or_insert(allowance);
+        if allowance.depth > entry.depth {
+            *entry = allowance;
+        }
     }
 }
 
@@ -155,28 +198,19 @@ impl Timeline {
                     what: h.what,
                     tool_from_object: h.tool_from_object,
                 }),
-                allowed: BTreeSet::new(),
+                allowed: BTreeMap::new(),
             };
             if let Some(h) = seg.holding {
                 let held = Body::of_grasped(h.what);
                 interval.allow(held.clone(), Body::hand());
                 for state in [&task.before, &task.after] {
                     for support in world.touching(&held, state) {
-                        interval.allow(held.clone(), support);
+                        interval.allow_up_to(held.clone(), support, Allowance::REST);
                     }
-                }
-                for landing in world.touching(&held, &task.after) {
-                    interval.allow(Body::hand(), landing);
                 }
             }
             if let Some(t) = seg.touching {
-                let touched = Body::of_grasped(t);
-                interval.allow(touched.clone(), Body::hand());
-                if seg.task_kind == "release" {
-                    for support in world.touching(&touched, &task.before) {
-                        interval.allow(Body::hand(), support);
-                    }
-                }
+                interval.allow(Body::of_grasped(t), Body::hand());
             }
             intervals.push(interval);
             start = end;

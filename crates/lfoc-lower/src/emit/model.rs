@@ -5,9 +5,9 @@ use serde::Serialize;
 
 use super::{motion_kind, pick, segment_times, Lowered};
 use crate::collision::Clearance;
-use lfoc_core::geometry::Pose;
 use crate::plan::Motion;
 use crate::trajectory::Knot;
+use lfoc_core::geometry::Pose;
 
 /// The format tag of the JSON document.
 pub const FORMAT: &str = "lfoc.trajectory/1";
@@ -73,14 +73,38 @@ pub struct GraspChoiceOut {
     pub roll: f64,
     /// True when the roll is one of the target's symmetries (the very same grasp).
     pub equivalent: bool,
+    /// How far (m, world +z) the grasp is raised on the object from the hand plan's grasp point,
+    /// so that the hand clears the object's support (0 when the plan's own point does).
+    pub lift: f64,
 }
 
 /// The collision check's result on a collision-free trajectory.
 #[derive(Serialize)]
 pub struct ClearanceOut {
+    /// Every `distance` is within this (m) above the segment's true minimum.
+    pub tolerance: f64,
     /// The smallest clearance over all segments (`null` if nothing was checked).
     pub minimum: Option<SegmentClearance>,
     pub segments: Vec<SegmentClearance>,
+    /// Every contact the task allowed and that happened (the hand on what it grasps, a held
+    /// object on its support), with its deepest overlap.
+    pub allowed: Vec<AllowedOut>,
+    /// The pairs not checked, by construction of the surface cut at the robot's stationary body.
+    pub exempt: Vec<[String; 2]>,
+}
+
+#[derive(Serialize)]
+pub struct AllowedOut {
+    pub segment: usize,
+    pub task: usize,
+    pub between: [String; 2],
+    /// `grasp` or `rest`.
+    pub why: &'static str,
+    /// The deepest overlap allowed (m), `null` when unbounded.
+    pub allowance: Option<f64>,
+    /// The deepest overlap found (m, ≥ 0) and when (s).
+    pub depth: f64,
+    pub time: f64,
 }
 
 #[derive(Serialize)]
@@ -305,12 +329,33 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
         hand_postures,
         guarded,
         clearance: ClearanceOut {
+            tolerance: r6(lowered.clearance.tolerance),
             minimum: lowered.clearance.minimum().map(segment_clearance),
             segments: lowered
                 .clearance
                 .segments
                 .iter()
                 .map(segment_clearance)
+                .collect(),
+            allowed: lowered
+                .clearance
+                .allowed
+                .iter()
+                .map(|c| AllowedOut {
+                    segment: c.segment,
+                    task: c.origin.index,
+                    between: [c.a.to_string(), c.b.to_string()],
+                    why: c.why,
+                    allowance: c.allowance.is_finite().then(|| r6(c.allowance)),
+                    depth: r6(c.depth),
+                    time: r9(c.time),
+                })
+                .collect(),
+            exempt: lowered
+                .clearance
+                .exempt
+                .iter()
+                .map(|(a, b)| [a.to_string(), b.to_string()])
                 .collect(),
         },
         choice: ChoiceOut {
@@ -331,6 +376,7 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
                         line: grasp.origin.line,
                         roll: r9(roll),
                         equivalent: k < grasp.equivalent,
+                        lift: r6(plan.applied_lifts.get(g).copied().unwrap_or(0.0)),
                     }
                 })
                 .collect(),

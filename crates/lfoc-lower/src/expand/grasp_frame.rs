@@ -266,3 +266,53 @@ pub fn ray_extent(shape: &Shape, u: &Vec3) -> f64 {
         }
     }
 }
+
+/// How far (m) above the support of a side-grasped object the hand's lowest point stays
+/// ([`clearance_lift`]).
+pub const SUPPORT_CLEARANCE: f64 = 0.01;
+/// How far (m) below an object's top the tool origin of a side grasp stays, so that the fingers
+/// still close on the object ([`clearance_lift`]).
+pub const GRIP_MARGIN: f64 = 0.02;
+/// An approach counts as from the side when it is within 60° of horizontal.
+const SIDE: f64 = 0.5;
+
+/// How far (m) to raise a side grasp of an object along world +z, per roll, so that the hand
+/// (`envelope`: points and radii in the tool frame) stays [`SUPPORT_CLEARANCE`] above the
+/// object's lowest point, where the support it stands on is at the grasp and the one it lands on
+/// at a place: `Some(0.0)` when the grasp as the rule places it already clears, `Some(h)` the
+/// smallest raise that does, `None` when even the highest hold ([`GRIP_MARGIN`] below the top)
+/// does not. A program's grasp gives the object, the type and the approach; where along the
+/// object's height a side grasp holds is left free, and this is the lowest hold that clears.
+/// Grasps from above or below keep their height (`Some(0.0)`): raising them would change the
+/// grasp's depth, which the grasp type fixes.
+pub fn clearance_lift(
+    grasp: &Pose,
+    rolls: &[f64],
+    envelope: &[(Vec3, f64)],
+    shape: &Shape,
+    world_from_object: &Pose,
+) -> Vec<Option<f64>> {
+    let up = Vec3::z();
+    let approach = grasp.rotation * Vec3::z();
+    if envelope.is_empty() || approach.dot(&up).abs() > SIDE {
+        return vec![Some(0.0); rolls.len()];
+    }
+    let in_object = |v: Vec3| world_from_object.rotation.inverse() * v;
+    let centre = world_from_object.translation.vector.z;
+    let bottom = centre - ray_extent(shape, &in_object(-up));
+    let top = centre + ray_extent(shape, &in_object(up));
+    let tool_z = grasp.translation.vector.z;
+    rolls
+        .iter()
+        .map(|&roll| {
+            let rotation = grasp.rotation * Quat::from_axis_angle(&Vec3::z_axis(), roll);
+            let down = rotation.inverse() * -up;
+            let reach = envelope
+                .iter()
+                .map(|(p, r)| p.dot(&down) + r)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let lift = (bottom + SUPPORT_CLEARANCE - (tool_z - reach)).max(0.0);
+            (lift == 0.0 || tool_z + lift <= top - GRIP_MARGIN).then_some(lift)
+        })
+        .collect()
+}

@@ -1,6 +1,8 @@
 //! `HandSpec`: the little that expansion needs to know of a hand model. The models themselves
 //! live in `stdlib/hands/<model>.toml` and are loaded elsewhere; whoever loads one builds this.
 
+use lfoc_core::geometry::Vec3;
+
 use lfoc_check::checked::GraspType;
 
 /// Posture names of one hand model, per role, and one grasp-geometry number.
@@ -19,6 +21,10 @@ pub struct HandSpec {
     /// How far past the face it meets the tool origin of a precision grasp lies (m): where the
     /// fingertips pinch. See `grasp_frame`.
     pub precision_depth: f64,
+    /// The hand's collision shapes in the tool frame, as points swept by a radius (m): box
+    /// corners, capsule ends, rim points of cylinders. Expansion keeps it above the support of
+    /// what a side grasp holds (`grasp_frame::clearance_lift`); empty, nothing is kept.
+    pub envelope: Vec<(Vec3, f64)>,
 }
 
 impl HandSpec {
@@ -32,6 +38,7 @@ impl HandSpec {
             precision: "precision".to_string(),
             hook: "hook".to_string(),
             precision_depth: 0.015,
+            envelope: Vec::new(),
         }
     }
 

@@ -46,9 +46,9 @@ pub use error::{ExpandError, ExpandErrorKind};
 pub use hand::HandSpec;
 pub use skills::{SkillError, SkillLibrary};
 
+use crate::plan::{HandPlan, InitialHint, Motion, Segment};
 use lfoc_check::checked::{Grasped, Program, WorldState};
 use lfoc_core::geometry::Pose;
-use crate::plan::{HandPlan, InitialHint, Motion, Segment};
 
 use primitives::{world_from_held, HandState, Step};
 
@@ -116,6 +116,7 @@ pub fn expand(
         segments,
         grasps: state.grasps,
         applied_rolls: Vec::new(),
+        applied_lifts: Vec::new(),
     })
 }
 

@@ -3,17 +3,17 @@
 //! checked world state, appends segments to the plan and updates the hand's state. Geometry only:
 //! feasibility was settled by the checker.
 
-use lfoc_check::checked::{
-    Articulated, FixtureJoint, GraspType, Grasped, Program, SurfaceId, Task, Value, WorldState,
-};
-use lfoc_core::geometry::{is_finite3, Pose, Translation3, Unit, Vec3};
 use crate::plan::{
     rotation_about, CartesianMotion, GraspRolls, GuardedMotion, Holding, Motion, OrientationRule,
     Path, PostureChange, Segment, StopCondition,
 };
+use lfoc_check::checked::{
+    Articulated, FixtureJoint, GraspType, Grasped, Program, SurfaceId, Task, Value, WorldState,
+};
+use lfoc_core::geometry::{is_finite3, Pose, Translation3, Unit, Vec3};
 
 use super::error::ExpandErrorKind as Kind;
-use super::grasp_frame::{grasp_pose, grasp_rolls, GraspTarget};
+use super::grasp_frame::{clearance_lift, grasp_pose, grasp_rolls, GraspTarget};
 use super::hand::HandSpec;
 use super::skills::{Arg, GraspTypeName, ParamRef, PostureName, Primitive, StopName};
 
@@ -155,7 +155,35 @@ impl Step<'_> {
             grasp_type,
             self.hand.precision_depth,
         );
-        let (angles, equivalent) = grasp_rolls(&approach, grasp_target);
+        let (all_angles, all_equivalent) = grasp_rolls(&approach, grasp_target);
+        // A side grasp of an object holds it high enough for the hand to clear its support; a
+        // roll for which no hold on the object clears is not offered (unless none clears: then
+        // every roll stays, and the collision check names the contact).
+        let raise = match target {
+            Grasped::Object(id) => clearance_lift(
+                &grasp,
+                &all_angles,
+                &self.hand.envelope,
+                &scene.objects[id.0].shape,
+                &before.objects[id.0],
+            ),
+            Grasped::Handle(_) => vec![Some(0.0); all_angles.len()],
+        };
+        let (mut angles, mut lifts, mut equivalent) = (Vec::new(), Vec::new(), 0);
+        for (k, (&a, lift)) in all_angles.iter().zip(&raise).enumerate() {
+            if let Some(lift) = lift {
+                angles.push(a);
+                lifts.push(*lift);
+                equivalent += usize::from(k < all_equivalent);
+            }
+        }
+        if angles.is_empty() {
+            (angles, lifts, equivalent) = (
+                all_angles.clone(),
+                vec![0.0; all_angles.len()],
+                all_equivalent,
+            );
+        }
         let pre = translated(&grasp, &(-approach.into_inner() * back));
         let mut transit = None;
         match state.pose {
@@ -171,6 +199,7 @@ impl Step<'_> {
             first: out.len(),
             transit,
             angles,
+            lifts,
             equivalent,
         });
         self.emit(state, out, "approach", line(pre, grasp), Some(target));

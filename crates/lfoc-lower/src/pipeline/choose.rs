@@ -25,9 +25,25 @@ impl Choice {
         let rolls: Vec<String> = self
             .angles(plan)
             .iter()
-            .map(|a| format!("{:.0}°", a.to_degrees()))
+            .zip(self.lifts(plan))
+            .map(|(a, lift)| {
+                if lift == 0.0 {
+                    format!("{:.0}°", a.to_degrees())
+                } else {
+                    format!("{:.0}° {:.1} cm up", a.to_degrees(), lift * 100.0)
+                }
+            })
             .collect();
         format!("start {}, rolls [{}]", self.start, rolls.join(", "))
+    }
+
+    /// The raise (m) this choice gives the grasps of `plan` (`GraspRolls::lifts`).
+    pub fn lifts(&self, plan: &HandPlan) -> Vec<f64> {
+        plan.grasps
+            .iter()
+            .zip(&self.rolls)
+            .map(|(g, &k)| g.lifts.get(k).copied().unwrap_or(0.0))
+            .collect()
     }
 
     /// The roll angles (rad) this choice gives the grasps of `plan`.
@@ -55,7 +71,6 @@ pub struct Chosen {
     pub deviation: (f64, f64),
     pub clearance: ClearanceReport,
 }
-
 
 /// Lower `plan` with the first choice that is reachable, within the deviation bounds and
 /// collision-free.
@@ -87,7 +102,7 @@ pub fn choose(
     let mut tried: Vec<String> = Vec::new();
     loop {
         attempts += 1;
-        let rolled = plan.rolled(&choice.angles(plan));
+        let rolled = plan.adjusted(&choice.angles(plan), &choice.lifts(plan));
         match attempt(program, retargeter, &rolled, choice.start) {
             Ok((path, trajectory, deviation, clearance)) => {
                 return Ok(Chosen {

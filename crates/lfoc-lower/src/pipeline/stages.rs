@@ -3,7 +3,7 @@
 
 use lfoc_check::checked;
 use lfoc_core::diag::Diagnostic;
-use lfoc_core::geometry::Pose;
+use lfoc_core::geometry::{Pose, Vec3};
 use lfoc_robot as robot;
 use lfoc_robot::target::Target;
 
@@ -55,7 +55,54 @@ pub fn hand_spec(target: &Target) -> HandSpec {
     spec.power = name(robot::hand::GraspType::Passive, &spec.power);
     spec.precision = name(robot::hand::GraspType::Active, &spec.precision);
     spec.hook = name(robot::hand::GraspType::Lazy, &spec.hook);
+    spec.envelope = hand_envelope(&target.hand);
     spec
+}
+
+/// The hand's collision shapes in the tool frame as points swept by a radius (`HandSpec::envelope`):
+/// the 8 corners of a box, the two ends of a capsule, 16 points on each rim of a cylinder, the
+/// centre of a sphere. A mesh shape contributes nothing here (the collision check still sees it).
+fn hand_envelope(hand: &robot::hand::Hand) -> Vec<(Vec3, f64)> {
+    use robot::Shape;
+    let tool_from_mount = hand.mount_from_tool.inverse();
+    let mut out = Vec::new();
+    for c in &hand.collisions {
+        let tool_from_shape = tool_from_mount * c.body_from_shape;
+        let mut put = |v: Vec3, r: f64| {
+            out.push((tool_from_shape.transform_point(&v.into()).coords, r));
+        };
+        match c.shape {
+            Shape::Box { size } => {
+                for k in 0..8 {
+                    let s = |bit: usize, i: usize| {
+                        if k & bit == 0 {
+                            -size[i] / 2.0
+                        } else {
+                            size[i] / 2.0
+                        }
+                    };
+                    put(Vec3::new(s(1, 0), s(2, 1), s(4, 2)), 0.0);
+                }
+            }
+            Shape::Capsule { radius, length } => {
+                put(Vec3::new(0.0, 0.0, -length / 2.0), radius);
+                put(Vec3::new(0.0, 0.0, length / 2.0), radius);
+            }
+            Shape::Cylinder { radius, length } => {
+                for k in 0..16 {
+                    let a = k as f64 * std::f64::consts::PI / 8.0;
+                    for z in [-length / 2.0, length / 2.0] {
+                        // Rim points of a circumscribed polygon, so that the points contain the rim.
+                        let r = radius / (std::f64::consts::PI / 16.0).cos();
+                        put(Vec3::new(r * a.cos(), r * a.sin(), z), 0.0);
+                    }
+                }
+            }
+            Shape::Sphere { radius } => put(Vec3::zeros(), radius),
+            Shape::Mesh { .. } => {}
+        }
+    }
+    out
 }
 
 /// Skill expansion with the standard skills and the target's hand.
@@ -393,4 +440,3 @@ pub fn emit_stage(
     };
     emit::emit(&lowered, options.format, options.joints)
 }
-

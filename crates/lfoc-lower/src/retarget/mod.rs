@@ -43,9 +43,9 @@ mod error;
 
 pub use error::{RetargetError, RetargetErrorKind};
 
+use crate::plan::{GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment};
 use lfoc_check::checked::TaskOrigin;
 use lfoc_core::geometry::{Pose, Translation3};
-use crate::plan::{GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment};
 use lfoc_robot::chain::{Chain, JointKind};
 use lfoc_robot::ik::{self, IkBudget, IkError, IkRequest, IkSolver};
 use lfoc_robot::laban::LabanRanges;

@@ -3,8 +3,8 @@
 //! to the joints that are not pinned against a limit. Nothing here allocates: the buffers live
 //! in [`Frames`] and [`Step`], sized once per chain.
 
-use lfoc_core::geometry::{Quat, Vec3};
 use crate::chain::{Chain, JointKind};
+use lfoc_core::geometry::{Quat, Vec3};
 use nalgebra::{Matrix6, Vector6};
 
 /// One movable joint, reduced to what the kernel needs.

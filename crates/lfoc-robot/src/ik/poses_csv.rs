@@ -5,8 +5,8 @@
 //! present, are the configuration the pose was made from. Other columns are ignored. A solution
 //! file has the joint columns, then `status,position_error,orientation_error,iterations,restarts`.
 
-use lfoc_core::geometry::{pose, Pose, Quat, Vec3};
 use crate::ik::{IkError, IkSolution};
+use lfoc_core::geometry::{pose, Pose, Quat, Vec3};
 
 /// A problem in a CSV file: where (1-based line, column name) and what.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

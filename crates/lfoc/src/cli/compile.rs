@@ -236,4 +236,3 @@ pub fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
         format!("-o {}: cannot write: {e}", path.display())
     })
 }
-
