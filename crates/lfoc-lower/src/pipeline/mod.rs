@@ -15,8 +15,9 @@ mod stages;
 pub use choose::{choose, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHOWN};
 pub use estimates::SceneEstimates;
 pub use stages::{
-    collision_stage, emit_stage, expand_stage, hand_spec, interval_deviations, joint_limits,
-    retarget_stage, time_stage, FINGER_ACCELERATION_PER_VELOCITY, MAX_REFINEMENTS,
+    allowed_contacts_text, collision_stage, emit_stage, expand_stage, hand_spec,
+    interval_deviations, joint_limits, retarget_stage, time_stage,
+    FINGER_ACCELERATION_PER_VELOCITY, MAX_REFINEMENTS,
 };
 
 use lfoc_check as check;
@@ -131,8 +132,9 @@ pub fn lower(
 ) -> Result<Output, Vec<Diagnostic>> {
     let plan = expand_stage(program, retargeter.target())?;
     if options.emit == EmitKind::HandPlan {
+        let text = plan.to_text() + &allowed_contacts_text(program, &plan)?;
         return Ok(Output {
-            text: plan.to_text(),
+            text,
             plan,
             path: None,
             trajectory: None,

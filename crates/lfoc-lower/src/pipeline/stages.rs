@@ -392,6 +392,51 @@ pub fn collision_stage(
     })
 }
 
+/// The contacts the task allows in each segment of `plan` (the collision timeline's
+/// allowances, which depend on the program and the plan only, so they are the same on every
+/// robot), one line each, as `--emit hand-plan` prints them after the plan.
+pub fn allowed_contacts_text(
+    program: &checked::Program,
+    plan: &HandPlan,
+) -> Result<String, Vec<Diagnostic>> {
+    use std::fmt::Write as _;
+    let world = CollisionWorld::new(&program.scene)
+        .map_err(|e| CollisionError::Scene(e).to_diagnostics())?;
+    // The allowances do not depend on time: any non-decreasing ends will do.
+    let ends = vec![0.0; plan.segments.len()];
+    let timeline = Timeline::from_plan(program, plan, &ends, &world).map_err(|e| {
+        vec![Diagnostic::error(
+            "lfoc::collision::timeline",
+            format!("cannot build the collision timeline: {e}"),
+        )]
+    })?;
+    let name = |body: &collision::Body| match world.body(body) {
+        Some(b) => b.named.to_string(),
+        None if *body == collision::Body::hand() => "the hand".to_string(),
+        None => format!("{body:?}"),
+    };
+    let mut out = String::new();
+    for iv in &timeline.intervals {
+        for ((a, b), allowance) in &iv.allowed {
+            let depth = if allowance.depth.is_finite() {
+                format!("up to {:.4} m", allowance.depth)
+            } else {
+                "any depth".to_string()
+            };
+            let _ = writeln!(
+                out,
+                "allowed seg {} {}: {} ~ {} ({}, {depth})",
+                iv.segment,
+                iv.label,
+                name(a),
+                name(b),
+                allowance.why
+            );
+        }
+    }
+    Ok(out)
+}
+
 /// The trajectory of the first `dof` joints (the arm chain): the collision model places the
 /// hand as one rigid body on the tip, so the finger joints do not move any collision element.
 fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
