@@ -54,6 +54,8 @@ pub struct HandPlan {
     pub applied_rolls: Vec<f64>,
     /// The raise (m) applied to each grasp (`HandPlan::adjusted`); empty for the plan as expanded.
     pub applied_lifts: Vec<f64>,
+    /// The tilt (rad) applied to each grasp (`HandPlan::adjusted`); empty for the plan as expanded.
+    pub applied_tilts: Vec<f64>,
 }
 
 /// One grasp's freedom about its approach axis.
@@ -74,9 +76,12 @@ pub struct GraspRolls {
     /// Rolls (rad) in the order to try them; `angles[0] == 0.0` unless that roll cannot clear
     /// the support (`expand::grasp_frame::clearance_lift`).
     pub angles: Vec<f64>,
-    /// Per roll: how far (m, world +z at the grasp) the grasp is raised on the object so that the
-    /// hand clears the object's support with that roll (0 when it already does).
+    /// Per entry of `angles`: how far (m, world +z at the grasp) the grasp is raised on the
+    /// object so that the hand clears the object's support (0 when it already does).
     pub lifts: Vec<f64>,
+    /// Per entry of `angles`: the tilt (rad) of the hand about the grasp point toward coming from
+    /// above (`expand::grasp_frame::tilt`); the untilted entries come first.
+    pub tilts: Vec<f64>,
     /// How many of `angles`, from the first, give the very same grasp (the target's
     /// symmetries); the rest turn the hand to another grasp of the same approach and type.
     pub equivalent: usize,
@@ -309,18 +314,22 @@ impl HandPlan {
     /// The plan with grasp `g` turned by `rolls[g]` (rad) about its approach axis, as
     /// [`GraspRolls`] says; missing entries count as 0. `rolled(&[])` is the plan itself.
     pub fn rolled(&self, rolls: &[f64]) -> HandPlan {
-        self.adjusted(rolls, &[])
+        self.adjusted(rolls, &[], &[])
     }
 
-    /// The plan with grasp `g` raised by `lifts[g]` (m, world +z at the grasp, along the object)
-    /// and turned by `rolls[g]` (rad) about its approach axis; missing entries count as 0. The
-    /// hand's poses from the grasp's pre-pose to the next grasp move with it, and the held
-    /// object's motion is unchanged (`tool_from_object` takes the inverse).
-    pub fn adjusted(&self, rolls: &[f64], lifts: &[f64]) -> HandPlan {
+    /// The plan with grasp `g` raised by `lifts[g]` (m, world +z at the grasp, along the object),
+    /// tilted by `tilts[g]` (rad, `expand::grasp_frame::tilt`) and turned by `rolls[g]` (rad)
+    /// about its approach axis; missing entries count as 0. The hand's poses from the grasp's
+    /// pre-pose to the next grasp move with it, and the held object's motion is unchanged
+    /// (`tool_from_object` takes the inverse).
+    pub fn adjusted(&self, rolls: &[f64], lifts: &[f64], tilts: &[f64]) -> HandPlan {
         let mut plan = self.clone();
-        if rolls.iter().chain(lifts).all(|r| *r == 0.0) {
+        if rolls.iter().chain(lifts).chain(tilts).all(|r| *r == 0.0) {
             return plan;
         }
+        plan.applied_tilts = (0..self.grasps.len())
+            .map(|g| tilts.get(g).copied().unwrap_or(0.0))
+            .collect();
         plan.applied_rolls = (0..self.grasps.len())
             .map(|g| rolls.get(g).copied().unwrap_or(0.0))
             .collect();
@@ -337,11 +346,13 @@ impl HandPlan {
             .map(|(g, grasp)| {
                 let lift = lifts.get(g).copied().unwrap_or(0.0);
                 let roll = rolls.get(g).copied().unwrap_or(0.0);
+                let tilt = tilts.get(g).copied().unwrap_or(0.0);
                 let at = self.segments[grasp.first].motion.end();
                 let offset = at.rotation.inverse() * Vec3::new(0.0, 0.0, lift);
                 Pose::from_parts(
                     Translation3::from(offset),
-                    Quat::from_axis_angle(&Vec3::z_axis(), roll),
+                    crate::expand::grasp_frame::tilt(&at, tilt)
+                        * Quat::from_axis_angle(&Vec3::z_axis(), roll),
                 )
             })
             .collect();
@@ -451,6 +462,10 @@ impl HandPlan {
             if grasp.lifts.iter().any(|l| *l != 0.0) {
                 let lifts: Vec<String> = grasp.lifts.iter().map(|l| num(*l)).collect();
                 let _ = writeln!(out, "  lifts=[{}]", lifts.join(", "));
+            }
+            if grasp.tilts.iter().any(|l| *l != 0.0) {
+                let tilts: Vec<String> = grasp.tilts.iter().map(|l| num(*l)).collect();
+                let _ = writeln!(out, "  tilts=[{}]", tilts.join(", "));
             }
         }
         for (i, seg) in self.segments.iter().enumerate() {

@@ -159,8 +159,7 @@ fn cases() -> Vec<(&'static str, Program, &'static str)> {
         ("place_on_plate", place_on_plate(), "fetch"),
         ("place_on_plate", place_on_plate(), "nextage"),
         ("shelf", shelf(), "fetch"),
-        // shelf on Nextage has no collision-free lowering yet: `KNOWN_UNREACHABLE` in
-        // tests/examples_compile.rs says why, and fails when it starts compiling.
+        ("shelf", shelf(), "nextage"),
     ]
 }
 
@@ -329,7 +328,17 @@ fn hand_plan_is_identical_across_targets() {
             ..Options::default()
         };
         let emitted = lower(&program, &mut retargeter("nextage"), &options).expect("hand plan");
-        assert_eq!(emitted.text, plans[0]);
+        // The plan, then the contacts the task allows per segment (robot-agnostic too).
+        let allowed = emitted
+            .text
+            .strip_prefix(plans[0].as_str())
+            .expect("the emitted hand plan starts with the plan");
+        assert!(!allowed.is_empty());
+        assert!(
+            allowed.lines().all(|l| l.starts_with("allowed seg ")),
+            "{allowed}"
+        );
+        assert!(allowed.contains("(grasp, any depth)"), "{allowed}");
         assert!(emitted.path.is_none());
     }
 }

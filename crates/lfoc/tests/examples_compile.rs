@@ -25,22 +25,18 @@ fn examples() -> Vec<PathBuf> {
 /// checks collisions). The test fails when a pair listed here starts compiling (remove it) and
 /// when a pair not listed stops compiling (a regression).
 ///
-/// These three compiled before only because the collision check exempted every robot body that
+/// These two compiled before only because the collision check exempted every robot body that
 /// overlapped the table at the first pose for the whole trajectory (issue 20); a physics replay
 /// found the hand 50–84 mm and Fetch's wrist and forearm 22 mm inside the table. The check is now
 /// honest, and lowering cannot yet find a collision-free way for them:
 /// - drawer (both robots): the handle is 5 cm above the table and the program approaches it
 ///   along +x; the Shadow hand's open fingers or its forearm housing reach 7–12 cm from the tool
 ///   point in every roll, so some part is in the table (Fetch's best roll: forearm_roll_link
-///   1.1 mm in). Needs the approach tilt of issue 13 (item 3) or a hand model that follows the
-///   hook posture (issue 20, item 2).
-/// - shelf on Nextage: the only roll whose hand clears the table (thumb up, the grasp raised
-///   2.1 cm) puts the approach's start out of Nextage's reach.
-const KNOWN_UNREACHABLE: &[(&str, &str)] = &[
-    ("fetch", "drawer"),
-    ("nextage", "drawer"),
-    ("nextage", "shelf"),
-];
+///   1.1 mm in), tilted by up to 20° too. Needs a hand model that follows the hook posture
+///   (issue 20, item 2) or a wider search of the approach.
+///   On Fetch the rolls that might clear fail earlier, at a joint limit or an IK branch flip
+///   in the release's depart (issue 13, item 4).
+const KNOWN_UNREACHABLE: &[(&str, &str)] = &[("fetch", "drawer"), ("nextage", "drawer")];
 
 #[test]
 fn every_example_compiles_on_every_bundled_target() {

@@ -800,11 +800,7 @@ fn observed_programs_compile_on_both_robots() {
     // The examples these demonstrations follow that have no collision-free lowering yet
     // (`KNOWN_UNREACHABLE` in tests/examples_compile.rs says why); each must still fail here,
     // so that the list shrinks when lowering learns to compile them.
-    const KNOWN_UNREACHABLE: &[(&str, &str)] = &[
-        ("shelf", "nextage"),
-        ("drawer", "fetch"),
-        ("drawer", "nextage"),
-    ];
+    const KNOWN_UNREACHABLE: &[(&str, &str)] = &[("drawer", "fetch"), ("drawer", "nextage")];
     let mut failures = Vec::new();
     for (name, want, options) in demos {
         let (_, text) = round_trip(&want, &options);

@@ -76,6 +76,8 @@ pub struct GraspChoiceOut {
     /// How far (m, world +z) the grasp is raised on the object from the hand plan's grasp point,
     /// so that the hand clears the object's support (0 when the plan's own point does).
     pub lift: f64,
+    /// Tilt (rad) of the hand about the grasp point toward coming from above (0: as planned).
+    pub tilt: f64,
 }
 
 /// The collision check's result on a collision-free trajectory.
@@ -366,6 +368,7 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
                 .enumerate()
                 .map(|(g, grasp)| {
                     let roll = plan.applied_rolls.get(g).copied().unwrap_or(0.0);
+                    let tilt = plan.applied_tilts.get(g).copied().unwrap_or(0.0);
                     let k = grasp
                         .angles
                         .iter()
@@ -375,8 +378,9 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
                         task: grasp.origin.index,
                         line: grasp.origin.line,
                         roll: r9(roll),
-                        equivalent: k < grasp.equivalent,
+                        equivalent: tilt == 0.0 && k < grasp.equivalent,
                         lift: r6(plan.applied_lifts.get(g).copied().unwrap_or(0.0)),
+                        tilt: r9(tilt),
                     }
                 })
                 .collect(),

@@ -316,3 +316,23 @@ pub fn clearance_lift(
         })
         .collect()
 }
+
+/// The tilts (rad) a side grasp may take when the program's approach is blocked for a hand and
+/// robot, in the order tried: the hand turned about the grasp point so that it comes from
+/// above, by at most 20°, the approach path keeping its direction (issue 13's "small cone").
+pub const TILTS: [f64; 3] = [0.0, 0.174_532_925_199_432_95, 0.349_065_850_398_865_9];
+
+/// The tool-frame rotation that tilts the grasp pose `grasp` by `angle` (rad) about the
+/// horizontal axis across its approach, so that the tool's +z points further down: identity for
+/// `angle == 0` and for an approach within 60° of vertical (a grasp from above has no side to
+/// tilt toward).
+pub fn tilt(grasp: &Pose, angle: f64) -> Quat {
+    let up = Vec3::z();
+    let approach = grasp.rotation * Vec3::z();
+    let across = up.cross(&approach);
+    if angle == 0.0 || approach.dot(&up).abs() > SIDE || across.norm() < 1e-9 {
+        return Quat::identity();
+    }
+    let axis = Unit::new_normalize(grasp.rotation.inverse() * across);
+    Quat::from_axis_angle(&axis, angle)
+}

@@ -117,6 +117,7 @@ pub fn expand(
         grasps: state.grasps,
         applied_rolls: Vec::new(),
         applied_lifts: Vec::new(),
+        applied_tilts: Vec::new(),
     })
 }
 

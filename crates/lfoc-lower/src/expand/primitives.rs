@@ -13,7 +13,7 @@ use lfoc_check::checked::{
 use lfoc_core::geometry::{is_finite3, Pose, Translation3, Unit, Vec3};
 
 use super::error::ExpandErrorKind as Kind;
-use super::grasp_frame::{clearance_lift, grasp_pose, grasp_rolls, GraspTarget};
+use super::grasp_frame::{clearance_lift, grasp_pose, grasp_rolls, tilt, GraspTarget, TILTS};
 use super::hand::HandSpec;
 use super::skills::{Arg, GraspTypeName, ParamRef, PostureName, Primitive, StopName};
 
@@ -156,30 +156,40 @@ impl Step<'_> {
             self.hand.precision_depth,
         );
         let (all_angles, all_equivalent) = grasp_rolls(&approach, grasp_target);
-        // A side grasp of an object holds it high enough for the hand to clear its support; a
-        // roll for which no hold on the object clears is not offered (unless none clears: then
-        // every roll stays, and the collision check names the contact).
-        let raise = match target {
-            Grasped::Object(id) => clearance_lift(
-                &grasp,
-                &all_angles,
-                &self.hand.envelope,
-                &scene.objects[id.0].shape,
-                &before.objects[id.0],
-            ),
-            Grasped::Handle(_) => vec![Some(0.0); all_angles.len()],
-        };
-        let (mut angles, mut lifts, mut equivalent) = (Vec::new(), Vec::new(), 0);
-        for (k, (&a, lift)) in all_angles.iter().zip(&raise).enumerate() {
-            if let Some(lift) = lift {
-                angles.push(a);
-                lifts.push(*lift);
-                equivalent += usize::from(k < all_equivalent);
+        // What the program leaves free, per (tilt, roll), untilted first: a side grasp of an
+        // object holds it high enough for the hand to clear its support, and a variant for
+        // which no hold on the object clears is not offered (unless none clears: then the
+        // untilted rolls stay, and the collision check names the contact).
+        let (mut angles, mut lifts, mut tilts, mut equivalent) =
+            (Vec::new(), Vec::new(), Vec::new(), 0);
+        for &angle in &TILTS {
+            let tilted = grasp * tilt(&grasp, angle);
+            if angle != 0.0 && tilted == grasp {
+                continue;
+            }
+            let raise = match target {
+                Grasped::Object(id) => clearance_lift(
+                    &tilted,
+                    &all_angles,
+                    &self.hand.envelope,
+                    &scene.objects[id.0].shape,
+                    &before.objects[id.0],
+                ),
+                Grasped::Handle(_) => vec![Some(0.0); all_angles.len()],
+            };
+            for (k, (&a, lift)) in all_angles.iter().zip(&raise).enumerate() {
+                if let Some(lift) = lift {
+                    angles.push(a);
+                    lifts.push(*lift);
+                    tilts.push(angle);
+                    equivalent += usize::from(angle == 0.0 && k < all_equivalent);
+                }
             }
         }
         if angles.is_empty() {
-            (angles, lifts, equivalent) = (
+            (angles, lifts, tilts, equivalent) = (
                 all_angles.clone(),
+                vec![0.0; all_angles.len()],
                 vec![0.0; all_angles.len()],
                 all_equivalent,
             );
@@ -200,6 +210,7 @@ impl Step<'_> {
             transit,
             angles,
             lifts,
+            tilts,
             equivalent,
         });
         self.emit(state, out, "approach", line(pre, grasp), Some(target));

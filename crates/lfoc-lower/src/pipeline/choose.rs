@@ -25,13 +25,16 @@ impl Choice {
         let rolls: Vec<String> = self
             .angles(plan)
             .iter()
-            .zip(self.lifts(plan))
-            .map(|(a, lift)| {
-                if lift == 0.0 {
-                    format!("{:.0}°", a.to_degrees())
-                } else {
-                    format!("{:.0}° {:.1} cm up", a.to_degrees(), lift * 100.0)
+            .zip(self.lifts(plan).into_iter().zip(self.tilts(plan)))
+            .map(|(a, (lift, tilt))| {
+                let mut s = format!("{:.0}°", a.to_degrees());
+                if lift != 0.0 {
+                    s += &format!(" {:.1} cm up", lift * 100.0);
                 }
+                if tilt != 0.0 {
+                    s += &format!(" tilted {:.0}°", tilt.to_degrees());
+                }
+                s
             })
             .collect();
         format!("start {}, rolls [{}]", self.start, rolls.join(", "))
@@ -43,6 +46,15 @@ impl Choice {
             .iter()
             .zip(&self.rolls)
             .map(|(g, &k)| g.lifts.get(k).copied().unwrap_or(0.0))
+            .collect()
+    }
+
+    /// The tilt (rad) this choice gives the grasps of `plan` (`GraspRolls::tilts`).
+    pub fn tilts(&self, plan: &HandPlan) -> Vec<f64> {
+        plan.grasps
+            .iter()
+            .zip(&self.rolls)
+            .map(|(g, &k)| g.tilts.get(k).copied().unwrap_or(0.0))
             .collect()
     }
 
@@ -59,7 +71,7 @@ impl Choice {
 /// Other first configurations tried after the rule's own (`Retargeter::retarget_from`).
 pub const START_VARIANTS: usize = 2;
 /// Most candidates `choose` lowers before it gives up.
-pub const MAX_ATTEMPTS: usize = 48;
+pub const MAX_ATTEMPTS: usize = 96;
 
 /// One plan lowered onto one robot.
 pub struct Chosen {
@@ -102,7 +114,11 @@ pub fn choose(
     let mut tried: Vec<String> = Vec::new();
     loop {
         attempts += 1;
-        let rolled = plan.adjusted(&choice.angles(plan), &choice.lifts(plan));
+        let rolled = plan.adjusted(
+            &choice.angles(plan),
+            &choice.lifts(plan),
+            &choice.tilts(plan),
+        );
         match attempt(program, retargeter, &rolled, choice.start) {
             Ok((path, trajectory, deviation, clearance)) => {
                 return Ok(Chosen {
