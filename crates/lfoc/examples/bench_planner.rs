@@ -100,13 +100,13 @@ fn main() {
             let mut times = Vec::new();
             for _ in 0..RUNS {
                 let clock = Instant::now();
-                let space = ConfigurationSpace::new(&world, &t, &model, &moment, None);
+                let space = ConfigurationSpace::new(&world, &t, &model, &moment);
                 times.push(clock.elapsed().as_secs_f64());
                 assert!(space.is_ok());
             }
             quantile(times, 0.5)
         };
-        let space = ConfigurationSpace::new(&world, &t, &model, &moment, None).expect("space");
+        let space = ConfigurationSpace::new(&world, &t, &model, &moment).expect("space");
         let (blocked, straight) = pairs(&t, &space);
         for (kind, set) in [("blocked", &blocked), ("straight", &straight)] {
             let mut times = Vec::new();

@@ -367,7 +367,7 @@ fn a_transit_through_the_robots_own_body_or_the_table_is_planned_around_it() {
         let model = RobotModel::new(&t).expect("model");
         let world = CollisionWorld::new(&table_scene()).expect("scene");
         let moment = transit(&world, 1.0);
-        let space = ConfigurationSpace::new(&world, &t, &model, &moment, None).expect("space");
+        let space = ConfigurationSpace::new(&world, &t, &model, &moment).expect("space");
         for through in [own_body(robot), &["table"]] {
             let (a, b, why) = blocked_pair(&t, &space, through);
             println!("{robot}: straight line blocked: {why}");
@@ -421,7 +421,7 @@ fn a_start_inside_the_table_is_rejected_naming_the_bodies() {
     let model = RobotModel::new(&t).expect("model");
     let world = CollisionWorld::new(&table_scene()).expect("scene");
     let moment = transit(&world, 1.0);
-    let space = ConfigurationSpace::new(&world, &t, &model, &moment, None).expect("space");
+    let space = ConfigurationSpace::new(&world, &t, &model, &moment).expect("space");
     // A collision-free configuration, and the first seeded sample with the hand or an arm link
     // more than 5 cm deep in the table.
     let home = valid_samples(&t, &space)
@@ -454,17 +454,4 @@ fn a_start_inside_the_table_is_rejected_naming_the_bodies() {
         }
         other => panic!("{other:?}"),
     }
-    // With that configuration as the trajectory's first (the collision check's exemption of a
-    // body standing in a surface from the start), the hand is exempt from the table, as there.
-    let exempting =
-        ConfigurationSpace::new(&world, &t, &model, &moment, Some(&inside)).expect("space");
-    let exempt: Vec<String> = exempting
-        .exempt()
-        .iter()
-        .map(|(a, b)| format!("{a} / {b}"))
-        .collect();
-    assert!(
-        exempt.contains(&"the hand / surface \"table\"".to_string()),
-        "{exempt:?}"
-    );
 }

@@ -1,14 +1,15 @@
 //! The collision world seen from joint space: [`ConfigurationSpace`] is the planner's
 //! `ConfigSpace` for one robot in one `CollisionWorld` at one moment of a plan (one timeline
 //! [`Interval`]: where the scene is, what the hand holds and where, which contacts the task
-//! allows). A configuration is valid when it is within the joint limits and no checked pair of
-//! collision elements overlaps by more than [`CONTACT_TOLERANCE`]; the pairs are the collision
-//! check's (`check.rs`): every robot element (links and hand) and every element of the held body
-//! against the scene, robot elements against each other except the pairs the robot model skips,
-//! and the held body against the links; minus the contacts the interval allows, the robot's
-//! stationary body against the surfaces cut at it, and the robot bodies that already overlap an
-//! unbounded surface at the reference configuration (`check.rs`'s start exemptions, with the
-//! trajectory's first configuration as the reference).
+//! allows and how deep). A configuration is valid when it is within the joint limits and no
+//! checked pair of collision elements overlaps by more than its limit: [`CONTACT_TOLERANCE`], or
+//! the interval's [`Allowance`](super::Allowance) for the pair when that is deeper (a held object
+//! resting on its support); pairs allowed at any depth (the hand on what it grasps) are not
+//! checked. The pairs are the collision check's (`check.rs`): every robot element (links and
+//! hand) and every element of the held body against the scene, robot elements against each
+//! other except the pairs the robot model skips, and the held body against the links; the one
+//! exemption is the check's too, the robot's stationary body against the surfaces cut at its
+//! front.
 //!
 //! # Why a valid motion is valid everywhere
 //!
@@ -18,7 +19,7 @@
 //! of a pair changes by at most `r = Σ_j (L_j) |b_j − a_j|` per unit `s`, where the levers are the
 //! moving element's against the static scene and, between two robot elements (or a held element
 //! and a link), the farther element's for the joints between their frames only. A pair found `d`
-//! apart at `s` cannot overlap by more than the tolerance `δ` before `s + (d + δ) / r`; that is
+//! apart at `s` cannot overlap by more than its limit `δ` before `s + (d + δ) / r`; that is
 //! when it is looked at again. Each pair keeps its own schedule, far pairs (whose bounding
 //! spheres are more than `EXACT_RANGE` apart) on the sphere bound alone, so a segment costs a few
 //! exact distances where the robot comes close to something and almost nothing elsewhere. A step
@@ -36,7 +37,7 @@ use super::parry::signed_distance;
 use super::robot::RobotModel;
 use super::scene::CollisionWorld;
 use super::timeline::{Interval, Timeline, TimelineError};
-use super::{CONTACT_TOLERANCE, EXACT_RANGE};
+use super::EXACT_RANGE;
 use crate::plan::HandPlan;
 use crate::planner::{ConfigSpace, Conflict};
 
@@ -59,8 +60,6 @@ pub enum SpaceError {
         model: Vec<String>,
         target: Vec<String>,
     },
-    #[error("the reference configuration has {found} values for {expected} joints")]
-    Reference { expected: usize, found: usize },
     #[error("the plan has {segments} segments, there is no segment {segment}")]
     NoSegment { segment: usize, segments: usize },
     #[error(transparent)]
@@ -75,12 +74,18 @@ enum Side {
     Scene(usize),
 }
 
-/// A checked pair and how fast its distance can change per unit joint motion of each joint.
+/// A checked pair, how fast its distance can change per unit joint motion of each joint, and
+/// how deep it may overlap.
 #[derive(Clone, Debug)]
 struct Pair {
     a: Side,
     b: Side,
     levers: Vec<f64>,
+    /// The deepest overlap (m) that is not a collision: `CONTACT_TOLERANCE`, or the interval's
+    /// allowance for the pair when that is deeper.
+    limit: f64,
+    /// True when the interval allows the pair to touch (it does not count for the clearance).
+    allowed: bool,
 }
 
 /// One scene element where it is at this moment.
@@ -109,8 +114,6 @@ pub struct ConfigurationSpace<'a> {
     held_body: Option<usize>,
     held: Vec<(Pose, Element)>,
     pairs: Vec<Pair>,
-    /// (robot body, world body) pairs exempt at the reference configuration.
-    exempt: Vec<(usize, usize)>,
 }
 
 /// The timeline interval of plan segment `segment`: its world state, what it holds and the
@@ -147,26 +150,17 @@ pub fn joint_bounds(target: &Target) -> Vec<(f64, f64)> {
 
 impl<'a> ConfigurationSpace<'a> {
     /// The space of `target` (whose collision model is `robot`) in `world` during `moment`.
-    /// `reference` is the configuration the trajectory starts from, for the surface exemptions
-    /// the collision check makes from it; `None` exempts nothing.
     pub fn new(
         world: &'a CollisionWorld,
         target: &Target,
         robot: &'a RobotModel,
         moment: &Interval,
-        reference: Option<&[f64]>,
     ) -> Result<ConfigurationSpace<'a>, SpaceError> {
         let names: Vec<String> = target.joint_names().iter().map(|s| s.to_string()).collect();
         if names != robot.joint_names {
             return Err(SpaceError::Joints {
                 model: robot.joint_names.clone(),
                 target: names,
-            });
-        }
-        if let Some(q) = reference.filter(|q| q.len() != robot.dof()) {
-            return Err(SpaceError::Reference {
-                expected: robot.dof(),
-                found: q.len(),
             });
         }
         let mut scene = Vec::new();
@@ -209,12 +203,8 @@ impl<'a> ConfigurationSpace<'a> {
             held_body,
             held,
             pairs: Vec::new(),
-            exempt: Vec::new(),
         };
-        if let Some(q) = reference {
-            space.exempt = space.exemptions(q);
-        }
-        space.pairs = space.checked_pairs(moment, &space.exempt);
+        space.pairs = space.checked_pairs(moment);
         Ok(space)
     }
 
@@ -276,13 +266,14 @@ impl<'a> ConfigurationSpace<'a> {
                 .all(|(x, &(lo, hi))| *x >= lo && *x <= hi)
     }
 
-    /// The smallest distance (m) over the checked pairs at `q`, exact for pairs within
+    /// The smallest distance (m) over the checked pairs the interval does not allow at `q`, exact for pairs within
     /// `EXACT_RANGE`, with the two bodies; `None` when no pair is checked.
     pub fn clearance(&self, q: &[f64]) -> Option<(f64, Named, Named)> {
         let placed = self.place(q);
         let (pair, d) = self
             .pairs
             .iter()
+            .filter(|p| !p.allowed)
             .map(|p| (p, self.distance(p, &placed, EXACT_RANGE)))
             .min_by(|x, y| x.1.total_cmp(&y.1))?;
         Some((d, self.named(pair.a), self.named(pair.b)))
@@ -298,22 +289,6 @@ impl<'a> ConfigurationSpace<'a> {
             }
         }
         bound
-    }
-
-    /// The robot bodies exempt from a surface (they overlap it at the reference configuration),
-    /// as `ClearanceReport::exempt` lists them.
-    pub fn exempt(&self) -> Vec<(Named, Named)> {
-        self.exempt
-            .iter()
-            .map(|&(r, s)| {
-                let name = self.robot.bodies[r].clone();
-                let robot = Named {
-                    body: Body::Link(name.clone()),
-                    name,
-                };
-                (robot, self.world.bodies[s].named.clone())
-            })
-            .collect()
     }
 
     /// How many pairs of elements the space checks.
@@ -334,7 +309,7 @@ impl ConfigSpace for ConfigurationSpace<'_> {
         let placed = self.place(q);
         self.pairs
             .iter()
-            .all(|p| self.distance(p, &placed, -CONTACT_TOLERANCE) >= -CONTACT_TOLERANCE)
+            .all(|p| self.distance(p, &placed, -p.limit) >= -p.limit)
     }
 
     fn motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
@@ -359,11 +334,11 @@ impl ConfigSpace for ConfigurationSpace<'_> {
             for ((p, rate), due) in self.pairs.iter().zip(&rates).zip(next.iter_mut()) {
                 if *due <= s {
                     let d = self.distance(p, &placed, EXACT_RANGE);
-                    if d < -CONTACT_TOLERANCE {
+                    if d < -p.limit {
                         return false;
                     }
                     let step = if *rate > 0.0 {
-                        (d + CONTACT_TOLERANCE) / rate
+                        (d + p.limit) / rate
                     } else {
                         f64::INFINITY
                     };
@@ -384,12 +359,13 @@ impl ConfigSpace for ConfigurationSpace<'_> {
 
     fn conflict(&self, q: &[f64]) -> Option<Conflict> {
         let placed = self.place(q);
+        // The pair furthest past its limit.
         let (pair, d) = self
             .pairs
             .iter()
-            .map(|p| (p, self.distance(p, &placed, -CONTACT_TOLERANCE)))
-            .min_by(|x, y| x.1.total_cmp(&y.1))?;
-        (d < -CONTACT_TOLERANCE).then(|| Conflict {
+            .map(|p| (p, self.distance(p, &placed, -p.limit)))
+            .min_by(|x, y| (x.1 + x.0.limit).total_cmp(&(y.1 + y.0.limit)))?;
+        (d < -pair.limit).then(|| Conflict {
             a: self.named(pair.a).to_string(),
             b: self.named(pair.b).to_string(),
             depth: -d,
