@@ -407,7 +407,56 @@ impl HandPlan {
         }
         plan
     }
+
+    /// The plan a robot standing at tool pose `home` (world) executes: a first segment, step
+    /// `start` of the first task, from `home` to the plan's initial pose, at rest at both ends,
+    /// holding and touching nothing; every other segment keeps its order one index later.
+    /// Its Cartesian line is nominal: the pipeline lowers the start transit in joint space.
+    pub fn with_start(&self, home: Pose) -> HandPlan {
+        let mut plan = self.clone();
+        let Some(first) = self.segments.first() else {
+            return plan;
+        };
+        plan.segments.insert(
+            0,
+            Segment {
+                origin: first.origin,
+                task_kind: first.task_kind.clone(),
+                step: START_STEP.to_string(),
+                motion: Motion::Cartesian(CartesianMotion {
+                    start: home,
+                    end: self.initial_pose,
+                    path: Path::Line,
+                    orientation: OrientationRule::Slerp,
+                }),
+                rest_at_start: true,
+                rest_at_end: true,
+                holding: None,
+                touching: None,
+            },
+        );
+        plan.segments[1].rest_at_start = true;
+        for g in &mut plan.grasps {
+            g.first += 1;
+            g.transit = g.transit.map(|t| t + 1);
+        }
+        plan.initial_pose = home;
+        plan
+    }
+
+    /// The segments no task fixes the path of: the start transit (`with_start`) and the transit
+    /// into each grasp, in order.
+    pub fn transit_segments(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = self.grasps.iter().filter_map(|g| g.transit).collect();
+        if self.segments.first().is_some_and(|s| s.step == START_STEP) {
+            out.insert(0, 0);
+        }
+        out
+    }
 }
+
+/// The step name of the start transit (`HandPlan::with_start`).
+pub const START_STEP: &str = "start";
 
 // ---------------------------------------------------------------------------------------------
 // Text form: `lfoc compile --emit hand-plan` and the insta snapshots.
@@ -631,9 +680,13 @@ pub fn pose_text(pose: &Pose) -> String {
 /// - **Accuracy.** Forward kinematics of every point is the plan's pose at `s` within the IK
 ///   tolerance (1 µm, 10 µrad); the straight joint-space line between neighbours of one Cartesian
 ///   or guarded segment deviates from the Cartesian path by at most `MAX_DEVIATION_*` of
-///   `retarget` (checked at quarter points); `max_deviation` is the largest found.
-/// - **No flips.** Neighbouring points differ by at most `retarget::MAX_JOINT_STEP` per joint;
-///   continuous joints are unwrapped (no jump of 2π between neighbours).
+///   `retarget` (checked at quarter points); `max_deviation` is the largest found. Transits in
+///   `transits` whose `how` is not `Cartesian` are exempt: only their two ends are the plan's
+///   poses (the first point of a start transit is the robot's home configuration), and their
+///   points are joint-space waypoints, each a stop, so that the timed motion is the polyline.
+/// - **No flips.** Neighbouring points differ by at most `retarget::MAX_JOINT_STEP` per joint
+///   (outside joint-space transits); continuous joints are unwrapped (no jump of 2π between
+///   neighbours).
 /// - **Rest.** `points[k].stop` is set where the plan needs rest: both ends of the path, both
 ///   ends of every posture change and guarded descent, and every `rest_at_*` junction.
 /// - During a posture change the arm joints are constant; elsewhere the finger joints are.
@@ -653,6 +706,55 @@ pub struct JointPath {
     /// True when the first configuration's upper arm and forearm classify into the
     /// demonstration's Labanotation cells (false when there was no hint).
     pub laban_respected: bool,
+    /// The plan's transits (the start and each one into a grasp) and how each was lowered, in
+    /// segment order.
+    pub transits: Vec<TransitPath>,
+}
+
+/// How one transit (a motion no task fixes: from the home configuration to the first
+/// pre-grasp, or from a release to the next pre-grasp) was lowered.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TransitPath {
+    pub segment: usize,
+    pub how: TransitKind,
+    /// Joint-space waypoints between its two ends (0 unless planned).
+    pub via: usize,
+    /// RRT-Connect samples drawn (0 unless planned).
+    pub samples: usize,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TransitKind {
+    /// The plan's straight Cartesian line, retargeted like any segment (it was collision-free).
+    Cartesian,
+    /// The straight joint-space line between its two ends.
+    Joint,
+    /// A path planned around what the straight lines hit (`planner::plan`).
+    Planned,
+}
+
+impl TransitKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TransitKind::Cartesian => "cartesian",
+            TransitKind::Joint => "joint",
+            TransitKind::Planned => "planned",
+        }
+    }
+}
+
+impl JointPath {
+    /// How plan segment `segment` was lowered, when it is a transit.
+    pub fn transit(&self, segment: usize) -> Option<&TransitPath> {
+        self.transits.iter().find(|t| t.segment == segment)
+    }
+
+    /// True when segment `segment` is a transit moved in joint space (not along the plan's
+    /// Cartesian line): its points are not the plan's poses.
+    pub fn in_joint_space(&self, segment: usize) -> bool {
+        self.transit(segment)
+            .is_some_and(|t| t.how != TransitKind::Cartesian)
+    }
 }
 
 /// One configuration of the joint path.

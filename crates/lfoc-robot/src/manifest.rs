@@ -23,6 +23,10 @@ pub struct Manifest {
     /// Values of movable joints outside the chain (rad or m), to place the links they carry.
     #[serde(default)]
     pub held: BTreeMap<String, f64>,
+    /// `[home]`: the configuration the robot stands in before a program starts, per chain joint
+    /// (rad or m); every chain joint or none. The trajectory starts there.
+    #[serde(default)]
+    pub home: BTreeMap<String, f64>,
     /// Per chain joint: the velocity and acceleration limits the planner enforces.
     pub limits: BTreeMap<String, JointLimits>,
     /// `world_from_base`: the robot's base link in the world frame of the task.

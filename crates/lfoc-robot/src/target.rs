@@ -78,6 +78,9 @@ pub struct Target {
     pub bodies: Vec<Body>,
     /// Link pairs excluded from self-collision checks, each sorted.
     pub ignored_pairs: BTreeSet<(String, String)>,
+    /// The manifest's `[home]` configuration in chain joint order, if it has one: where the
+    /// robot stands before a program starts.
+    pub home: Option<Vec<f64>>,
 }
 
 /// Why a target could not be loaded.
@@ -213,6 +216,7 @@ impl Target {
             }
         }
         let bodies = robot.bodies(&m.chain.base, &m.chain.tip, &m.held)?;
+        let home = home(&m, &chain).map_err(&bad)?;
         let (velocity, acceleration) = limits(&m, &chain).map_err(&bad)?;
         let roles = roles(&m, &chain).map_err(&bad)?;
         let hand = load_hand(world, dir, &m.hand)?;
@@ -287,6 +291,7 @@ impl Target {
             arm,
             bodies,
             ignored_pairs,
+            home,
         })
     }
 
@@ -388,6 +393,39 @@ impl Target {
 
 fn pose(spec: &PoseSpec, what: &str) -> Result<Pose, String> {
     hand::pose_of(&spec.xyz, &spec.rpy, what)
+}
+
+/// The `[home]` table in chain order: `None` when it is empty; an error naming the joint when it
+/// names a joint outside the chain, misses a chain joint, or puts one outside its limits.
+fn home(m: &Manifest, chain: &Chain) -> Result<Option<Vec<f64>>, String> {
+    if m.home.is_empty() {
+        return Ok(None);
+    }
+    for joint in m.home.keys() {
+        if !chain.joints.iter().any(|j| &j.name == joint) {
+            return Err(format!(
+                "[home] {joint} is not a joint of the chain {} → {}",
+                chain.base_link, chain.tip_link
+            ));
+        }
+    }
+    let mut q = Vec::with_capacity(chain.dof());
+    for j in &chain.joints {
+        let v = *m.home.get(&j.name).ok_or_else(|| {
+            format!(
+                "[home] has no value for {}: give every chain joint, or no [home]",
+                j.name
+            )
+        })?;
+        if !v.is_finite() || (j.is_limited() && !(v >= j.lower && v <= j.upper)) {
+            return Err(format!(
+                "[home] {} = {v} is outside its limits [{}, {}]",
+                j.name, j.lower, j.upper
+            ));
+        }
+        q.push(v);
+    }
+    Ok(Some(q))
 }
 
 fn load_hand(world: &dyn World, dir: &Path, name: &str) -> Result<Hand, TargetError> {

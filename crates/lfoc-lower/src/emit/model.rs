@@ -63,6 +63,21 @@ pub struct ChoiceOut {
     /// The first configuration's variant: 0 is the rule's own (`Retargeter::retarget_from`).
     pub start: usize,
     pub grasps: Vec<GraspChoiceOut>,
+    /// How each transit (the start from the home configuration, each move into a grasp) was
+    /// lowered.
+    pub transits: Vec<TransitOut>,
+}
+
+#[derive(Serialize)]
+pub struct TransitOut {
+    pub segment: usize,
+    pub task: usize,
+    pub step: String,
+    /// `cartesian` (the plan's straight line), `joint` (the straight joint-space line) or
+    /// `planned` (a collision-free path planned around what the straight one hits).
+    pub how: &'static str,
+    /// Joint-space waypoints between the two ends (0 unless planned).
+    pub via: usize,
 }
 
 #[derive(Serialize)]
@@ -258,7 +273,11 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
             task: seg.origin.index,
             task_kind: seg.task_kind.clone(),
             step: seg.step.clone(),
-            motion: motion_kind(&seg.motion),
+            motion: if path.in_joint_space(i) {
+                "joint"
+            } else {
+                motion_kind(&seg.motion)
+            },
             span: [seg.origin.span.start, seg.origin.span.end],
             line: seg.origin.line,
             start_time: r9(start),
@@ -382,6 +401,20 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
                         lift: r6(plan.applied_lifts.get(g).copied().unwrap_or(0.0)),
                         tilt: r9(tilt),
                     }
+                })
+                .collect(),
+            transits: path
+                .transits
+                .iter()
+                .filter_map(|t| {
+                    let seg = plan.segments.get(t.segment)?;
+                    Some(TransitOut {
+                        segment: t.segment,
+                        task: seg.origin.index,
+                        step: seg.step.clone(),
+                        how: t.how.as_str(),
+                        via: t.via,
+                    })
                 })
                 .collect(),
         },

@@ -120,9 +120,9 @@ pub fn choose(
             &choice.tilts(plan),
         );
         match attempt(program, retargeter, &rolled, choice.start) {
-            Ok((path, trajectory, deviation, clearance)) => {
+            Ok((executed, path, trajectory, deviation, clearance)) => {
                 return Ok(Chosen {
-                    plan: rolled,
+                    plan: executed,
                     choice,
                     path,
                     trajectory,
@@ -211,21 +211,28 @@ fn advance(choice: &mut Choice, counts: &[usize], blamed: Option<usize>) -> bool
     false
 }
 
-/// Lower one candidate: retarget from start variant `start`, time, refine, check collisions.
+/// The lowering of one candidate: the plan the robot executes (with its start segment), its
+/// joint path, trajectory, largest deviation and clearance.
+type Attempt = (HandPlan, JointPath, Trajectory, (f64, f64), ClearanceReport);
+
+/// Lower one candidate: retarget from start variant `start`, lower the transits, time, refine,
+/// check collisions. A failure's segment is one of `plan`.
 fn attempt(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
     start: usize,
-) -> Result<(JointPath, Trajectory, (f64, f64), ClearanceReport), Failure> {
-    let (path, trajectory, deviation) = refine_and_time(program, retargeter, plan, start)?;
-    let clearance = collision_stage(program, retargeter.target(), plan, &path, &trajectory)
+) -> Result<Attempt, Failure> {
+    let (executed, path, trajectory, deviation) =
+        refine_and_time(program, retargeter, plan, start)?;
+    let shift = executed.segments.len() - plan.segments.len();
+    let clearance = collision_stage(program, retargeter.target(), &executed, &path, &trajectory)
         .map_err(|(diagnostics, segment)| Failure {
             diagnostics,
-            segment,
+            segment: segment.saturating_sub(shift),
             timed: true,
         })?;
-    Ok((path, trajectory, deviation, clearance))
+    Ok((executed, path, trajectory, deviation, clearance))
 }
 
 #[cfg(test)]

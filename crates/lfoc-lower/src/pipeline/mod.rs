@@ -11,6 +11,7 @@
 mod choose;
 mod estimates;
 mod stages;
+mod transits;
 
 pub use choose::{choose, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHOWN};
 pub use estimates::SceneEstimates;

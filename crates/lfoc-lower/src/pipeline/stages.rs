@@ -7,6 +7,7 @@ use lfoc_core::geometry::{Pose, Vec3};
 use lfoc_robot as robot;
 use lfoc_robot::target::Target;
 
+use super::transits::transit_stage;
 use super::Options;
 use crate::collision::{
     self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline,
@@ -233,23 +234,50 @@ pub fn time_stage(
 /// path by more than the bounds, before it reports the deviation as an error.
 pub const MAX_REFINEMENTS: usize = 4;
 
-/// Retarget from start variant `start`, time, and refine until the timed tool motion stays
-/// within the deviation bounds: the joint path, its trajectory and the largest deviation (m, rad)
-/// measured on it.
+/// Retarget from start variant `start`, lower the transits (`transits::transit_stage`: the
+/// start from the home configuration, planned motions where the straight ones collide), time,
+/// and refine until the timed tool motion stays within the deviation bounds: the plan the robot
+/// executes (with its start segment), the joint path, its trajectory and the largest deviation
+/// (m, rad) measured on it. A failure's segment is one of `plan` (without the start segment).
 pub(super) fn refine_and_time(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
     start: usize,
+) -> Result<(HandPlan, JointPath, Trajectory, (f64, f64)), Failure> {
+    let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
+        segment: e.segment,
+        timed: false,
+        diagnostics: vec![retarget_diagnostic(program, &e, retargeter.target())],
+    };
+    let path = retargeter
+        .retarget_from(plan, start)
+        .map_err(|e| retarget_failure(e, retargeter))?;
+    // The transit stage adds the start segment when the target has a home.
+    let shift = usize::from(retargeter.target().home.is_some() && !plan.segments.is_empty());
+    let unshift = |mut f: Failure| {
+        f.segment = f.segment.saturating_sub(shift);
+        f
+    };
+    let (executed, path) =
+        transit_stage(program, retargeter.target(), plan, path).map_err(unshift)?;
+    let (path, trajectory, deviation) =
+        refine_timed(program, retargeter, &executed, path).map_err(unshift)?;
+    Ok((executed, path, trajectory, deviation))
+}
+
+/// Time `path` and refine it until the timed tool motion stays within the deviation bounds.
+fn refine_timed(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    mut path: JointPath,
 ) -> Result<(JointPath, Trajectory, (f64, f64)), Failure> {
     let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
         segment: e.segment,
         timed: false,
         diagnostics: vec![retarget_diagnostic(program, &e, retargeter.target())],
     };
-    let mut path = retargeter
-        .retarget_from(plan, start)
-        .map_err(|e| retarget_failure(e, retargeter))?;
     let mut round = 0;
     loop {
         let trajectory =
@@ -307,10 +335,11 @@ pub(super) fn refine_and_time(
 }
 
 /// Deviation (m, rad) of the timed tool motion from the Cartesian path per interval
-/// `k → k + 1` of neighbouring path points in a Cartesian or guarded segment: the tool pose at
-/// a quarter, half and three quarters of the time between them against the nearest of nine
-/// samples of the path between their parameters; and whether an arm joint left its position
-/// limits at one of those instants (the splines through points near a limit can overshoot it).
+/// `k → k + 1` of neighbouring path points in a Cartesian or guarded segment (not a transit
+/// moved in joint space, which follows no Cartesian path): the tool pose at a quarter, half and
+/// three quarters of the time between them against the nearest of nine samples of the path
+/// between their parameters; and whether an arm joint left its position limits at one of those
+/// instants (the splines through points near a limit can overshoot it).
 pub fn interval_deviations(
     retargeter: &Retargeter,
     plan: &HandPlan,
@@ -324,7 +353,7 @@ pub fn interval_deviations(
     for k in 0..path.points.len().saturating_sub(1) {
         let next = &path.points[k + 1];
         let motion = &plan.segments[next.segment].motion;
-        if path_pose(motion, 0.0).is_none() {
+        if path_pose(motion, 0.0).is_none() || path.in_joint_space(next.segment) {
             continue;
         }
         let sa = if path.points[k].segment == next.segment {

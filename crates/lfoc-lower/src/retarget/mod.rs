@@ -34,6 +34,17 @@
 //!    posture (values from the target's hand file).
 //! 5. **Continuous joints** are unwrapped after every solve: `q = q_prev + wrap(q − q_prev)`.
 //! 6. **Stops** are set at both ends of the path and wherever the plan's segments rest.
+//! 7. **Repeated poses.** Every tool pose solved in a run is remembered with its configuration
+//!    (the first solution of a pose wins). A pose met again (cycle k of a repeated program) is
+//!    first tried with that configuration, under the same step and deviation checks, and only
+//!    solved from its neighbour when they fail; so a repeated cycle repeats its configurations
+//!    instead of drifting along the null space of a redundant arm into a singularity.
+//! 8. **Transits** (the plan's moves into a grasp after a release, `GraspRolls::transit`) carry
+//!    nothing and no task fixes their path: when the transit's end pose was solved before, it
+//!    is the joint-space line to that configuration; otherwise the plan's Cartesian line as in
+//!    step 2, and where that cannot be followed, the joint-space line to the end pose solved
+//!    from the start (`JointPath::transits` says which). The pipeline's transit stage checks
+//!    them for collisions and plans the ones that collide.
 //!
 //! An unreachable point reports the best residual of the solver; when following the path from
 //! the previous point ends with a joint pinned at a limit, that joint is named (the program asks
@@ -43,7 +54,10 @@ mod error;
 
 pub use error::{RetargetError, RetargetErrorKind};
 
-use crate::plan::{GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment};
+use crate::plan::{
+    CartesianMotion, GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment,
+    TransitKind, TransitPath,
+};
 use lfoc_check::checked::TaskOrigin;
 use lfoc_core::geometry::{Pose, Translation3};
 use lfoc_robot::chain::{Chain, JointKind};
@@ -115,6 +129,24 @@ pub struct Retargeter {
     laban: Option<LabanRanges>,
     /// The joint limits shrunk by `LIMIT_MARGIN` (continuous joints unbounded).
     inner: Vec<(f64, f64)>,
+    /// Every tool pose solved in the current run with its arm configuration, the first solution
+    /// of a pose first: a pose visited again starts from it (step 7 of the module doc).
+    seen: Vec<(Pose, Vec<f64>)>,
+}
+
+/// Two tool poses closer than this (m, and rad) are the same pose to `Retargeter::recall`.
+pub const SAME_POSE: f64 = 1e-9;
+
+/// The outcome of the checks on one piece (`Retargeter::piece_check`).
+struct PieceCheck {
+    /// The joint that moves most relative to its bound, its step and the bound.
+    joint: usize,
+    step: f64,
+    bound: f64,
+    /// Deviation (m, rad) of the joint-space line from the Cartesian path.
+    position: f64,
+    orientation: f64,
+    ok: bool,
 }
 
 /// The state of one retargeting run.
@@ -150,6 +182,7 @@ impl Retargeter {
             chain,
             solver,
             laban: None,
+            seen: Vec::new(),
         })
     }
 
@@ -201,6 +234,10 @@ impl Retargeter {
         let dof = self.chain.dof();
         let fingers = self.posture(plan, &plan.initial_posture, 0)?;
         let (q0, laban_respected) = self.first_configuration(plan, variant)?;
+        self.seen.clear();
+        self.remember(&plan.initial_pose, &q0);
+        let transit_segments = plan.transit_segments();
+        let mut transits = Vec::new();
         let mut joint_names: Vec<String> = self
             .chain
             .joint_names()
@@ -229,14 +266,17 @@ impl Retargeter {
                 seg,
             };
             match &seg.motion {
+                Motion::Cartesian(m) if transit_segments.contains(&i) => {
+                    let how = self.transit(&mut run, m)?;
+                    transits.push(TransitPath {
+                        segment: i,
+                        how,
+                        via: 0,
+                        samples: 0,
+                    });
+                }
                 Motion::Cartesian(m) => {
-                    let turn = match &m.path {
-                        crate::plan::Path::Arc { angle, .. } => angle.abs(),
-                        _ => m.start.rotation.angle_to(&m.end.rotation),
-                    };
-                    let n = ((m.length() / MAX_PIECE_LENGTH).ceil())
-                        .max((turn / MAX_PIECE_ROTATION).ceil())
-                        .max(1.0) as usize;
+                    let n = self.pieces(m);
                     let pose_at = |s: f64| m.pose_at(s);
                     for k in 1..=n {
                         let sa = (k - 1) as f64 / n as f64;
@@ -302,7 +342,101 @@ impl Retargeter {
             guarded,
             max_deviation,
             laban_respected,
+            transits,
         })
+    }
+
+    /// Lower a transit (a motion no task fixes) from the run's last point: when its end pose
+    /// was solved before in this run, the straight joint-space line to that configuration;
+    /// otherwise the plan's Cartesian line, and when that cannot be followed (a point out of
+    /// reach, a flip), the straight joint-space line to the end pose solved from the start.
+    /// The pipeline replaces a joint-space line that collides by a planned path.
+    fn transit(
+        &mut self,
+        run: &mut Run,
+        m: &CartesianMotion,
+    ) -> Result<TransitKind, RetargetError> {
+        let dof = self.chain.dof();
+        let previous = run.points[run.points.len() - 1].q.clone();
+        let jump = |q: Vec<f64>, run: &mut Run| {
+            let mut q = q;
+            q.extend_from_slice(&previous[dof..]);
+            run.points.push(JointPoint {
+                q,
+                stop: true,
+                segment: run.seg_index,
+                s: 1.0,
+            });
+            let last = run.points.len() - 2;
+            run.points[last].stop = true;
+            TransitKind::Joint
+        };
+        if let Some(q) = self.recall(&m.end) {
+            let q = self.unwrapped(&previous[..dof], q);
+            return Ok(jump(q, run));
+        }
+        let (kept, deviation) = (run.points.len(), run.max_deviation);
+        let n = self.pieces(m);
+        let pose_at = |s: f64| m.pose_at(s);
+        let mut along = Ok(());
+        for k in 1..=n {
+            let sa = (k - 1) as f64 / n as f64;
+            let sb = k as f64 / n as f64;
+            along = self.advance(run, &pose_at, sa, sb, 0);
+            if along.is_err() {
+                break;
+            }
+        }
+        let Err(e) = along else {
+            return Ok(TransitKind::Cartesian);
+        };
+        run.points.truncate(kept);
+        run.max_deviation = deviation;
+        match self.solve_from(&previous[..dof], &m.end) {
+            Ok(q) => {
+                self.remember(&m.end, &q);
+                Ok(jump(q, run))
+            }
+            Err(_) => Err(e),
+        }
+    }
+
+    /// How many pieces a Cartesian segment is cut into (step 2 of the module doc).
+    fn pieces(&self, m: &CartesianMotion) -> usize {
+        let turn = match &m.path {
+            crate::plan::Path::Arc { angle, .. } => angle.abs(),
+            _ => m.start.rotation.angle_to(&m.end.rotation),
+        };
+        ((m.length() / MAX_PIECE_LENGTH).ceil())
+            .max((turn / MAX_PIECE_ROTATION).ceil())
+            .max(1.0) as usize
+    }
+
+    /// The configuration this run first solved `pose` with (within `SAME_POSE`), if any.
+    fn recall(&self, pose: &Pose) -> Option<Vec<f64>> {
+        self.seen
+            .iter()
+            .find(|(p, _)| {
+                (p.translation.vector - pose.translation.vector).norm() <= SAME_POSE
+                    && p.rotation.angle_to(&pose.rotation) <= SAME_POSE
+            })
+            .map(|(_, q)| q.clone())
+    }
+
+    fn remember(&mut self, pose: &Pose, q: &[f64]) {
+        if self.recall(pose).is_none() {
+            self.seen.push((*pose, q[..self.chain.dof()].to_vec()));
+        }
+    }
+
+    /// `q` with its continuous joints unwrapped against `near`.
+    fn unwrapped(&self, near: &[f64], mut q: Vec<f64>) -> Vec<f64> {
+        for (j, joint) in self.chain.joints.iter().enumerate() {
+            if joint.kind == JointKind::Continuous {
+                q[j] = near[j] + ik::wrap_angle(q[j] - near[j]);
+            }
+        }
+        q
     }
 
     fn posture(
@@ -436,20 +570,37 @@ impl Retargeter {
         let previous = run.points[run.points.len() - 1].q.clone();
         let qa = &previous[..dof];
         let want = pose_at(sb);
-        let qb = self.solve_from(qa, &want).map_err(|e| {
-            let at_limit = self.limit_pinning(qa, &want);
-            self.error(run, unreachable_kind(e, &want, sb, at_limit))
-        })?;
-        let (joint, step, bound) = self.largest_step(qa, &qb);
-        let (position, orientation) = if step <= bound {
-            self.deviation(qa, &qb, pose_at, sa, sb)
-        } else {
-            (f64::INFINITY, f64::INFINITY)
+        // A pose seen before is first tried with the configuration it had then, so that a
+        // repeated cycle repeats its configurations instead of drifting along the null space.
+        let recalled = self
+            .recall(&want)
+            .map(|q| self.unwrapped(qa, q))
+            .map(|q| {
+                let check = self.piece_check(qa, &q, pose_at, sa, sb);
+                (q, check)
+            })
+            .filter(|(_, check)| check.ok);
+        let (qb, check) = match recalled {
+            Some(found) => found,
+            None => {
+                let qb = self.solve_from(qa, &want).map_err(|e| {
+                    let at_limit = self.limit_pinning(qa, &want);
+                    self.error(run, unreachable_kind(e, &want, sb, at_limit))
+                })?;
+                let check = self.piece_check(qa, &qb, pose_at, sa, sb);
+                (qb, check)
+            }
         };
-        let ok = step <= bound
-            && position <= PLANNING_FRACTION * MAX_DEVIATION_POSITION
-            && orientation <= PLANNING_FRACTION * MAX_DEVIATION_ORIENTATION;
+        let PieceCheck {
+            joint,
+            step,
+            bound,
+            position,
+            orientation,
+            ok,
+        } = check;
         if ok {
+            self.remember(&want, &qb);
             run.max_deviation.0 = run.max_deviation.0.max(position);
             run.max_deviation.1 = run.max_deviation.1.max(orientation);
             let mut q = qb;
@@ -482,6 +633,34 @@ impl Retargeter {
         let sm = 0.5 * (sa + sb);
         self.advance(run, pose_at, sa, sm, depth + 1)?;
         self.advance(run, pose_at, sm, sb, depth + 1)
+    }
+
+    /// The step and deviation checks of step 2 of the module doc on the piece `qa → qb`.
+    fn piece_check(
+        &self,
+        qa: &[f64],
+        qb: &[f64],
+        pose_at: &dyn Fn(f64) -> Pose,
+        sa: f64,
+        sb: f64,
+    ) -> PieceCheck {
+        let (joint, step, bound) = self.largest_step(qa, qb);
+        let (position, orientation) = if step <= bound {
+            self.deviation(qa, qb, pose_at, sa, sb)
+        } else {
+            (f64::INFINITY, f64::INFINITY)
+        };
+        let ok = step <= bound
+            && position <= PLANNING_FRACTION * MAX_DEVIATION_POSITION
+            && orientation <= PLANNING_FRACTION * MAX_DEVIATION_ORIENTATION;
+        PieceCheck {
+            joint,
+            step,
+            bound,
+            position,
+            orientation,
+            ok,
+        }
     }
 
     /// `path` with one more point in the middle (by path parameter) of each interval
