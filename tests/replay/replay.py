@@ -1169,7 +1169,7 @@ class Timeline:
             self.holds.append(Hold(g.object, g, rel, close, opening, start, end, open_end, how))
 
     def task_at(self, t):
-        for s in self.segments:
+        for s in reversed(self.segments):
             if s["start_time"] - 1e-9 <= t <= s["end_time"] + 1e-9:
                 return s
         return self.segments[-1] if t > self.segments[-1]["end_time"] else self.segments[0]
@@ -1246,8 +1246,8 @@ class Result:
     name: str
     failures: list = field(default_factory=list)   # strings
     notes: list = field(default_factory=list)
-    collisions: dict = field(default_factory=dict)   # (a, b) -> PairRecord (disallowed, deepest)
-    allowed: dict = field(default_factory=dict)      # (a, b) -> PairRecord (allowed, deepest)
+    collisions: dict = field(default_factory=dict)   # (a, b, task) -> PairRecord (disallowed, deepest)
+    allowed: dict = field(default_factory=dict)      # (a, b, task) -> PairRecord (allowed, deepest)
     objects: list = field(default_factory=list)      # strings
     seconds: float = 0.0
 
@@ -1447,6 +1447,7 @@ class Replay:
             else:
                 dd.qpos[qa] = it.open
         initial = {n: self.body_pose(dd, n) for n in self.dyn if items[n].kind == "object"}
+        self.initial_overlaps(dd)
         res.failures.extend(tl.problems)
         self.static_check(res, Q[0])
         self.check_fk(res)
@@ -1534,7 +1535,7 @@ class Replay:
 
         self.judge_hand_contacts(hand_depth, res)
         self.judge_objects(res, initial, release_gap, grasp_gap, art_track, wipe_track)
-        for (a, b), r in sorted(res.collisions.items(), key=lambda kv: -kv[1].depth):
+        for (a, b, _), r in sorted(res.collisions.items(), key=lambda kv: -kv[1].depth):
             if r.depth > PENETRATION_TOL:
                 res.failures.append(f"{a} is {r.depth * 1000:.1f} mm into {b} at {r.time:.3f} s ({r.where})")
         res.seconds = time.monotonic() - t0
@@ -1621,6 +1622,30 @@ class Replay:
     def surface_gap(self, obj, surface, d):
         return self.gap(None, self.md, d, self.item_geoms[obj], self.target_geoms(surface_owner(surface, self.items)), 0)
 
+    def initial_overlaps(self, d):
+        """The scene must start physically possible: no two bodies of it inside each other (more than
+        1 mm; resting contact is 0). An error, not a failure: the program, not the trajectory, is wrong."""
+        md = self.md
+        mujoco.mj_kinematics(md, d)
+        names = [n for n, it in self.items.items() if it.kind != "surface"]
+        solids = {n: self.item_geoms[n] for n in names}
+        for n, gs in self.item_geoms.items():
+            if self.items[n].kind == "surface":
+                solids[n] = [g for g in gs if self.ginfo[g].kind == "surface-plane"]
+        keys = list(solids)
+        for i, a in enumerate(keys):
+            for b in keys[i + 1:]:
+                if self.items[a].kind == "surface" and self.items[b].kind == "surface":
+                    continue
+                if {self.items[a].kind, self.items[b].kind} & {"drawer", "door"} and \
+                        {self.items[a].kind, self.items[b].kind} & {"surface"}:
+                    continue  # a drawer or door stands in its cabinet, on whatever it is on
+                dist = min((mujoco.mj_geomDistance(md, d, ga, gb, 0.01, None)
+                            for ga in solids[a] for gb in solids[b]), default=math.inf)
+                if dist < -0.001:
+                    raise ReplayError(f"the scene starts with {self.items[a].kind} {a} and {self.items[b].kind} {b} "
+                                      f"{-dist * 1000:.1f} mm inside each other")
+
     def static_check(self, res, q0):
         """The stationary links against the fixtures (static against static: MuJoCo's own contact
         filter skips those pairs, so they are measured once here). Not against surfaces: the
@@ -1636,7 +1661,7 @@ class Replay:
                 for gb in gs:
                     dist = mujoco.mj_geomDistance(mk, dk, g, gb, 0.05, None)
                     if dist < 0:
-                        key = (self.ginfo[g].label, self.ginfo[gb].label)
+                        key = (self.ginfo[g].label, self.ginfo[gb].label, 0)
                         rec = res.collisions.setdefault(key, PairRecord())
                         if -dist > rec.depth:
                             rec.depth, rec.time, rec.where = -dist, 0.0, "the robot's stationary body, always"
@@ -1699,7 +1724,7 @@ class Replay:
                         if cur is None or depth > cur[0]:
                             best_hand[b.owner] = (depth, a.owner)
                         continue
-            key = (label, b.label)
+            key = (label, b.label, tl.task_at(t)["task"])
             rec = (res.allowed if allowed else res.collisions).setdefault(key, PairRecord())
             if depth > rec.depth:
                 rec.depth, rec.time, rec.where = depth, t, tl.where(t)
@@ -1721,7 +1746,7 @@ class Replay:
                 closing = max([d for t, d, _ in mine if close0 - 1e-9 <= t <= h.start + 1e-9], default=0.0)
                 opening = max([d for t, d, _ in mine if h.end - 1e-9 <= t <= h.open_end + 1e-9], default=0.0)
                 label = f"the hand on {self.items[obj].kind} {obj} (grasped)"
-                rec = res.allowed.setdefault((label, f"{self.items[obj].kind} {obj}"), PairRecord())
+                rec = res.allowed.setdefault((label, f"{self.items[obj].kind} {obj}", h.grasp.index), PairRecord())
                 for t, d, part in mine:
                     if t < close0 - 1e-9:
                         bound, phase = closing, "approach"
@@ -1732,7 +1757,7 @@ class Replay:
                     if d > bound + PENETRATION_TOL:
                         key = (f"hand {part}", f"{self.items[obj].kind} {obj} (during the {phase}, "
                                f"deeper than while {'closing' if phase == 'approach' else 'opening'}: "
-                               f"{bound * 1000:.1f} mm)")
+                               f"{bound * 1000:.1f} mm)", tl.task_at(t)["task"])
                         c = res.collisions.setdefault(key, PairRecord())
                         if d > c.depth:
                             c.depth, c.time, c.where = d, t, tl.where(t)
@@ -1779,7 +1804,8 @@ class Replay:
             line = f"{name} (not handled): moved {moved * 1000:.1f} mm, tilted {math.degrees(tilt):.1f} deg"
             res.objects.append(line)
             if moved > MOVE_TOL or tilt > TILT_TOL:
-                res.failures.append(f"{name} was knocked: moved {moved * 1000:.1f} mm, tilted {math.degrees(tilt):.1f} deg")
+                res.failures.append(f"{name} was knocked: moved {moved * 1000:.1f} mm, tilted {math.degrees(tilt):.1f} deg"
+                                    + self.touched_by(res, f"object {name}"))
         for it in items.values():
             if it.kind in ("drawer", "door") and it.name not in handled:
                 qa = self.dyn[it.name][0]
@@ -1787,7 +1813,16 @@ class Replay:
                 scale = 1.0 if it.kind == "drawer" else handle_radius(it)
                 res.objects.append(f"{it.name} (not handled): moved {moved * scale * 1000:.1f} mm")
                 if moved * scale > MOVE_TOL:
-                    res.failures.append(f"{it.name} was moved {moved * scale * 1000:.1f} mm")
+                    res.failures.append(f"{it.name} was moved {moved * scale * 1000:.1f} mm"
+                                        + self.touched_by(res, f"{it.kind} {it.name}"))
+
+    @staticmethod
+    def touched_by(res, label):
+        """Who touched a scene item, first: the robot parts and held objects in contact with it."""
+        hits = sorted((r.time, a, r.where) for (a, b, _), r in res.collisions.items() if b == label)
+        if not hits:
+            return " (by nothing of the robot: another object)"
+        return f"; first touched by {hits[0][1]} at {hits[0][0]:.3f} s ({hits[0][2]})"
 
     def judge_placed(self, res, h, initial, release_gap, wipe_track):
         obj = h.object
@@ -1852,7 +1887,7 @@ class Replay:
                 pos = task.points[-1].copy()
             elif task.kind == "ptg13":
                 owner, n, _ = self.place_target(h)
-                level = surface_level(self.items, task.surface, n, self.dd, self)
+                level = surface_level(self.items, task.surface, n)
                 pos = pos + n * (level + obj.shape.extent(obj.rot, -n) - n @ pos)
         return pos
 
@@ -1903,15 +1938,13 @@ def handle_radius(it):
     return max(float(np.linalg.norm(r - (r @ u) * u)), 1e-3)
 
 
-def surface_level(items, name, n, d, rp):
+def surface_level(items, name, n):
     """n . p of the face `name` presents along n (a surface plane: its offset; an object or
-    fixture: its face along n, where the dynamics has it at the end)."""
+    fixture: its face along n where the scene puts it)."""
     it = items[name]
     if it.kind == "surface":
         return float(it.offset * (it.normal @ n) / np.linalg.norm(it.normal))
-    if it.kind == "object":
-        p, r = rp.final_pose(name)
-        return float(n @ p) + it.shape.extent(r, n)
+    # an object or fixture: where the scene puts it (a target that was knocked is its own failure)
     return float(n @ it.pos) + it.shape.extent(it.rot, n)
 
 
@@ -1979,7 +2012,7 @@ def report(res: Result, verbose=False, out=sys.stdout):
     bad = [(k, r) for k, r in worst if r.depth > PENETRATION_TOL]
     head = f"{status} {res.name} ({res.seconds:.1f} s)"
     if bad:
-        (a, b), r = bad[0]
+        (a, b, _), r = bad[0]
         head += f": deepest {a} in {b} {r.depth * 1000:.1f} mm at {r.time:.3f} s"
     print(head, file=out)
     for f in res.failures:
@@ -1987,9 +2020,9 @@ def report(res: Result, verbose=False, out=sys.stdout):
     if verbose:
         for line in res.objects:
             print(f"    objects: {line}", file=out)
-        for (a, b), r in sorted(res.allowed.items(), key=lambda kv: -kv[1].depth):
+        for (a, b, _), r in sorted(res.allowed.items(), key=lambda kv: -kv[1].depth):
             print(f"    allowed: {a} / {b}: {r.depth * 1000:.1f} mm at {r.time:.3f} s ({r.where})", file=out)
-        for (a, b), r in worst:
+        for (a, b, _), r in worst:
             if r.depth <= PENETRATION_TOL:
                 print(f"    within tolerance: {a} / {b}: {r.depth * 1000:.1f} mm at {r.time:.3f} s", file=out)
         for n in res.notes:
