@@ -1369,11 +1369,12 @@ class Replay:
     def setup_contacts(self):
         mk, md = self.mk, self.md
         # Penetration check: robot (and, while held, the held object) against the scene.
+        # Bits: 1 = against the scene, 2 = against the held object (arm links only: the hand holds it).
         for g, gi in enumerate(self.ginfo):
             if gi is None:
                 continue
             if gi.side == "robot":
-                mk.geom_contype[g], mk.geom_conaffinity[g] = 1, 0
+                mk.geom_contype[g], mk.geom_conaffinity[g] = (1 if gi.kind == "hand" else 3), 0
             elif gi.kind == "surface-plane":
                 mk.geom_contype[g], mk.geom_conaffinity[g] = 0, 0
             else:
@@ -1694,41 +1695,46 @@ class Replay:
         held = tl.held_at(t)
         if held is not None and self.items[held.object].kind == "object":
             for g in self.item_geoms[held.object]:
-                mk.geom_contype[g], mk.geom_conaffinity[g] = 1, 0
+                mk.geom_contype[g], mk.geom_conaffinity[g] = 1, 2
         mujoco.mj_kinematics(mk, dk)
         mujoco.mj_collision(mk, dk)
         if held is not None and self.items[held.object].kind == "object":
             for g in self.item_geoms[held.object]:
                 mk.geom_contype[g], mk.geom_conaffinity[g] = 0, 1
         best_hand = {}
+        carried = held.object if held is not None and self.items[held.object].kind == "object" else None
         for i in range(dk.ncon):
             c = dk.contact[i]
             if c.dist >= 0:
                 continue
             a, b = self.ginfo[c.geom[0]], self.ginfo[c.geom[1]]
-            if a.side == "scene" and not (held is not None and a.owner == held.object):
+            is_held = lambda gi: carried is not None and gi.side == "scene" and gi.owner == carried
+            if a.side == "scene" and not is_held(a):
                 a, b = b, a
+            if is_held(a) and b.side == "robot":
+                a, b = b, a   # an arm link against the held object: the link first
             depth = -c.dist
-            held_obj = held is not None and a.side == "scene" and a.owner == held.object
-            if held_obj:
+            if is_held(a):
                 label = f"held object {a.owner}"
                 allowed = tl.held_contact_allowed(held, b.owner, t, self.items)
+                b_label = b.label
             else:
                 label = a.label
                 allowed = False
-                if a.kind == "hand" and b.kind in ("object", "drawer", "door"):
+                b_label = f"held object {b.owner}" if is_held(b) else b.label
+                if a.kind == "hand" and b.kind in ("object", "drawer", "door") and not is_held(b):
                     h = tl.hold_of(b.owner, t)
                     if h is not None:
-                        # judged after the run (judge_hand_contacts): depth bounds of approach and depart
-                        cur = best_hand.get(b.owner)
-                        if cur is None or depth > cur[0]:
-                            best_hand[b.owner] = (depth, a.owner)
+                        # judged after the run (judge_hand_contacts): per hand part, the approach
+                        # no deeper than the closing, the depart no deeper than the opening
+                        k = (b.owner, a.owner)
+                        best_hand[k] = max(best_hand.get(k, 0.0), depth)
                         continue
-            key = (label, b.label, tl.task_at(t)["task"])
+            key = (label, b_label, tl.task_at(t)["task"])
             rec = (res.allowed if allowed else res.collisions).setdefault(key, PairRecord())
             if depth > rec.depth:
                 rec.depth, rec.time, rec.where = depth, t, tl.where(t)
-        for obj, (depth, part) in best_hand.items():
+        for (obj, part), depth in best_hand.items():
             hand_depth.setdefault(obj, []).append((t, depth, part))
 
     def judge_hand_contacts(self, hand_depth, res):
@@ -1743,15 +1749,19 @@ class Replay:
                 if not mine:
                     continue
                 close0 = h.close["start_time"]
-                closing = max([d for t, d, _ in mine if close0 - 1e-9 <= t <= h.start + 1e-9], default=0.0)
-                opening = max([d for t, d, _ in mine if h.end - 1e-9 <= t <= h.open_end + 1e-9], default=0.0)
+                closing, opening = {}, {}
+                for t, d, part in mine:
+                    if close0 - 1e-9 <= t <= h.start + 1e-9:
+                        closing[part] = max(closing.get(part, 0.0), d)
+                    if h.end - 1e-9 <= t <= h.open_end + 1e-9:
+                        opening[part] = max(opening.get(part, 0.0), d)
                 label = f"the hand on {self.items[obj].kind} {obj} (grasped)"
                 rec = res.allowed.setdefault((label, f"{self.items[obj].kind} {obj}", h.grasp.index), PairRecord())
                 for t, d, part in mine:
                     if t < close0 - 1e-9:
-                        bound, phase = closing, "approach"
+                        bound, phase = closing.get(part, 0.0), "approach"
                     elif t > h.open_end + 1e-9:
-                        bound, phase = opening, "depart"
+                        bound, phase = opening.get(part, 0.0), "depart"
                     else:
                         bound, phase = math.inf, None
                     if d > bound + PENETRATION_TOL:
@@ -1762,7 +1772,7 @@ class Replay:
                         if d > c.depth:
                             c.depth, c.time, c.where = d, t, tl.where(t)
                     elif d > rec.depth:
-                        rec.depth, rec.time, rec.where = d, t, tl.where(t)
+                        rec.depth, rec.time, rec.where = d, t, f"{tl.where(t)}, hand {part}"
 
     def final_pose(self, name):
         p, q = self.body_pose(self.dd, name)
@@ -2030,6 +2040,21 @@ def report(res: Result, verbose=False, out=sys.stdout):
     out.flush()
 
 
+def table(results, out=sys.stdout, per_case=4):
+    """A markdown table of the findings: per case, its deepest collisions (pair, depth, time, task)."""
+    print("| case | verdict | deepest collisions (> 2 mm): part / scene body, depth, time, task | other failures |", file=out)
+    print("|---|---|---|---|", file=out)
+    for res in results:
+        worst = [(k, r) for k, r in sorted(res.collisions.items(), key=lambda kv: -kv[1].depth)
+                 if r.depth > PENETRATION_TOL]
+        cells = [f"{a} / {b}: {r.depth * 1000:.1f} mm at {r.time:.2f} s ({r.where})" for (a, b, _), r in worst[:per_case]]
+        if len(worst) > per_case:
+            cells.append(f"... {len(worst) - per_case} more")
+        other = [f for f in res.failures if " mm into " not in f]
+        print(f"| {res.name} | {'PASS' if res.ok else 'FAIL'} | {'<br>'.join(cells) or '-'} | "
+              f"{'<br>'.join(other) or '-'} |", file=out)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--lfoc", help="the lfoc binary: compile every examples/*.lfo on every bundled robot")
@@ -2042,6 +2067,7 @@ def main(argv=None):
     ap.add_argument("--hand-model", choices=["articulated", "envelope"], default="articulated",
                     help="articulated fingers (default) or the hand file's static open-posture envelope")
     ap.add_argument("-v", "--verbose", action="store_true")
+    ap.add_argument("--table", action="store_true", help="also print a markdown table of the findings")
     args = ap.parse_args(argv)
     global HAND_MODEL
     HAND_MODEL = args.hand_model
@@ -2067,6 +2093,7 @@ def main(argv=None):
         print("replay: no case matches --only", file=sys.stderr)
         return 2
     passed = failed = 0
+    results = []
     t0 = time.monotonic()
     for name, get_doc, program, robot_dir in cases:
         try:
@@ -2075,10 +2102,13 @@ def main(argv=None):
         except ReplayError as e:
             res = Result(name, failures=[f"cannot replay: {e}"])
         report(res, args.verbose)
+        results.append(res)
         if res.ok:
             passed += 1
         else:
             failed += 1
+    if args.table:
+        table(results)
     print(f"replay: {len(cases)} cases in {time.monotonic() - t0:.1f} s")
     print(f"{passed} passed, {failed} failed")
     return 0 if failed == 0 else 1

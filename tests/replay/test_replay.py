@@ -359,6 +359,28 @@ class PlantedFaultTests(unittest.TestCase):
                       extra_scene="planted = object box(4 cm, 4 cm, 10 cm) at (0.07, 0.01, 0.235) on shelf;")
             self.assertCaught(res, "planted was knocked", "first touched by hand", "stg12/through")
 
+    def test_held_object_against_an_arm_link_is_caught(self):
+        """The held object is checked against the arm's links (not the hand that holds it): put the
+        held cup, mid-carry, onto the forearm and look at what one check step records."""
+        import mujoco
+        doc = compiled("shelf", "fetch")
+        prog = R.parse_program((REPO / "examples" / "shelf.lfo").read_text())
+        rp = R.Replay(R.load_target(REPO / "robots" / "fetch"), prog, doc)
+        t = (segment_start(doc, "ptg12") + segment_start(doc, "ptg12", last=True)) / 2
+        self.assertIsNotNone(rp.timeline.held_at(t))
+        q, _ = rp.traj.sample(np.array([t]))
+        rp.dd.qpos[rp.robot_q] = q[0][rp.traj_cols]
+        mujoco.mj_kinematics(rp.md, rp.dd)
+        link = mujoco.mj_name2id(rp.md, mujoco.mjtObj.mjOBJ_BODY, "L:forearm_roll_link")
+        qa = rp.dyn["cup"][0]
+        rp.dd.qpos[qa:qa + 3] = rp.dd.xpos[link]
+        rp.dd.qpos[qa + 3:qa + 7] = [1, 0, 0, 0]
+        res = R.Result("probe")
+        rp.check_step(t, rp.dd, res, {})
+        pairs = {(a, b) for a, b, _ in res.collisions}
+        self.assertIn(("link forearm_roll_link", "held object cup"), pairs)
+        self.assertFalse([p for p in pairs if p[0].startswith("hand") and p[1] == "held object cup"], pairs)
+
     def test_obstacle_at_the_hand_is_caught(self):
         """Not only the held object: the hand itself against a planted fixture at its start."""
         import mujoco
