@@ -28,7 +28,6 @@ import argparse
 import dataclasses
 import json
 import math
-import os
 import re
 import subprocess
 import sys
@@ -1080,23 +1079,22 @@ class Hold:
 class Timeline:
     """The task timeline from the JSON's segments and hand_postures and the program's tasks.
 
-    Rules (README "What is held when"):
+    Rules (README "What is held when" and "Check 1"):
     - task i of the program is task i of the JSON; the kinds must agree (stg12 is ptg12);
     - `grasp X` holds X from the end of its posture event (open -> grasp posture; the fingers have
       closed) until the next `release` begins to open the hand: the start of the release's
       posture event, or the first instant the finger joints leave the grasp posture, whichever is
       earlier (so a trajectory whose fingers open early is caught even if its events say otherwise);
     - allowed contacts (not failures, reported as such):
-      * the hand with the object it grasps, from the grasp task's start to the release task's end;
-        before its closing posture starts the hand may be no deeper in it than while closing
-        (+2 mm), after the opening posture ends no deeper than while opening (+2 mm);
+      * the hand with what it grasps, from the grasp task's start to the release task's end;
+        before its closing posture starts each hand part may be no deeper in it than while
+        closing (+2 mm), after the opening posture ends no deeper than while opening (+2 mm);
       * the held object with what it rested on, from the grasp to the end of the lift (a ptg11
         right after the grasp; else only during the grasp task);
       * the held object with its place target, from the ptg13's start to the release's end;
-      * the held object with the wiped surface, during the wipe (and the grasp and release
-        around it, where it rests on it).
+      * the held object with the wiped surface, from its grasp to its release.
     Everything else (the hand or an arm link on a table, a fixture, another object; the held object
-    on anything else) is a collision when deeper than 2 mm.
+    on anything else or on an arm link) is a collision when deeper than 2 mm.
     """
 
     def __init__(self, program: Program, traj: Trajectory, hand: Hand, sample_hand):
@@ -1418,7 +1416,7 @@ class Replay:
         t0 = time.monotonic()
         res = Result(name)
         tl, items = self.timeline, self.items
-        mk, md, dk, dd = self.mk, self.md, self.dk, self.dd
+        md, dd = self.md, self.dd
         T = self.traj.end + SETTLE
         for h in tl.holds:
             if h.end != math.inf:
@@ -1490,7 +1488,7 @@ class Replay:
                     else:
                         art0[obj] = (tool.copy(), float(dd.qpos[qa]))
                     if it.kind == "object":
-                        grasp_gap[obj] = self.gap(dk, md, dd, self.hand_geoms, self.item_geoms[obj], t)
+                        grasp_gap[obj] = self.gap(md, dd, self.hand_geoms, self.item_geoms[obj])
                     else:
                         grasp_gap[obj] = float(np.linalg.norm(tool[:3, 3] - handle_at(it, float(dd.qpos[qa]))))
                 if state == "held" and t >= h.end - 1e-9:
@@ -1579,11 +1577,13 @@ class Replay:
         drift = math.hypot(np.linalg.norm(rp) - np.linalg.norm(r0p), a - a0)
         return s0 + ang, drift
 
-    def gap(self, dk_unused, m, d, geoms_a, geoms_b, t):
+    @staticmethod
+    def gap(m, d, geoms_a, geoms_b):
+        """Smallest signed distance (m) between two sets of geoms (capped at 1 m)."""
         best = math.inf
         for ga in geoms_a:
             for gb in geoms_b:
-                best = min(best, mujoco.mj_geomDistance(m, d, ga, gb, 0.1, None))
+                best = min(best, mujoco.mj_geomDistance(m, d, ga, gb, 1.0, None))
         return best
 
     def unghost_clear(self, obj, candidates, ghosted):
@@ -1612,7 +1612,7 @@ class Replay:
         owner, n, last = self.place_target(h)
         if owner is None:
             return (None, math.inf, last)
-        return (owner, self.gap(None, self.md, d, self.item_geoms[h.object], self.target_geoms(owner), 0), last)
+        return (owner, self.gap(self.md, d, self.item_geoms[h.object], self.target_geoms(owner)), last)
 
     def target_geoms(self, owner):
         """Geoms that stand for a scene item in the dynamics (a surface: its plane)."""
@@ -1621,7 +1621,7 @@ class Replay:
         return planes or gs
 
     def surface_gap(self, obj, surface, d):
-        return self.gap(None, self.md, d, self.item_geoms[obj], self.target_geoms(surface_owner(surface, self.items)), 0)
+        return self.gap(self.md, d, self.item_geoms[obj], self.target_geoms(surface_owner(surface, self.items)))
 
     def initial_overlaps(self, d):
         """The scene must start physically possible: no two bodies of it inside each other (more than
@@ -1836,11 +1836,9 @@ class Replay:
 
     def judge_placed(self, res, h, initial, release_gap, wipe_track):
         obj = h.object
-        it = self.items[obj]
         owner, n, last = self.place_target(h)
         p, r = self.final_pose(obj)
-        _, _, _ = self.dyn[obj]
-        qa, da, _ = self.dyn[obj]
+        _, da, _ = self.dyn[obj]
         v = np.linalg.norm(self.dd.qvel[da:da + 3])
         w = np.linalg.norm(self.dd.qvel[da + 3:da + 6])
         r0 = quat_matrix(initial[obj][1])
@@ -1851,7 +1849,7 @@ class Replay:
             return
         expected = self.expected_position(h, last)
         err = float(np.linalg.norm(p - expected))
-        gap = self.gap(None, self.md, self.dd, self.item_geoms[obj], self.target_geoms(owner), 0)
+        gap = self.gap(self.md, self.dd, self.item_geoms[obj], self.target_geoms(owner))
         rel_owner, rel_gap, _ = release_gap.get(obj, (None, math.inf, None))
         line = (f"{obj} -> {owner}: ends {err * 1000:.1f} mm from its target {fmt_vec(expected)}, "
                 f"gap {gap * 1000:.1f} mm, tilt {math.degrees(tilt):.1f} deg, speed {v * 1000:.1f} mm/s; "
