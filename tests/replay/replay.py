@@ -1247,6 +1247,7 @@ class Result:
     collisions: dict = field(default_factory=dict)   # (a, b, task) -> PairRecord (disallowed, deepest)
     allowed: dict = field(default_factory=dict)      # (a, b, task) -> PairRecord (allowed, deepest)
     objects: list = field(default_factory=list)      # strings
+    metrics: dict = field(default_factory=dict)      # "cup.place_error" -> m, "drawer.opening" -> m or rad, ...
     seconds: float = 0.0
 
     @property
@@ -1811,6 +1812,7 @@ class Replay:
             p, r = self.final_pose(name)
             moved = float(np.linalg.norm(p - p0))
             tilt = math.acos(max(-1.0, min(1.0, float(quat_matrix(q0)[:, 2] @ r[:, 2]))))
+            res.metrics.update({f"{name}.moved": moved, f"{name}.tilt": tilt})
             line = f"{name} (not handled): moved {moved * 1000:.1f} mm, tilted {math.degrees(tilt):.1f} deg"
             res.objects.append(line)
             if moved > MOVE_TOL or tilt > TILT_TOL:
@@ -1851,6 +1853,8 @@ class Replay:
         err = float(np.linalg.norm(p - expected))
         gap = self.gap(self.md, self.dd, self.item_geoms[obj], self.target_geoms(owner))
         rel_owner, rel_gap, _ = release_gap.get(obj, (None, math.inf, None))
+        res.metrics.update({f"{obj}.place_error": err, f"{obj}.gap": gap, f"{obj}.tilt": tilt,
+                            f"{obj}.speed": float(v), f"{obj}.release_gap": rel_gap})
         line = (f"{obj} -> {owner}: ends {err * 1000:.1f} mm from its target {fmt_vec(expected)}, "
                 f"gap {gap * 1000:.1f} mm, tilt {math.degrees(tilt):.1f} deg, speed {v * 1000:.1f} mm/s; "
                 f"released {rel_gap * 1000:.1f} mm above it")
@@ -1920,6 +1924,7 @@ class Replay:
         lo, hi = (0.0, it.travel) if it.kind == "drawer" else (it.lower, it.upper)
         s_min = min((s for _, _, s in rows), default=final)
         s_max = max((s for _, _, s in rows), default=final)
+        res.metrics.update({f"{it.name}.opening": final, f"{it.name}.commanded": expected, f"{it.name}.drift": drift})
         res.objects.append(f"{it.name}: opening ends {conv(final):.1f} {unit} (commanded {conv(expected):.1f} {unit}), "
                            f"the hand leaves its {'rails' if it.kind == 'drawer' else 'arc'} by at most {drift * 1000:.1f} mm")
         if abs(final - expected) * scale > PLACE_TOL:
@@ -2038,18 +2043,25 @@ def report(res: Result, verbose=False, out=sys.stdout):
     out.flush()
 
 
-def table(results, out=sys.stdout, per_case=4):
-    """A markdown table of the findings: per case, its deepest collisions (pair, depth, time, task)."""
-    print("| case | verdict | deepest collisions (> 2 mm): part / scene body, depth, time, task | other failures |", file=out)
+def table(results, out=sys.stdout):
+    """A markdown table of the findings: per case, per scene body and task, the deepest collision
+    (part, depth, time) and the other parts in it too."""
+    print("| case | verdict | collisions > 2 mm: scene body, task: deepest part, depth, time (other parts) | other failures |",
+          file=out)
     print("|---|---|---|---|", file=out)
     for res in results:
-        worst = [(k, r) for k, r in sorted(res.collisions.items(), key=lambda kv: -kv[1].depth)
-                 if r.depth > PENETRATION_TOL]
-        cells = [f"{a} / {b}: {r.depth * 1000:.1f} mm at {r.time:.2f} s ({r.where})" for (a, b, _), r in worst[:per_case]]
-        if len(worst) > per_case:
-            cells.append(f"... {len(worst) - per_case} more")
+        groups = {}
+        for (a, b, task), r in res.collisions.items():
+            if r.depth > PENETRATION_TOL:
+                groups.setdefault((b, task), []).append((r.depth, a, r))
+        rows = []
+        for (b, task), hits in sorted(groups.items(), key=lambda kv: -max(h[0] for h in kv[1])):
+            hits.sort(key=lambda h: -h[0])
+            d, a, r = hits[0]
+            others = f" (+{len(hits) - 1} more parts)" if len(hits) > 1 else ""
+            rows.append(f"{b}, {r.where}: {a} {d * 1000:.1f} mm at {r.time:.2f} s{others}")
         other = [f for f in res.failures if " mm into " not in f]
-        print(f"| {res.name} | {'PASS' if res.ok else 'FAIL'} | {'<br>'.join(cells) or '-'} | "
+        print(f"| {res.name} | {'PASS' if res.ok else 'FAIL'} | {'<br>'.join(rows) or '-'} | "
               f"{'<br>'.join(other) or '-'} |", file=out)
 
 

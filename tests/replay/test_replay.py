@@ -288,21 +288,27 @@ class CleanTrajectoryTests(unittest.TestCase):
     """The replay's object machinery (weld, release, settle) on unedited trajectories."""
 
     def test_place_on_plate_places_the_box_and_leaves_the_plate(self):
-        res = run("place_on_plate", "fetch")
-        self.assertFalse([f for f in res.failures if "box" in f or "plate" in f], res.failures)
-        self.assertTrue(any(o.startswith("box -> plate: ends 0.") for o in res.objects), res.objects)
+        for robot in ("fetch", "nextage"):
+            res = run("place_on_plate", robot)
+            self.assertFalse([f for f in res.failures if "box" in f or "plate" in f], res.failures)
+            self.assertLess(res.metrics["box.place_error"], 0.005)
+            self.assertLess(res.metrics["box.release_gap"], 0.001)
+            self.assertLess(res.metrics["plate.moved"], 0.001)
 
     def test_shelf_places_the_cup_on_the_board(self):
         for robot in ("fetch", "nextage"):
             res = run("shelf", robot)
             self.assertFalse([f for f in res.failures if f.startswith("cup")], res.failures)
-            self.assertTrue(any(o.startswith("cup -> shelf: ends 0.") for o in res.objects), res.objects)
+            self.assertLess(res.metrics["cup.place_error"], 0.005)
+            self.assertLess(abs(res.metrics["cup.gap"]), 0.001)
 
     def test_drawer_and_door_follow_the_hand(self):
         res = run("drawer", "fetch")
-        self.assertTrue(any("opening ends 100.0 mm (commanded 100.0 mm)" in o for o in res.objects), res.objects)
+        self.assertAlmostEqual(res.metrics["drawer.commanded"], 0.10)
+        self.assertAlmostEqual(res.metrics["drawer.opening"], 0.10, delta=0.003)
         res = run("door", "nextage")
-        self.assertTrue(any("opening ends 45.0 deg (commanded 45.0 deg)" in o for o in res.objects), res.objects)
+        self.assertAlmostEqual(res.metrics["door.commanded"], math.radians(45))
+        self.assertAlmostEqual(res.metrics["door.opening"], math.radians(45), delta=math.radians(1))
 
 
 @needs_mujoco
@@ -328,7 +334,10 @@ class PlantedFaultTests(unittest.TestCase):
         doc = compiled("shelf", "fetch")
         bad = plant_early_release(doc, segment_start(doc, "ptg12", last=True))
         res = run("shelf", "fetch", bad)
-        self.assertCaught(res, "cup is released", "cup ends")
+        self.assertCaught(res, "cup is released")
+        # dropped from 5 cm while moving: it lands off its target, or tipped, or not at rest
+        landing = [f for f in res.failures if f.startswith(("cup ends", "cup does not end", "cup is not at rest"))]
+        self.assertTrue(landing, res.failures)
 
     def test_release_moved_only_in_hand_postures_is_caught(self):
         doc = compiled("place_on_plate", "fetch")
