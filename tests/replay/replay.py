@@ -896,6 +896,8 @@ class ModelBuilder:
     def heavy(body):
         # The robot is driven kinematically: heavy links with big armature barely move in one step
         # under contact forces, and their state is overwritten from the trajectory every step.
+        # Gravity-compensated, so that within a step they do not sag onto what the hand touches.
+        body.set("gravcomp", "1")
         ET.SubElement(body, "inertial", pos="0 0 0", mass="50", diaginertia="5 5 5")
 
     def robot_link(self, parent_el, link, pose):
