@@ -70,6 +70,7 @@ JOINT_DRIFT = 0.01           # m: how far the hand may leave a drawer's rails or
 GRASP_REACH = 0.002          # m: at the grasp, the hand's geometry must come this close to the object
 HANDLE_REACH = 0.01          # m: at the grasp of a drawer or door, the tool frame this close to its handle
 POSTURE_TOL = 0.02           # rad (or m): finger joints "at" a posture
+PRESS_TOL = 0.005            # m: how deep a held object may press into its support, target or wiped surface
 CUT_HALF = 5.0               # m: half-size of the box that stands for a cut surface
 
 
@@ -1725,6 +1726,9 @@ class Replay:
                 label = f"held object {a.owner}"
                 allowed = tl.held_contact_allowed(held, b.owner, t, self.items)
                 b_label = b.label
+                if allowed and depth > PRESS_TOL:
+                    allowed = False
+                    b_label = f"{b.label} (pressed deeper than the {PRESS_TOL * 1000:.0f} mm a meant contact may)"
             else:
                 label = a.label
                 allowed = False

@@ -368,6 +368,16 @@ class PlantedFaultTests(unittest.TestCase):
                       extra_scene="planted = object box(4 cm, 4 cm, 10 cm) at (0.07, 0.01, 0.235) on shelf;")
             self.assertCaught(res, "planted was knocked", "first touched by hand", "stg12/through")
 
+    def test_a_place_pressing_into_its_target_is_caught(self):
+        """The held object may touch its place target (a meant contact), not be driven into it: the
+        replay's plate 1 cm taller than the compiled one, so the place lands 1 cm into it."""
+        text = (REPO / "examples" / "place_on_plate.lfo").read_text().replace(
+            "cylinder(r 8 cm, h 1.5 cm) at (0.05, 0.1, 0.0075)", "cylinder(r 8 cm, h 2.5 cm) at (0.05, 0.1, 0.0125)")
+        self.assertIn("h 2.5 cm", text)
+        doc = compiled("place_on_plate", "fetch")
+        res = R.replay(doc, text, REPO / "robots" / "fetch", "place_on_plate/fetch, plate 1 cm higher")
+        self.assertCaught(res, "held object box is", "into object plate (pressed deeper than the 5 mm")
+
     def test_held_object_against_an_arm_link_is_caught(self):
         """The held object is checked against the arm's links (not the hand that holds it): put the
         held cup, mid-carry, onto the forearm and look at what one check step records."""
