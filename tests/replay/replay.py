@@ -38,6 +38,9 @@ from pathlib import Path
 
 import numpy as np
 
+import reference_hands
+from reference_hands import ReferenceMissing
+
 try:
     import tomllib
 except ImportError:  # Python < 3.11
@@ -638,6 +641,11 @@ def load_urdf(path):
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as e:
         raise ReplayError(f"{path}: {e}") from None
+    return urdf_from_xml(root, path)
+
+
+def urdf_from_xml(root, path):
+    """The URDF `<robot>` element `root`; `path` names where it came from, for messages."""
     links, joints, children, parent = {}, {}, {}, {}
     for l in root.findall("link"):
         cols = []
@@ -749,7 +757,7 @@ def load_hand(path):
     art_path = HERE / "hands" / f"{data['name']}.toml"
     if art_path.exists() and HAND_MODEL == "articulated":
         art = tomllib.loads(art_path.read_text())
-        art["urdf"] = load_urdf(art_path.parent / art["fingers"])
+        art["urdf"] = load_fingers(art_path, art["fingers"])
         if art["attach"] != "mount" and art["attach"] not in frames:
             raise ReplayError(f"{art_path}: attach frame {art['attach']} is not a frame of {path}")
         if art["urdf"].root != art["attach"]:
@@ -785,6 +793,24 @@ def load_hand(path):
     index = [1 + next(k for k, c in enumerate(cols) if c[2] is raw) for _, _, raw in cols_out]
     return Hand(path, data["name"], tool, frames, joints, order, data.get("posture", {}),
                 data.get("grasp", {}), [(f, c) for f, c, _ in cols_out], art, index)
+
+
+def load_fingers(art_path, fingers):
+    """The articulated fingers: a URDF beside the articulation file (`fingers = "x.urdf"`, only for
+    the project's own hands), or derived at run time from an upstream file in the reference folder
+    (`fingers = { derived = NAME }`, reference_hands.py: upstream files are never copied here)."""
+    if isinstance(fingers, str):
+        return load_urdf(art_path.parent / fingers)
+    name = fingers.get("derived") if isinstance(fingers, dict) else None
+    if name not in reference_hands.DERIVED_FINGERS:
+        raise ReplayError(f"{art_path}: `fingers` is a URDF file name or {{ derived = NAME }} with NAME one of "
+                          f"{sorted(reference_hands.DERIVED_FINGERS)}, not {fingers!r}")
+    derive, _ = reference_hands.DERIVED_FINGERS[name]
+    try:
+        root = derive()
+    except reference_hands.UpstreamMismatch as e:
+        raise ReplayError(f"{art_path}: {e}") from None
+    return urdf_from_xml(root, root.get("name"))
 
 
 @dataclass
@@ -2075,6 +2101,12 @@ def table(results, out=sys.stdout):
               f"{'<br>'.join(other) or '-'} |", file=out)
 
 
+# Exit statuses: 0 every case passes, 1 some case fails, 2 usage, 3 the replay cannot run on this
+# machine (mujoco is not importable, or the upstream reference files are absent): the Rust wrapper
+# skips on 3, or fails when CI is set.
+EXIT_CANNOT_RUN = 3
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--lfoc", help="the lfoc binary: compile every examples/*.lfo on every bundled robot")
@@ -2086,14 +2118,18 @@ def main(argv=None):
     ap.add_argument("--extra-scene", default="", help="more scene items for the replay only (planted obstacles)")
     ap.add_argument("--hand-model", choices=["articulated", "envelope"], default="articulated",
                     help="articulated fingers (default) or the hand file's static open-posture envelope")
+    ap.add_argument("--reference", metavar="DIR",
+                    help=f"the upstream reference folder, holding robots/ (default: ${reference_hands.REFERENCE_ENV}, "
+                         f"else {reference_hands.DEFAULT_REFERENCE})")
     ap.add_argument("-v", "--verbose", action="store_true")
     ap.add_argument("--table", action="store_true", help="also print a markdown table of the findings")
     args = ap.parse_args(argv)
     global HAND_MODEL
     HAND_MODEL = args.hand_model
+    reference_hands.set_reference(args.reference)
     if mujoco is None:
         print(f"replay: cannot import mujoco ({MUJOCO_IMPORT_ERROR}); pip install mujoco", file=sys.stderr)
-        return 3
+        return EXIT_CANNOT_RUN
     cases = []
     if args.trajectory:
         if not (args.program and args.target):
@@ -2112,6 +2148,16 @@ def main(argv=None):
     if not cases:
         print("replay: no case matches --only", file=sys.stderr)
         return 2
+    try:
+        # before compiling anything: a target whose hand needs the upstream reference, absent here
+        for robot_dir in sorted({str(c[3]) for c in cases}):
+            try:
+                load_target(robot_dir)
+            except ReplayError:
+                pass  # reported by its cases
+    except ReferenceMissing as e:
+        print(f"replay: cannot run here: {e}", file=sys.stderr)
+        return EXIT_CANNOT_RUN
     passed = failed = 0
     results = []
     t0 = time.monotonic()

@@ -11,20 +11,24 @@ Run:  LFOC=path/to/lfoc python3 -m unittest tests/replay/test_replay.py -v
 """
 
 import copy
+import contextlib
+import io
 import json
 import math
 import os
 import sys
+import tempfile
 import unittest
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import reference_hands as H  # noqa: E402
 import replay as R  # noqa: E402
 
 REPO = R.REPO
-SHARED = REPO.parent / "shared" / "reference" / "robots" / "fk_oracles.json"
 
 
 def lfoc_binary():
@@ -202,10 +206,8 @@ class InterpolationTests(unittest.TestCase):
 @needs_mujoco
 class ModelTests(unittest.TestCase):
     def test_forward_kinematics_matches_the_reference_oracles(self):
-        if not SHARED.exists():
-            self.skipTest(f"{SHARED} not present")
         import mujoco
-        oracle = json.loads(SHARED.read_text())
+        oracle = json.loads(H.reference_file("robots/fk_oracles.json", "The FK oracles").read_text())
         prog = R.parse_program("scene { table = surface plane +z 0 m; }")
         for robot in ("fetch", "nextage"):
             tg = R.load_target(REPO / "robots" / robot)
@@ -277,6 +279,66 @@ class ModelTests(unittest.TestCase):
         # the stand box (WAIST, centre x -0.1829, half 0.2937 x 0.2939), its corner along `toward`
         corner = np.array([-0.525 - 0.1829, 0.12, 0]) @ toward + 0.2937 * toward[0] + 0.2939 * -toward[1]
         self.assertAlmostEqual(front, corner, places=6)
+
+
+class ReferenceHandTests(unittest.TestCase):
+    """The Shadow Lite's fingers come from the upstream URDF at run time, changed as documented in
+    reference_hands.py, and nothing else."""
+
+    def test_the_fingers_are_upstream_with_the_documented_changes(self):
+        u = R.load_hand(REPO / "stdlib" / "hands" / "shadow_lite.toml").articulation["urdf"]
+        up = ET.parse(H.reference_file(H.SHADOW_LITE_SOURCE, "upstream")).getroot()
+        self.assertEqual(u.root, "rh_palm")
+        self.assertEqual(u.links["rh_palm"], [], "the palm's shapes are the hand file's")
+        for j in up.findall("joint"):          # every joint below the palm, as upstream writes it
+            if j.get("name") not in u.joints:
+                continue
+            o = j.find("origin")
+            want = R.transform([float(v) for v in o.get("xyz").split()], R.rpy_matrix(*map(float, o.get("rpy").split())))
+            np.testing.assert_array_equal(u.joints[j.get("name")].origin, want, j.get("name"))
+        self.assertEqual(sorted(n for n, j in u.joints.items() if j.kind != "fixed"),
+                         sorted(R.load_hand(REPO / "stdlib" / "hands" / "shadow_lite.toml").joints))
+        self.assertNotIn("rh_fftip", u.links)      # frames without geometry are left out
+        self.assertNotIn("rh_forearm", u.links)
+        shapes = {l: [(c.kind, c.size, round(c.origin[2, 3], 6)) for c in cs] for l, cs in u.links.items()}
+        for f in ("ff", "mf", "rf"):
+            self.assertEqual(shapes[f"rh_{f}distal"], [("capsule", (0.009, 0.019), 0.0155)])   # z 0.006..0.025
+            self.assertEqual(shapes[f"rh_{f}middle"], [("capsule", (0.007, 0.025), 0.0125)])   # cylinder + 2 spheres
+            self.assertEqual(shapes[f"rh_{f}proximal"], [("cylinder", (0.007, 0.04), 0.025)])
+        self.assertEqual(shapes["rh_thdistal"], [("capsule", (0.011, 0.02), 0.017)])          # z 0.007..0.027
+        self.assertEqual([k for k, _, _ in shapes["rh_thmiddle"]], ["cylinder", "sphere", "cylinder"])
+
+    def test_an_undocumented_mesh_is_an_error(self):
+        up = ET.parse(H.reference_file(H.SHADOW_LITE_SOURCE, "upstream"))
+        col = [l for l in up.getroot().findall("link") if l.get("name") == "rh_ffproximal"][0].find("collision")
+        geom = col.find("geometry")
+        geom.remove(geom[0])
+        ET.SubElement(geom, "mesh", filename="package://sr_description/meshes/f_proximal.dae", scale="0.001 0.001 0.001")
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / H.SHADOW_LITE_SOURCE
+            path.parent.mkdir(parents=True)
+            up.write(path)
+            H.set_reference(tmp)
+            try:
+                with self.assertRaises(R.ReplayError) as cm:
+                    R.load_hand(REPO / "stdlib" / "hands" / "shadow_lite.toml")
+            finally:
+                H.set_reference(None)
+        self.assertIn("link rh_ffproximal: collision mesh package://sr_description/meshes/f_proximal.dae has no "
+                      "documented primitive", str(cm.exception))
+
+    @unittest.skipIf(R.mujoco is None, "mujoco not importable")
+    def test_without_the_reference_the_replay_stops_with_exit_3(self):
+        err = io.StringIO()
+        with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stderr(err):
+            try:
+                code = R.main(["--lfoc", "/nonexistent/lfoc", "--only", "shelf/fetch", "--reference", tmp])
+            finally:
+                H.set_reference(None)
+        self.assertEqual(code, 3)
+        self.assertIn("cannot run here: The Shadow Hand Lite's finger kinematics is read from the upstream "
+                      "reference", err.getvalue())
+        self.assertIn("LFOC_REFERENCE=DIR or --reference DIR", err.getvalue())
 
 
 def Replay_xform(d, body):
@@ -414,4 +476,9 @@ class PlantedFaultTests(unittest.TestCase):
 
 
 if __name__ == "__main__":
+    try:
+        R.load_hand(REPO / "stdlib" / "hands" / "shadow_lite.toml")
+    except H.ReferenceMissing as e:
+        print(f"test_replay: cannot run here: {e}", file=sys.stderr)
+        sys.exit(R.EXIT_CANNOT_RUN)
     unittest.main()

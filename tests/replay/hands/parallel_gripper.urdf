@@ -1,9 +1,11 @@
 <?xml version="1.0"?>
 <!--
-  The jaws of stdlib/hands/parallel_gripper.toml, articulated for the physics replay only
-  (tests/replay/README.md). The hand file places each finger box at its open position
-  (y = +-0.05 in the mount frame, jaw opening 0.045 from the centre line): here each box rides its
-  jaw joint, y = +-(0.005 + q). The root is the hand's mount frame.
+  Derived from the project's own hand file, stdlib/hands/parallel_gripper.toml (lfoc's own design
+  values, no upstream source: it is project data like the hand file, not a copy of a vendor file).
+  Its jaws, articulated for the physics replay only (tests/replay/README.md); the compiler never
+  reads this file. The hand file places each finger box at its open position (y = +-0.05 in the
+  mount frame, jaw opening 0.045 from the centre line): here each box rides its jaw joint,
+  y = +-(0.005 + q), with the hand file's joint names and limits. The root is the hand's mount frame.
 -->
 <robot name="parallel_gripper_jaws">
   <link name="mount"/>
