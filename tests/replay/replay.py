@@ -4,7 +4,8 @@
 It shares no code with the compiler. It reads only
   - the compiled `lfoc.trajectory/1` JSON,
   - the target: robots/<name>/manifest.toml and its URDF, the hand file (stdlib/hands/<hand>.toml)
-    and, to move the fingers, tests/replay/hands/<hand>.{toml,urdf},
+    and, to move the fingers, tests/replay/hands/<hand>.toml with the fingers' URDF (the Shadow
+    Lite's is the upstream file in ../shared/reference, changed by reference_hands.py),
   - the program text: its `scene { }` block (parsed here) and its task list (for object names,
     place targets, via points, slide and turn amounts).
 
@@ -18,7 +19,7 @@ and checks, for one case,
      and at rest, and nothing else may have moved more than 1 cm or tipped;
   3. drawers and doors follow the hand along their joint and end at the commanded opening.
 
-Usage: python3 tests/replay/replay.py --lfoc BIN [--only NAME] [--robots fetch,nextage] [-v]
+Usage: python3 tests/replay/replay.py --lfoc BIN [--only NAME] [--robots fetch,nextage] [-v] [--json FILE]
        python3 tests/replay/replay.py --trajectory OUT.json --program X.lfo --target robots/fetch
 """
 
@@ -1282,10 +1283,21 @@ class Result:
     objects: list = field(default_factory=list)      # strings
     metrics: dict = field(default_factory=dict)      # "cup.place_error" -> m, "drawer.opening" -> m or rad, ...
     seconds: float = 0.0
+    replayed: bool = True                            # False: the case could not be replayed (see failures)
+    object_checks: dict = field(default_factory=dict)    # scene item -> its lines of `objects`
+    object_failures: dict = field(default_factory=dict)  # scene item -> its failures (also in `failures`)
 
     @property
     def ok(self):
         return not self.failures
+
+    def object_check(self, name, line):
+        self.objects.append(line)
+        self.object_checks.setdefault(name, []).append(line)
+
+    def object_failure(self, name, text):
+        self.failures.append(text)
+        self.object_failures.setdefault(name, []).append(text)
 
 
 class Replay:
@@ -1826,15 +1838,15 @@ class Replay:
             if it.kind == "object" and self.t.hand.articulation is None:
                 res.notes.append(f"{obj}: fingers not articulated, the grasp's contact is not checked")
             elif it.kind == "object" and gg > GRASP_REACH:
-                res.failures.append(f"{obj}: at the grasp ({h.start:.3f} s) the closed hand is {gg * 1000:.1f} mm "
+                res.object_failure(obj, f"{obj}: at the grasp ({h.start:.3f} s) the closed hand is {gg * 1000:.1f} mm "
                                     "from it: it closes on nothing")
             elif it.kind != "object" and gg > HANDLE_REACH:
-                res.failures.append(f"{obj}: at the grasp ({h.start:.3f} s) the tool frame is {gg * 1000:.1f} mm "
+                res.object_failure(obj, f"{obj}: at the grasp ({h.start:.3f} s) the tool frame is {gg * 1000:.1f} mm "
                                     "from the handle: it closes on nothing")
             elif it.kind != "object":
                 res.notes.append(f"{obj}: the tool frame is {gg * 1000:.1f} mm from the handle at the grasp")
             if h.release is None:
-                res.failures.append(f"{obj} is still held at the end (no release)")
+                res.object_failure(obj, f"{obj} is still held at the end (no release)")
                 continue
             res.notes.append(f"{obj}: held {h.start:.3f}..{h.end:.3f} s (until {h.how_end})")
             handled.add(obj)
@@ -1850,18 +1862,18 @@ class Replay:
             tilt = math.acos(max(-1.0, min(1.0, float(quat_matrix(q0)[:, 2] @ r[:, 2]))))
             res.metrics.update({f"{name}.moved": moved, f"{name}.tilt": tilt})
             line = f"{name} (not handled): moved {moved * 1000:.1f} mm, tilted {math.degrees(tilt):.1f} deg"
-            res.objects.append(line)
+            res.object_check(name, line)
             if moved > MOVE_TOL or tilt > TILT_TOL:
-                res.failures.append(f"{name} was knocked: moved {moved * 1000:.1f} mm, tilted {math.degrees(tilt):.1f} deg"
+                res.object_failure(name, f"{name} was knocked: moved {moved * 1000:.1f} mm, tilted {math.degrees(tilt):.1f} deg"
                                     + self.touched_by(res, f"object {name}"))
         for it in items.values():
             if it.kind in ("drawer", "door") and it.name not in handled:
                 qa = self.dyn[it.name][0]
                 moved = abs(float(dd.qpos[qa]) - it.open)
                 scale = 1.0 if it.kind == "drawer" else handle_radius(it)
-                res.objects.append(f"{it.name} (not handled): moved {moved * scale * 1000:.1f} mm")
+                res.object_check(it.name, f"{it.name} (not handled): moved {moved * scale * 1000:.1f} mm")
                 if moved * scale > MOVE_TOL:
-                    res.failures.append(f"{it.name} was moved {moved * scale * 1000:.1f} mm"
+                    res.object_failure(it.name, f"{it.name} was moved {moved * scale * 1000:.1f} mm"
                                         + self.touched_by(res, f"{it.kind} {it.name}"))
 
     @staticmethod
@@ -1882,7 +1894,7 @@ class Replay:
         r0 = quat_matrix(initial[obj][1])
         tilt = math.acos(max(-1.0, min(1.0, float(r0[:, 2] @ r[:, 2]))))
         if owner is None:
-            res.failures.append(f"{obj} is released after `{last.keyword if last else 'nothing'}`, not after a place or wipe: "
+            res.object_failure(obj, f"{obj} is released after `{last.keyword if last else 'nothing'}`, not after a place or wipe: "
                                 "it is dropped")
             return
         expected = self.expected_position(h, last)
@@ -1894,33 +1906,33 @@ class Replay:
         line = (f"{obj} -> {owner}: ends {err * 1000:.1f} mm from its target {fmt_vec(expected)}, "
                 f"gap {gap * 1000:.1f} mm, tilt {math.degrees(tilt):.1f} deg, speed {v * 1000:.1f} mm/s; "
                 f"released {rel_gap * 1000:.1f} mm above it")
-        res.objects.append(line)
+        res.object_check(obj, line)
         if rel_gap > SUPPORT_GAP:
-            res.failures.append(f"{obj} is released {rel_gap * 1000:.1f} mm above {owner} at {h.end:.3f} s "
+            res.object_failure(obj, f"{obj} is released {rel_gap * 1000:.1f} mm above {owner} at {h.end:.3f} s "
                                 f"({self.timeline.where(h.end)}): not yet placed")
         if err > PLACE_TOL:
-            res.failures.append(f"{obj} ends {err * 1000:.1f} mm from its target on {owner} (at {fmt_vec(p)}, "
+            res.object_failure(obj, f"{obj} ends {err * 1000:.1f} mm from its target on {owner} (at {fmt_vec(p)}, "
                                 f"target {fmt_vec(expected)})")
         if gap > SUPPORT_GAP:
-            res.failures.append(f"{obj} does not end on {owner} (gap {gap * 1000:.1f} mm)")
+            res.object_failure(obj, f"{obj} does not end on {owner} (gap {gap * 1000:.1f} mm)")
         if tilt > TILT_TOL:
-            res.failures.append(f"{obj} ends tilted {math.degrees(tilt):.1f} deg")
+            res.object_failure(obj, f"{obj} ends tilted {math.degrees(tilt):.1f} deg")
         if v > REST_SPEED or w > REST_SPIN:
-            res.failures.append(f"{obj} is not at rest at the end ({v * 1000:.1f} mm/s, {w:.2f} rad/s)")
+            res.object_failure(obj, f"{obj} is not at rest at the end ({v * 1000:.1f} mm/s, {w:.2f} rad/s)")
         if last.kind == "wipe":
             rows = wipe_track.get(obj, [])
             if not rows:
-                res.failures.append(f"{obj}: the wipe happened while it was not held")
+                res.object_failure(obj, f"{obj}: the wipe happened while it was not held")
                 return
             lift = max(g for _, _, g in rows)
             if lift > SUPPORT_GAP:
                 t_l = max(rows, key=lambda r_: r_[2])[0]
-                res.failures.append(f"{obj} leaves {owner} by {lift * 1000:.1f} mm during the wipe at {t_l:.3f} s")
+                res.object_failure(obj, f"{obj} leaves {owner} by {lift * 1000:.1f} mm during the wipe at {t_l:.3f} s")
             for k, pt in enumerate(last.points):
                 dmin = min(float(np.linalg.norm(c - pt)) for _, c, _ in rows)
                 if dmin > PLACE_TOL:
-                    res.failures.append(f"{obj}: the wipe passes {dmin * 1000:.1f} mm from via point {k} {fmt_vec(pt)}")
-            res.objects.append(f"{obj}: wipe keeps contact (largest gap {lift * 1000:.1f} mm)")
+                    res.object_failure(obj, f"{obj}: the wipe passes {dmin * 1000:.1f} mm from via point {k} {fmt_vec(pt)}")
+            res.object_check(obj, f"{obj}: wipe keeps contact (largest gap {lift * 1000:.1f} mm)")
 
     def expected_position(self, h, last):
         """The held object's programmed centre after its last task before the release: the scene
@@ -1951,7 +1963,7 @@ class Replay:
             elif it.kind == "door" and task.kind == "ptg5":
                 expected += task.angle * float(task.direction @ u)
             else:
-                res.failures.append(f"{it.name}: task {task.index} `{task.keyword}` while holding a {it.kind}")
+                res.object_failure(it.name, f"{it.name}: task {task.index} `{task.keyword}` while holding a {it.kind}")
         final = float(self.dd.qpos[qa])
         scale = 1.0 if it.kind == "drawer" else handle_radius(it)
         unit = "mm" if it.kind == "drawer" else "deg"
@@ -1961,16 +1973,16 @@ class Replay:
         s_min = min((s for _, _, s in rows), default=final)
         s_max = max((s for _, _, s in rows), default=final)
         res.metrics.update({f"{it.name}.opening": final, f"{it.name}.commanded": expected, f"{it.name}.drift": drift})
-        res.objects.append(f"{it.name}: opening ends {conv(final):.1f} {unit} (commanded {conv(expected):.1f} {unit}), "
+        res.object_check(it.name, f"{it.name}: opening ends {conv(final):.1f} {unit} (commanded {conv(expected):.1f} {unit}), "
                            f"the hand leaves its {'rails' if it.kind == 'drawer' else 'arc'} by at most {drift * 1000:.1f} mm")
         if abs(final - expected) * scale > PLACE_TOL:
-            res.failures.append(f"{it.name} ends at {conv(final):.1f} {unit}, commanded {conv(expected):.1f} {unit}")
+            res.object_failure(it.name, f"{it.name} ends at {conv(final):.1f} {unit}, commanded {conv(expected):.1f} {unit}")
         if drift > JOINT_DRIFT:
             t_d = max(rows, key=lambda r_: r_[1])[0]
-            res.failures.append(f"the hand leaves {it.name}'s {'rails' if it.kind == 'drawer' else 'arc'} by "
+            res.object_failure(it.name, f"the hand leaves {it.name}'s {'rails' if it.kind == 'drawer' else 'arc'} by "
                                 f"{drift * 1000:.1f} mm at {t_d:.3f} s: it would jam or let go")
         if (lo - s_min) * scale > PLACE_TOL or (s_max - hi) * scale > PLACE_TOL:
-            res.failures.append(f"{it.name} is driven outside its range [{conv(lo):.1f}, {conv(hi):.1f}] {unit} "
+            res.object_failure(it.name, f"{it.name} is driven outside its range [{conv(lo):.1f}, {conv(hi):.1f}] {unit} "
                                 f"(reaches {conv(s_min):.1f}..{conv(s_max):.1f})")
 
 
@@ -2101,6 +2113,41 @@ def table(results, out=sys.stdout):
               f"{'<br>'.join(other) or '-'} |", file=out)
 
 
+def _num(x, digits):
+    """A JSON number at fixed precision; a non-finite value (an unmeasured gap) is null."""
+    return round(float(x), digits) if math.isfinite(x) else None
+
+
+def _penetration(key, r):
+    (part, body, _), _ = key, r
+    return {"part": part, "body": body, "depth_mm": _num(r.depth * 1000, 2), "time_s": _num(r.time, 3),
+            "task": r.where}
+
+
+def case_record(res: Result, example, robot):
+    """One case of `--json`: the verdict, the deepest penetration of a part that may not touch what
+    it touches (any depth; `null` when nothing did), every such contact deeper than the tolerance,
+    the object checks and every failure. Deterministic: no timings, fixed precision, sorted."""
+    worst = sorted(res.collisions.items(), key=lambda kv: (-kv[1].depth, kv[0][0], kv[0][1], kv[1].time))
+    names = sorted(set(res.object_checks) | set(res.object_failures) | {k.split(".", 1)[0] for k in res.metrics})
+    objects = [{"object": n, "pass": not res.object_failures.get(n),
+                "metrics": {k.split(".", 1)[1]: _num(v, 6) for k, v in sorted(res.metrics.items())
+                            if k.split(".", 1)[0] == n},
+                "checks": res.object_checks.get(n, []), "failures": res.object_failures.get(n, [])}
+               for n in names]
+    return {"case": res.name, "example": example, "robot": robot, "pass": res.ok, "replayed": res.replayed,
+            "deepest": _penetration(*worst[0]) if worst else None,
+            "collisions": [_penetration(k, r) for k, r in worst if r.depth > PENETRATION_TOL],
+            "objects": objects, "failures": res.failures}
+
+
+def write_json(path, records):
+    doc = {"format": "lfoc.replay/1", "penetration_tol_mm": PENETRATION_TOL * 1000,
+           "passed": sum(r["pass"] for r in records), "failed": sum(not r["pass"] for r in records),
+           "cases": records}
+    Path(path).write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
+
+
 # Exit statuses: 0 every case passes, 1 some case fails, 2 usage, 3 the replay cannot run on this
 # machine (mujoco is not importable, or the upstream reference files are absent): the Rust wrapper
 # skips on 3, or fails when CI is set.
@@ -2121,6 +2168,7 @@ def main(argv=None):
     ap.add_argument("--reference", metavar="DIR",
                     help=f"the upstream reference folder, holding robots/ (default: ${reference_hands.REFERENCE_ENV}, "
                          f"else {reference_hands.DEFAULT_REFERENCE})")
+    ap.add_argument("--json", metavar="FILE", help="also write the results as JSON (format lfoc.replay/1)")
     ap.add_argument("-v", "--verbose", action="store_true")
     ap.add_argument("--table", action="store_true", help="also print a markdown table of the findings")
     args = ap.parse_args(argv)
@@ -2134,7 +2182,7 @@ def main(argv=None):
     if args.trajectory:
         if not (args.program and args.target):
             ap.error("--trajectory needs --program and --target")
-        cases.append((Path(args.program).stem + "/" + Path(args.target).name,
+        cases.append((Path(args.program).stem, Path(args.target).name,
                       lambda: json.loads(Path(args.trajectory).read_text()), Path(args.program), Path(args.target)))
     elif args.lfoc:
         for ex in sorted((REPO / "examples").glob("*.lfo")):
@@ -2142,7 +2190,8 @@ def main(argv=None):
                 name = f"{ex.stem}/{robot}"
                 if args.only and not any(o in (ex.stem, name) for o in args.only):
                     continue
-                cases.append((name, (lambda ex=ex, robot=robot: compile_case(args.lfoc, ex, robot)), ex, REPO / "robots" / robot))
+                cases.append((ex.stem, robot, (lambda ex=ex, robot=robot: compile_case(args.lfoc, ex, robot)), ex,
+                              REPO / "robots" / robot))
     else:
         ap.error("give --lfoc BIN or --trajectory FILE")
     if not cases:
@@ -2150,7 +2199,7 @@ def main(argv=None):
         return 2
     try:
         # before compiling anything: a target whose hand needs the upstream reference, absent here
-        for robot_dir in sorted({str(c[3]) for c in cases}):
+        for robot_dir in sorted({str(c[4]) for c in cases}):
             try:
                 load_target(robot_dir)
             except ReplayError:
@@ -2159,22 +2208,26 @@ def main(argv=None):
         print(f"replay: cannot run here: {e}", file=sys.stderr)
         return EXIT_CANNOT_RUN
     passed = failed = 0
-    results = []
+    results, records = [], []
     t0 = time.monotonic()
-    for name, get_doc, program, robot_dir in cases:
+    for example, robot, get_doc, program, robot_dir in cases:
+        name = f"{example}/{robot}"
         try:
             doc = get_doc()
             res = replay(doc, program.read_text(), robot_dir, name, args.extra_scene, args.verbose)
         except ReplayError as e:
-            res = Result(name, failures=[f"cannot replay: {e}"])
+            res = Result(name, failures=[f"cannot replay: {e}"], replayed=False)
         report(res, args.verbose)
         results.append(res)
+        records.append(case_record(res, example, robot))
         if res.ok:
             passed += 1
         else:
             failed += 1
     if args.table:
         table(results)
+    if args.json:
+        write_json(args.json, records)
     print(f"replay: {len(cases)} cases in {time.monotonic() - t0:.1f} s")
     print(f"{passed} passed, {failed} failed")
     return 0 if failed == 0 else 1

@@ -356,6 +356,14 @@ class CleanTrajectoryTests(unittest.TestCase):
             self.assertLess(res.metrics["box.place_error"], 0.005)
             self.assertLess(res.metrics["box.release_gap"], 0.001)
             self.assertLess(res.metrics["plate.moved"], 0.001)
+            rec = json.loads(json.dumps(R.case_record(res, "place_on_plate", robot), allow_nan=False))
+            self.assertEqual((rec["case"], rec["example"], rec["robot"]), (f"place_on_plate/{robot}", "place_on_plate", robot))
+            self.assertEqual((rec["pass"], rec["replayed"], rec["collisions"], rec["failures"]), (True, True, [], []))
+            objs = {o["object"]: o for o in rec["objects"]}
+            self.assertEqual(sorted(objs), ["box", "plate"])
+            self.assertTrue(objs["box"]["pass"] and objs["plate"]["pass"])
+            self.assertLess(objs["box"]["metrics"]["place_error"], 0.005)
+            self.assertTrue(objs["box"]["checks"][0].startswith("box -> plate: ends"), objs["box"])
 
     def test_shelf_places_the_cup_on_the_board(self):
         for robot in ("fetch", "nextage"):
@@ -420,6 +428,15 @@ class PlantedFaultTests(unittest.TestCase):
         res = run("place_on_plate", "fetch",
                   extra_scene=f"planted = fixture box(4 cm, 4 cm, 4 cm) at ({x}, {y}, {z});")
         self.assertCaught(res, "held object box is", "into fixture planted")
+        rec = json.loads(json.dumps(R.case_record(res, "place_on_plate", "fetch"), allow_nan=False))
+        self.assertFalse(rec["pass"])
+        deepest = rec["deepest"]
+        self.assertEqual((deepest["part"], deepest["body"]), ("held object box", "fixture planted"))
+        self.assertGreater(deepest["depth_mm"], 2.0)
+        self.assertIn("stg12/through", deepest["task"])
+        self.assertEqual(rec["collisions"][0], deepest)
+        self.assertTrue(all(c["depth_mm"] > 2.0 for c in rec["collisions"]))
+        self.assertEqual(rec["failures"], res.failures)
 
     def test_object_in_the_carry_path_is_caught_and_knocked(self):
         # standing on the shelf board, on the carry between the second and third via points, where
@@ -429,6 +446,10 @@ class PlantedFaultTests(unittest.TestCase):
             res = run("shelf", robot,
                       extra_scene="planted = object box(4 cm, 4 cm, 10 cm) at (0.07, 0.01, 0.235) on shelf;")
             self.assertCaught(res, "planted was knocked", "first touched by hand", "stg12/through")
+            objs = {o["object"]: o for o in R.case_record(res, "shelf", robot)["objects"]}
+            self.assertFalse(objs["planted"]["pass"])
+            self.assertTrue(objs["planted"]["failures"][0].startswith("planted was knocked"), objs["planted"])
+            self.assertGreater(objs["planted"]["metrics"]["moved"], 0.01)
 
     def test_a_place_pressing_into_its_target_is_caught(self):
         """The held object may touch its place target (a meant contact), not be driven into it: the
