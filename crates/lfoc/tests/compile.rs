@@ -8,11 +8,11 @@
 mod programs;
 
 use lfoc::checked::Program;
+use lfoc::emit::{Format, Joints};
+use lfoc::library::Library;
 use lfoc::lower::pipeline::{
     expand_stage, joint_limits, lower, EmitKind, Options, Output, SceneEstimates,
 };
-use lfoc::emit::{Format, Joints};
-use lfoc::library::Library;
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
@@ -328,7 +328,17 @@ fn hand_plan_is_identical_across_targets() {
             ..Options::default()
         };
         let emitted = lower(&program, &mut retargeter("nextage"), &options).expect("hand plan");
-        assert_eq!(emitted.text, plans[0]);
+        // The plan, then the contacts the task allows per segment (robot-agnostic too).
+        let allowed = emitted
+            .text
+            .strip_prefix(plans[0].as_str())
+            .expect("the emitted hand plan starts with the plan");
+        assert!(!allowed.is_empty());
+        assert!(
+            allowed.lines().all(|l| l.starts_with("allowed seg ")),
+            "{allowed}"
+        );
+        assert!(allowed.contains("(grasp, any depth)"), "{allowed}");
         assert!(emitted.path.is_none());
     }
 }
@@ -788,9 +798,8 @@ fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
         "/../../tests/data/compile/shelf_without_via.lfo"
     ))
     .unwrap();
-    let errors =
-        lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
-            .expect_err("collision");
+    let errors = lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
+        .expect_err("collision");
     let carry = source.find("stg12").unwrap();
     assert!(
         errors.iter().any(|d| d.code == "lfoc::collision::contact"

@@ -3,7 +3,7 @@
 
 use lfoc_check::checked;
 use lfoc_core::diag::Diagnostic;
-use lfoc_core::geometry::Pose;
+use lfoc_core::geometry::{Pose, Vec3};
 use lfoc_robot as robot;
 use lfoc_robot::target::Target;
 
@@ -55,7 +55,54 @@ pub fn hand_spec(target: &Target) -> HandSpec {
     spec.power = name(robot::hand::GraspType::Passive, &spec.power);
     spec.precision = name(robot::hand::GraspType::Active, &spec.precision);
     spec.hook = name(robot::hand::GraspType::Lazy, &spec.hook);
+    spec.envelope = hand_envelope(&target.hand);
     spec
+}
+
+/// The hand's collision shapes in the tool frame as points swept by a radius (`HandSpec::envelope`):
+/// the 8 corners of a box, the two ends of a capsule, 16 points on each rim of a cylinder, the
+/// centre of a sphere. A mesh shape contributes nothing here (the collision check still sees it).
+fn hand_envelope(hand: &robot::hand::Hand) -> Vec<(Vec3, f64)> {
+    use robot::Shape;
+    let tool_from_mount = hand.mount_from_tool.inverse();
+    let mut out = Vec::new();
+    for c in &hand.collisions {
+        let tool_from_shape = tool_from_mount * c.body_from_shape;
+        let mut put = |v: Vec3, r: f64| {
+            out.push((tool_from_shape.transform_point(&v.into()).coords, r));
+        };
+        match c.shape {
+            Shape::Box { size } => {
+                for k in 0..8 {
+                    let s = |bit: usize, i: usize| {
+                        if k & bit == 0 {
+                            -size[i] / 2.0
+                        } else {
+                            size[i] / 2.0
+                        }
+                    };
+                    put(Vec3::new(s(1, 0), s(2, 1), s(4, 2)), 0.0);
+                }
+            }
+            Shape::Capsule { radius, length } => {
+                put(Vec3::new(0.0, 0.0, -length / 2.0), radius);
+                put(Vec3::new(0.0, 0.0, length / 2.0), radius);
+            }
+            Shape::Cylinder { radius, length } => {
+                for k in 0..16 {
+                    let a = k as f64 * std::f64::consts::PI / 8.0;
+                    for z in [-length / 2.0, length / 2.0] {
+                        // Rim points of a circumscribed polygon, so that the points contain the rim.
+                        let r = radius / (std::f64::consts::PI / 16.0).cos();
+                        put(Vec3::new(r * a.cos(), r * a.sin(), z), 0.0);
+                    }
+                }
+            }
+            Shape::Sphere { radius } => put(Vec3::zeros(), radius),
+            Shape::Mesh { .. } => {}
+        }
+    }
+    out
 }
 
 /// Skill expansion with the standard skills and the target's hand.
@@ -345,6 +392,51 @@ pub fn collision_stage(
     })
 }
 
+/// The contacts the task allows in each segment of `plan` (the collision timeline's
+/// allowances, which depend on the program and the plan only, so they are the same on every
+/// robot), one line each, as `--emit hand-plan` prints them after the plan.
+pub fn allowed_contacts_text(
+    program: &checked::Program,
+    plan: &HandPlan,
+) -> Result<String, Vec<Diagnostic>> {
+    use std::fmt::Write as _;
+    let world = CollisionWorld::new(&program.scene)
+        .map_err(|e| CollisionError::Scene(e).to_diagnostics())?;
+    // The allowances do not depend on time: any non-decreasing ends will do.
+    let ends = vec![0.0; plan.segments.len()];
+    let timeline = Timeline::from_plan(program, plan, &ends, &world).map_err(|e| {
+        vec![Diagnostic::error(
+            "lfoc::collision::timeline",
+            format!("cannot build the collision timeline: {e}"),
+        )]
+    })?;
+    let name = |body: &collision::Body| match world.body(body) {
+        Some(b) => b.named.to_string(),
+        None if *body == collision::Body::hand() => "the hand".to_string(),
+        None => format!("{body:?}"),
+    };
+    let mut out = String::new();
+    for iv in &timeline.intervals {
+        for ((a, b), allowance) in &iv.allowed {
+            let depth = if allowance.depth.is_finite() {
+                format!("up to {:.4} m", allowance.depth)
+            } else {
+                "any depth".to_string()
+            };
+            let _ = writeln!(
+                out,
+                "allowed seg {} {}: {} ~ {} ({}, {depth})",
+                iv.segment,
+                iv.label,
+                name(a),
+                name(b),
+                allowance.why
+            );
+        }
+    }
+    Ok(out)
+}
+
 /// The trajectory of the first `dof` joints (the arm chain): the collision model places the
 /// hand as one rigid body on the tip, so the finger joints do not move any collision element.
 fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
@@ -393,4 +485,3 @@ pub fn emit_stage(
     };
     emit::emit(&lowered, options.format, options.joints)
 }
-
