@@ -66,17 +66,18 @@ fn python(args: &[&str]) -> Option<Output> {
     Some(out)
 }
 
-/// The cases (example/robot) today's compiler fails the replay on, each with its deepest
-/// collision (lfoc-baseline, December 2026). Every other case must pass, and every case here must
-/// still fail: when the compiler is fixed, the test says so and the entry goes.
+/// The cases (example/robot) today's compiler lowers but fails the replay on, each with its
+/// deepest collision (December 2026). Every other case that compiles must pass, and every case
+/// here must still fail: when the compiler is fixed, the test says so and the entry goes.
 const REPLAY_KNOWN_FAILING: &[&str] = &[
-    "drawer/fetch",   // link wrist_flex_link 22.6 mm into the table (grasp approach)
-    "drawer/nextage", // hand rh_mfdistal 83.7 mm into the table (release depart)
-    "shelf/fetch",    // hand rh_thdistal 42.9 mm into the table (grasp approach)
-    "shelf/nextage",  // hand rh_ffdistal 49.6 mm into the table (grasp approach)
-    "wipe/fetch",     // hand rh_ffdistal 21.1 mm into the table (fingers opening)
-    "wipe/nextage",   // hand rh_rfdistal 21.1 mm into the table (fingers opening)
+    "wipe/fetch",   // hand rh_ffdistal 21.1 mm into the table (fingers opening)
+    "wipe/nextage", // hand rh_rfdistal 21.1 mm into the table (fingers opening)
 ];
+
+/// The cases the compiler refuses (no collision-free lowering: `KNOWN_UNREACHABLE` in
+/// tests/examples_compile.rs says why). The replay must report them as not compiled; one that
+/// compiles again must leave this list (and then pass the replay or be listed above).
+const REPLAY_NOT_COMPILED: &[&str] = &["drawer/fetch", "drawer/nextage"];
 
 /// Every example on every bundled robot: the cases replay.py must report.
 fn expected_cases() -> BTreeSet<String> {
@@ -108,6 +109,13 @@ fn judge(case: &Value) -> Option<String> {
         })
         .unwrap_or_default();
     let known = REPLAY_KNOWN_FAILING.contains(&name);
+    let refused =
+        case["replayed"].as_bool() != Some(true) && failures.contains("lfoc compile failed");
+    if REPLAY_NOT_COMPILED.contains(&name) {
+        return (!refused).then(|| {
+            format!("case {name} compiles now: remove it from REPLAY_NOT_COMPILED ({failures})")
+        });
+    }
     if known && passed {
         Some(format!(
             "case {name} now passes the replay: remove it from REPLAY_KNOWN_FAILING"
@@ -166,7 +174,7 @@ fn every_example_replays_in_mujoco() {
         "the replay reports every example on every robot"
     );
     let mut problems: Vec<String> = cases.iter().filter_map(judge).collect();
-    for known in REPLAY_KNOWN_FAILING {
+    for known in REPLAY_KNOWN_FAILING.iter().chain(REPLAY_NOT_COMPILED) {
         if !names.contains(*known) {
             problems.push(format!(
                 "REPLAY_KNOWN_FAILING names {known}, which is no case of the replay"
