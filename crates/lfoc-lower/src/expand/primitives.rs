@@ -250,9 +250,15 @@ impl Step<'_> {
                 primitive: self.name(),
             });
         }
-        // With the orientation constant, the tool origin is the object origin plus a fixed offset.
+        // With the orientation constant, the tool origin is the object origin plus a fixed
+        // offset: world_from_tool = world_from_object * object_from_tool, so the tool origin is
+        // p_object + R_object * t(object_from_tool) = p_object - R_tool * t(tool_from_object)
+        // (R_object = R_tool * R(tool_from_object)). Rotating `object_from_tool`'s translation
+        // by R_tool instead agrees only when the grasp's rotation leaves its translation fixed;
+        // otherwise the object ends up to twice the grasp depth off (issue 15: every active and
+        // lazy grasp of an object followed by stg12 was a state mismatch).
         let offset = match state.holding {
-            Some(h) => start.rotation * h.tool_from_object.inverse().translation.vector,
+            Some(h) => -(start.rotation * h.tool_from_object.translation.vector),
             None => Vec3::zeros(),
         };
         let mut corners: Vec<Vec3> = Vec::new();

@@ -1,0 +1,137 @@
+//! Every grasp type with every task kind (issue 15): each bundled example, whose grasp names one
+//! type, is compiled once per grasp type (`passive`, `active`, `lazy`) on every bundled target.
+//! Together the examples use every task kind of `stdlib/tasks.toml` after their grasp, so a
+//! held-object pose that is right for one grasp type and wrong for another (the tool-from-object
+//! rotation differs between them) fails here instead of hiding behind the type an example
+//! happens to use. Only the grasp type changes; every object stays where the example puts it.
+//! Tests read the examples directly; the core reads through `World`.
+#![allow(clippy::disallowed_methods)]
+
+use lfoc::lower::pipeline::{compile_with, Options};
+use lfoc::retarget::Retargeter;
+use lfoc::robot::target::Target;
+use lfoc::world::DiskWorld;
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+
+const GRASP_TYPES: [&str; 3] = ["passive", "active", "lazy"];
+
+/// `examples/*.lfo`, sorted by name, with their text.
+fn examples() -> Vec<(String, String)> {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| entry.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "lfo"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|f| {
+            let stem = f
+                .file_stem()
+                .expect("file name")
+                .to_string_lossy()
+                .into_owned();
+            (stem, std::fs::read_to_string(f).expect("example readable"))
+        })
+        .collect()
+}
+
+/// `source` with the grasp type of every `grasp OBJECT TYPE` task replaced by `to`; `None` when
+/// the program has no grasp task.
+fn with_grasp_type(source: &str, to: &str) -> Option<String> {
+    let mut changed = false;
+    let lines: Vec<String> = source
+        .lines()
+        .map(|line| {
+            let words: Vec<&str> = line.split(' ').collect();
+            if words.len() >= 3 && words[0] == "grasp" && GRASP_TYPES.contains(&words[2]) {
+                changed = true;
+                let mut out = words.clone();
+                out[2] = to;
+                out.join(" ")
+            } else {
+                line.to_string()
+            }
+        })
+        .collect();
+    changed.then(|| lines.join("\n") + "\n")
+}
+
+/// The task kinds a program uses: the first word of each statement line after the scene.
+fn task_kinds(source: &str) -> BTreeSet<String> {
+    let body = source.split_once("\n}\n").map_or("", |(_, rest)| rest);
+    body.lines()
+        .filter_map(|l| l.split([' ', ';']).next())
+        .filter(|w| !w.is_empty() && !w.starts_with("//") && *w != "hand")
+        .map(str::to_string)
+        .collect()
+}
+
+/// (target, example, grasp type) triples that fail in the collision check, not in expansion:
+/// the side grasp of `shelf` with the fingertip (`active`) or hook (`lazy`) grasp rolls the
+/// hand so that the arm's lowering search finds only configurations through the robot's own
+/// head or chest. They belong to the lowering search (crates/lfoc-lower/src/pipeline), not to
+/// the held-object pose; each must fail with `lfoc::collision::contact` and nothing else, and
+/// the test fails when one starts compiling (remove it here).
+const KNOWN_COLLIDING: &[(&str, &str, &str)] = &[
+    ("fetch", "shelf", "active"),
+    ("fetch", "shelf", "lazy"),
+    ("nextage", "shelf", "lazy"),
+];
+
+#[test]
+fn every_grasp_type_compiles_with_every_task_kind_on_every_bundled_target() {
+    let examples = examples();
+    let used: BTreeSet<String> = examples.iter().flat_map(|(_, s)| task_kinds(s)).collect();
+    for kind in [
+        "grasp", "ptg11", "stg12", "ptg13", "release", "ptg3", "ptg5", "wipe",
+    ] {
+        assert!(
+            used.contains(kind),
+            "no example uses `{kind}`: {used:?}; add one so every task kind meets every grasp type"
+        );
+    }
+    let mut failures = Vec::new();
+    let mut compiled = 0;
+    for name in Target::bundled_names() {
+        let target = Target::load(&DiskWorld, name).expect("bundled target loads");
+        let mut retargeter = Retargeter::new(target).expect("bundled chain");
+        for (stem, source) in &examples {
+            for grasp_type in GRASP_TYPES {
+                let Some(program) = with_grasp_type(source, grasp_type) else {
+                    continue;
+                };
+                let known = KNOWN_COLLIDING.contains(&(name, stem.as_str(), grasp_type));
+                match compile_with(&program, &mut retargeter, &Options::default()) {
+                    Ok(output) => {
+                        assert!(output.trajectory.is_some(), "{name} {stem} {grasp_type}");
+                        if known {
+                            failures.push(format!(
+                                "{name} {stem} {grasp_type}: compiles now; remove it from \
+                                 KNOWN_COLLIDING"
+                            ));
+                        }
+                        compiled += 1;
+                    }
+                    Err(diagnostics)
+                        if known
+                            && diagnostics
+                                .iter()
+                                .all(|d| d.code == "lfoc::collision::contact") => {}
+                    Err(diagnostics) => failures.push(format!(
+                        "{name} {stem} {grasp_type}: {}",
+                        diagnostics
+                            .iter()
+                            .map(|d| format!("{}: {}", d.code, d.message))
+                            .collect::<Vec<_>>()
+                            .join("; ")
+                    )),
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert_eq!(compiled, 2 * 5 * 3 - KNOWN_COLLIDING.len());
+}
