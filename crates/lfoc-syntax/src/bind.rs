@@ -13,14 +13,14 @@
 //! whatever order they were written in, so the AST does not depend on clause order.
 
 use super::ast::*;
-use super::atom::{Arg, Atom, RawQuantity, RawVector, Word};
+use super::atom::{Arg, Atom, RawQuantity};
 use super::error::SyntaxError;
 use super::suggest::suggest;
-use lfoc_core::laban::{Azimuth, LabanDirection as Symbol, Level};
 use crate::library::{Element, Pattern, Slot, SlotKind};
 use lfoc_core::span::Span;
 
 mod laban;
+mod range;
 mod shape;
 mod value;
 
@@ -298,7 +298,11 @@ impl<'a, 's> Binder<'a, 's, '_> {
                 }
             },
             (SlotKind::Length | SlotKind::Angle | SlotKind::Number, Atom::Quantity(q)) => {
-                self.quantity(q, &slot.kind).map(Value::Quantity)
+                let q = self.quantity(q, &slot.kind)?;
+                if slot.kind == SlotKind::Length {
+                    self.ok(range::length(&q, "a distance"))?;
+                }
+                Some(Value::Quantity(q))
             }
             (SlotKind::Position, Atom::Vector(v)) => {
                 let result = position(v);

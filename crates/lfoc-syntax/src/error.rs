@@ -43,6 +43,18 @@ pub enum SyntaxError {
         span: Span,
         close_char: char,
     },
+    /// A size, distance or coordinate outside the physical range (`bind::range`), in metres.
+    OutOfRange {
+        span: Span,
+        what: &'static str,
+        metres: f64,
+        coordinate: bool,
+    },
+    /// Brackets nested deeper than `limit`: `open` is the first bracket past it.
+    TooDeep {
+        open: Span,
+        limit: usize,
+    },
     MismatchedClose {
         open: Span,
         close: Span,

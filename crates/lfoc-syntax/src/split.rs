@@ -13,6 +13,9 @@ use super::ast::Comment;
 use super::error::SyntaxError;
 use lfoc_core::span::Span;
 
+/// The deepest bracket nesting a statement may have (`[(1, 2, 3)]` is 2).
+pub const MAX_NESTING: usize = 16;
+
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) enum Piece {
     /// Statement text (trimmed of surrounding whitespace and comments) and its `;`, if any.
@@ -167,7 +170,18 @@ impl Splitter<'_> {
         }
         self.end = i + utf8_len(b).min(self.source.len() - i);
         match b {
-            b'(' | b'[' => self.brackets.push((b, i)),
+            b'(' | b'[' => {
+                // The statement parsers recurse once per level; past the limit the statement is
+                // reported here and never parsed, so no input can overflow their stack.
+                if self.brackets.len() == MAX_NESTING && !self.broken {
+                    self.out.errors.push(SyntaxError::TooDeep {
+                        open: Span::new(i, i + 1),
+                        limit: MAX_NESTING,
+                    });
+                    self.broken = true;
+                }
+                self.brackets.push((b, i));
+            }
             b')' | b']' => {
                 let close_char = b as char;
                 match self.brackets.pop() {

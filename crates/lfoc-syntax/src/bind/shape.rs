@@ -100,7 +100,11 @@ fn named_args<'a, const N: usize>(
 
 fn length_arg(q: &RawQuantity) -> Result<Quantity, SyntaxError> {
     match q.unit {
-        Some(u) if u.is_length() => Ok(quantity(q)),
+        Some(u) if u.is_length() => {
+            let q = quantity(q);
+            super::range::length(&q, "a size")?;
+            Ok(q)
+        }
         Some(u) => Err(SyntaxError::WrongUnit {
             span: q.span,
             found: u.as_str(),

@@ -99,7 +99,9 @@ pub(super) fn position(v: &RawVector) -> Result<Vector, SyntaxError> {
             });
         }
     }
-    vector(v)
+    let v = vector(v)?;
+    super::range::position(&v)?;
+    Ok(v)
 }
 
 pub(super) fn points(items: &[Atom], span: Span, slot: &Slot) -> Result<PointList, SyntaxError> {

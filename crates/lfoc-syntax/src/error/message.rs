@@ -61,6 +61,41 @@ impl SyntaxError {
                 "close it with `{}` before the end of the statement",
                 closer(*open_char)
             )),
+            E::OutOfRange {
+                span,
+                what,
+                metres,
+                coordinate,
+            } => {
+                let range = if *coordinate {
+                    "coordinates lie within 100 m of the world origin"
+                } else {
+                    "sizes and distances lie between 1 µm and 100 m"
+                };
+                let shown = if (1e-3..1e6).contains(&metres.abs()) {
+                    format!("{}", (metres * 1e6).round() / 1e6)
+                } else {
+                    format!("{metres:.1e}")
+                };
+                Diagnostic::error(
+                    code("lfoc::parse::out-of-range"),
+                    format!("{what} of {shown} m is outside the physical range"),
+                )
+                .with_label(*span, format!("{shown} m"))
+                .with_help(format!(
+                    "lfoc plans table-top manipulation: {range}; check the number and its unit \
+                     (`mm`, `cm`, `m`)"
+                ))
+            }
+            E::TooDeep { open, limit } => Diagnostic::error(
+                code("lfoc::parse::too-deep"),
+                format!("brackets nested more than {limit} deep"),
+            )
+            .with_label(*open, format!("bracket number {} of the nesting opens here", limit + 1))
+            .with_help(
+                "a point list is one `[` holding vectors `(x, y, z)`: lfoc never needs more than \
+                 a few levels; remove the extra brackets",
+            ),
             E::UnmatchedClose { span, close_char } => Diagnostic::error(
                 code("lfoc::parse::unmatched-bracket"),
                 format!("`{close_char}` has no matching opening bracket"),
