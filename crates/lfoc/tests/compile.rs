@@ -8,11 +8,11 @@
 mod programs;
 
 use lfoc::checked::Program;
+use lfoc::emit::{Format, Joints};
+use lfoc::library::Library;
 use lfoc::lower::pipeline::{
     expand_stage, joint_limits, lower, EmitKind, Options, Output, SceneEstimates,
 };
-use lfoc::emit::{Format, Joints};
-use lfoc::library::Library;
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
@@ -425,7 +425,7 @@ fn every_limit_holds_sampled_every_millisecond() {
 fn ros_output_obeys_the_controller_rules() {
     for (name, program, target) in cases() {
         let t = Target::load(&DiskWorld, target).unwrap();
-        for joints in [Joints::All, Joints::Arm] {
+        for joints in [Joints::All, Joints::Arm, Joints::Hand] {
             let options = Options {
                 format: Format::Ros,
                 joints,
@@ -439,8 +439,11 @@ fn ros_output_obeys_the_controller_rules() {
                 .iter()
                 .map(|n| n.as_str().unwrap())
                 .collect();
-            let mut known: Vec<&str> = t.joint_names();
-            if joints == Joints::All {
+            let mut known: Vec<&str> = match joints {
+                Joints::Hand => Vec::new(),
+                _ => t.joint_names(),
+            };
+            if joints != Joints::Arm {
                 known.extend(t.hand.joint_names());
             }
             assert_eq!(names, known, "{name}/{target}");
@@ -753,11 +756,17 @@ fn format_chooses_the_output_form_and_to_is_its_alias() {
         "--format", "ros-yaml", "compile", "--target", "fetch", example,
     ]);
     assert_eq!(code, Some(0));
+    // One message per controller group (issue 15): the arm's, then the hand's.
     assert!(
-        yaml.starts_with("header:"),
+        yaml.starts_with("arm:\n  header:") && yaml.contains("\nhand:\n  header:"),
         "{}",
         &yaml[..80.min(yaml.len())]
     );
+    let (code, arm) = run(&[
+        "--format", "ros-yaml", "compile", "--target", "fetch", "--group", "arm", example,
+    ]);
+    assert_eq!(code, Some(0));
+    assert!(arm.starts_with("header:"), "{}", &arm[..80.min(arm.len())]);
     // Disagreeing forms, `human` as an output, and output forms elsewhere are usage errors.
     let (code, _) = run(&[
         "compile", "--target", "fetch", "--format", "ros", "--to", "csv", example,
@@ -788,9 +797,8 @@ fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
         "/../../tests/data/compile/shelf_without_via.lfo"
     ))
     .unwrap();
-    let errors =
-        lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
-            .expect_err("collision");
+    let errors = lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
+        .expect_err("collision");
     let carry = source.find("stg12").unwrap();
     assert!(
         errors.iter().any(|d| d.code == "lfoc::collision::contact"
@@ -798,4 +806,51 @@ fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
             && d.primary_span().map(|s| s.start) == Some(carry)),
         "{errors:#?}"
     );
+}
+
+#[test]
+fn ros_groups_are_one_message_per_controller_on_one_time_base() {
+    for (name, program, target) in cases() {
+        let t = Target::load(&DiskWorld, target).unwrap();
+        let text = |joints| {
+            let options = Options {
+                format: Format::Ros,
+                joints,
+                ..Options::default()
+            };
+            lower(&program, &mut retargeter(target), &options)
+                .unwrap()
+                .text
+        };
+        let groups: serde_json::Value = serde_json::from_str(&text(Joints::Groups)).unwrap();
+        let keys: Vec<&String> = groups.as_object().unwrap().keys().collect();
+        assert_eq!(keys, ["arm", "hand"], "{name}/{target}");
+        for (group, joints) in [("arm", Joints::Arm), ("hand", Joints::Hand)] {
+            let alone: serde_json::Value = serde_json::from_str(&text(joints)).unwrap();
+            assert_eq!(groups[group], alone, "{name}/{target} {group}");
+        }
+        let names = |g: &str| -> Vec<String> {
+            groups[g]["joint_names"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|n| n.as_str().unwrap().to_string())
+                .collect()
+        };
+        assert_eq!(names("arm"), t.joint_names());
+        assert_eq!(names("hand"), t.hand.joint_names());
+        let times = |g: &str| {
+            groups[g]["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| p["time_from_start"].clone())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            times("arm"),
+            times("hand"),
+            "{name}/{target}: one time base"
+        );
+    }
 }

@@ -11,6 +11,8 @@
 //!   `joint_trajectory_controller` accepts: strictly increasing `time_from_start` {sec,
 //!   nanosec}, final velocities zero, positions/velocities/accelerations for every point, no
 //!   effort.
+//!   With [`Joints::Groups`] they carry one message per controller group (`arm`, `hand`),
+//!   keyed by group, because no single controller accepts the arm's and the fingers' joints.
 //! - `Csv`: `time,<j>…,<j>.vel…,<j>.acc…,segment`, one row per point.
 //!
 //! **Sampling.** Points are the trajectory's knots every `SAMPLE_DT` (20 ms) plus every joint
@@ -67,20 +69,57 @@ pub enum Format {
 /// Which joints the ROS and CSV forms carry (the JSON form always has all).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Joints {
+    /// Every joint in one message or table.
     All,
+    /// The arm chain's joints only (the `arm` controller group).
     Arm,
+    /// The hand's joints only (the `hand` controller group).
     Hand,
+    /// One message per controller group, on one time base: the ROS forms become an object
+    /// keyed by group, `{"arm": JointTrajectory, "hand": JointTrajectory}` (in YAML, the same
+    /// two keys each holding its message); CSV, a table for no controller, has every joint.
+    Groups,
 }
+
+/// The controller groups of [`Joints::Groups`], in output order.
+pub const GROUPS: [(&str, Joints); 2] = [("arm", Joints::Arm), ("hand", Joints::Hand)];
 
 /// The output text in `format`.
 pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
     let knots = lowered.trajectory.knots(SAMPLE_DT);
-    let columns = columns(lowered.path, joints);
+    let columns = columns_of(lowered.path, joints);
     match format {
         Format::Json => {
             let doc = model::document(lowered, &knots);
             let mut text = serde_json::to_string(&doc).unwrap_or_default();
             text.push('\n');
+            text
+        }
+        Format::Ros if joints == Joints::Groups => {
+            let groups: serde_json::Map<String, serde_json::Value> = GROUPS
+                .iter()
+                .map(|&(name, group)| {
+                    let msg = model::ros(lowered, &knots, &columns_of(lowered.path, group));
+                    let value = serde_json::to_value(&msg).unwrap_or_default();
+                    (name.to_string(), value)
+                })
+                .collect();
+            let mut text = serde_json::to_string(&groups).unwrap_or_default();
+            text.push('\n');
+            text
+        }
+        Format::RosYaml if joints == Joints::Groups => {
+            let mut text = String::new();
+            for &(name, group) in &GROUPS {
+                let msg = model::ros(lowered, &knots, &columns_of(lowered.path, group));
+                text.push_str(name);
+                text.push_str(":\n");
+                for line in text::ros_yaml(&msg).lines() {
+                    text.push_str("  ");
+                    text.push_str(line);
+                    text.push('\n');
+                }
+            }
             text
         }
         Format::Ros => {
@@ -95,10 +134,10 @@ pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
 }
 
 /// Indices into the joint vector of the selected joints.
-fn columns(path: &JointPath, joints: Joints) -> Vec<usize> {
+fn columns_of(path: &JointPath, joints: Joints) -> Vec<usize> {
     let n = path.joint_names.len();
     match joints {
-        Joints::All => (0..n).collect(),
+        Joints::All | Joints::Groups => (0..n).collect(),
         Joints::Arm => (0..path.arm_dof).collect(),
         Joints::Hand => (path.arm_dof..n).collect(),
     }

@@ -5,9 +5,9 @@ use serde::Serialize;
 
 use super::{motion_kind, pick, segment_times, Lowered};
 use crate::collision::Clearance;
-use lfoc_core::geometry::Pose;
 use crate::plan::Motion;
 use crate::trajectory::Knot;
+use lfoc_core::geometry::Pose;
 
 /// The format tag of the JSON document.
 pub const FORMAT: &str = "lfoc.trajectory/1";

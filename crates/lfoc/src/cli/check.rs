@@ -3,14 +3,15 @@
 //! after each task) as a table, or under `explain` in `--format json`. Exit 0 when clean, 1 when
 //! any file has an error, 2 when a file cannot be read at all.
 
-use std::path::{Path, PathBuf};
+use super::out::{err, errln, out, outln};
+use std::path::PathBuf;
 
+use super::input::{read_source, Source};
 use super::{render, Format, Outcome};
 use crate::check::{self, explain::Trace};
-use crate::diag::{has_errors, Diagnostic};
+use crate::diag::{has_errors, Diagnostic, Severity};
 use crate::library::Library;
 use crate::syntax;
-use crate::world::{DiskWorld, FileError, World};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -36,8 +37,8 @@ pub fn run(args: &Args, format: Format) -> Outcome {
                 if let Some(trace) = trace {
                     match format {
                         Format::Human => {
-                            println!("{}:", path.display());
-                            print!("{}", trace.to_text());
+                            outln!("{}:", path.display());
+                            out!("{}", trace.to_text());
                         }
                         Format::Json => json_explain.push(super::explain::json(path, &trace)),
                     }
@@ -55,7 +56,7 @@ pub fn run(args: &Args, format: Format) -> Outcome {
             failed += 1;
         }
         match format {
-            Format::Human => eprint!("{}", render::human(path, &source, &diagnostics)),
+            Format::Human => err!("{}", render::human(path, &source, &diagnostics)),
             Format::Json => {
                 if let serde_json::Value::Array(items) =
                     render::json_value(path, &source, &diagnostics)
@@ -71,13 +72,13 @@ pub fn run(args: &Args, format: Format) -> Outcome {
         if args.explain {
             doc["explain"] = serde_json::Value::Array(json_explain);
         }
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&doc).expect("JSON serialises")
         );
     } else if failed > 0 {
         let files = if failed == 1 { "file" } else { "files" };
-        eprintln!("lfoc check: errors in {failed} {files}");
+        errln!("lfoc check: errors in {failed} {files}");
     }
     if usage {
         Outcome::Usage
@@ -100,41 +101,22 @@ pub fn check_text(
     if has_errors(&diagnostics) {
         return (diagnostics, None);
     }
+    if program.tasks.is_empty() {
+        diagnostics.push(no_tasks(Severity::Warning));
+    }
     let checked = check::check(source, &program, library, check::Options { trace: explain });
     diagnostics.extend(checked.diagnostics);
     diagnostics.sort_by_key(|d| d.primary_span().map(|s| (s.start, s.end)));
     (diagnostics, checked.trace)
 }
 
-/// A file as the CLI got it.
-pub(super) enum Source {
-    Text(String),
-    /// Not UTF-8: a lossy copy for showing the place, and the diagnostic that says where.
-    Unreadable {
-        lossy: String,
-        diagnostic: Diagnostic,
-    },
-}
-
-/// Read a program file. `Err` is a usage problem (missing file, a directory, no permission);
-/// a file that is not UTF-8 is the input's fault and becomes a diagnostic with its position.
-pub(super) fn read_source(path: &Path) -> Result<Source, String> {
-    match DiskWorld.read(path) {
-        Ok(text) => Ok(Source::Text(text)),
-        Err(FileError::NotUtf8 { offset, .. }) => {
-            #[allow(clippy::disallowed_methods)] // the CLI may touch the file system
-            let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-            let lossy = String::from_utf8_lossy(&bytes).into_owned();
-            // The valid prefix is copied unchanged, so `offset` is where U+FFFD (3 bytes) is.
-            let span = crate::span::Span::new(offset, (offset + 3).min(lossy.len()));
-            let diagnostic = Diagnostic::error("lfoc::io::not-utf8", "the file is not valid UTF-8")
-                .with_label(
-                    span,
-                    format!("byte {offset} is not part of a UTF-8 character"),
-                )
-                .with_help("save the program as UTF-8 text");
-            Ok(Source::Unreadable { lossy, diagnostic })
-        }
-        Err(e) => Err(e.to_string()),
-    }
+/// A program without tasks (an empty file, or a scene alone): a warning for `check`, which may
+/// be looking at a scene in progress, an error for `compile`, which would emit a trajectory that
+/// does nothing.
+pub(super) fn no_tasks(severity: Severity) -> Diagnostic {
+    let d = Diagnostic::error("lfoc::program::no-tasks", "the program has no tasks").with_help(
+        "add the demonstrated tasks after the scene, for example `grasp box passive approach \
+             -z;` (docs/language.md)",
+    );
+    Diagnostic { severity, ..d }
 }

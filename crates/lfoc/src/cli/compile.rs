@@ -8,13 +8,16 @@
 //! "orientation": [x, y, z, w]}}}`, applied to the parsed program before checking, so the
 //! checker and every later stage see the estimated scene.
 
-use std::path::{Path, PathBuf};
+use super::input::{self, Source};
+use super::out::{self, err, errln, out, outln};
+use std::path::PathBuf;
 
+use super::check::no_tasks;
 use super::{render, Format as DiagFormat, FormatArg, Outcome};
-use crate::diag::Diagnostic;
+use crate::diag::{Diagnostic, Severity};
 use crate::emit::{Format, Joints};
 use crate::geometry::{pose, Pose, Quat, Vec3};
-use crate::world::{DiskWorld, World};
+use crate::world::DiskWorld;
 use lfoc_lower::pipeline::{self as lower, Options, Request, SceneEstimates};
 
 #[derive(clap::Args, Clone, Debug)]
@@ -39,9 +42,13 @@ pub struct Args {
     /// What to print: the timed trajectory, or the robot-agnostic hand plan.
     #[arg(long, value_enum, default_value_t = EmitKind::Trajectory)]
     pub emit: EmitKind,
-    /// Joints of the ROS and CSV forms (a ROS controller drives one group).
-    #[arg(long, value_enum, default_value_t = JointGroup::All)]
-    pub joints: JointGroup,
+    /// Joints of the ROS and CSV forms. The ROS forms default to one JointTrajectory per
+    /// controller group (`{"arm": ..., "hand": ...}`); `--joints all` puts every joint in one.
+    #[arg(long, value_enum)]
+    pub joints: Option<JointGroup>,
+    /// Write only this controller group's JointTrajectory (ROS forms): the same as `--joints`.
+    #[arg(long, value_enum, conflicts_with = "joints")]
+    pub group: Option<ControllerGroup>,
     /// Write the output here (atomically) instead of stdout.
     #[arg(short = 'o', long, value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -77,6 +84,13 @@ impl From<EmitKind> for lower::EmitKind {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum JointGroup {
     All,
+    Arm,
+    Hand,
+}
+
+/// A controller group of `--group`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ControllerGroup {
     Arm,
     Hand,
 }
@@ -129,6 +143,9 @@ pub fn run_with(args: &Args, format: Option<FormatArg>) -> Outcome {
         }
         (a, b) => a.or(b).unwrap_or(OutputFormat::Json),
     };
+    if let Some(message) = inapplicable(args, to) {
+        return super::usage_error(message);
+    }
     run(
         &Args {
             to: Some(to),
@@ -138,23 +155,43 @@ pub fn run_with(args: &Args, format: Option<FormatArg>) -> Outcome {
     )
 }
 
+/// A flag that has no effect with the others given, as a usage message: the hand plan has one
+/// form (JSON), and `--joints` selects the columns of the ROS and CSV forms only.
+fn inapplicable(args: &Args, to: OutputFormat) -> Option<String> {
+    let name = |f: OutputFormat| {
+        clap::ValueEnum::to_possible_value(&f).map_or(String::new(), |v| v.get_name().to_string())
+    };
+    if args.emit == EmitKind::HandPlan && to != OutputFormat::Json {
+        return Some(format!(
+            "--emit hand-plan --format {}: the hand plan is printed as JSON only; drop the \
+             output form or emit the trajectory",
+            name(to)
+        ));
+    }
+    if args.emit == EmitKind::HandPlan && args.joints.is_some() {
+        return Some("--joints: the hand plan has no joints; drop --joints".to_string());
+    }
+    if args.group.is_some() && !matches!(to, OutputFormat::Ros | OutputFormat::RosYaml) {
+        return Some(
+            "--group: controller groups are messages of --format ros and ros-yaml only".into(),
+        );
+    }
+    if args.joints.is_some() && to == OutputFormat::Json {
+        return Some(
+            "--joints: the JSON form always carries every joint; --joints selects the columns \
+             of --format ros, ros-yaml and csv"
+                .to_string(),
+        );
+    }
+    None
+}
+
 pub fn run(args: &Args, format: DiagFormat) -> Outcome {
-    let source = match DiskWorld.read(&args.file) {
+    let source = match read(&args.file, format) {
         Ok(text) => text,
-        Err(e) => return super::usage_error(e),
+        Err(outcome) => return outcome,
     };
-    let report = |diagnostics: &[Diagnostic]| -> Outcome {
-        match format {
-            DiagFormat::Human => eprint!("{}", render::human(&args.file, &source, diagnostics)),
-            DiagFormat::Json => {
-                use std::io::Write as _;
-                // A closed pipe (`| head`) is the reader's choice, not an error of ours.
-                let text = render::json(&args.file, &source, diagnostics);
-                let _ = writeln!(std::io::stdout().lock(), "{text}");
-            }
-        }
-        Outcome::Diagnostics
-    };
+    let report = |diagnostics: &[Diagnostic]| report(&args.file, &source, diagnostics, format);
     let base = match args.base.as_deref().map(parse_base).transpose() {
         Ok(b) => b,
         Err(m) => return super::usage_error(m),
@@ -162,9 +199,9 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     let scene = match &args.scene {
         None => None,
         Some(path) => {
-            let text = match DiskWorld.read(path) {
+            let text = match read(path, format) {
                 Ok(t) => t,
-                Err(e) => return super::usage_error(e),
+                Err(outcome) => return outcome,
             };
             match SceneEstimates::parse(&text, &path.display().to_string()) {
                 Ok(s) => Some(s),
@@ -180,10 +217,14 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
             OutputFormat::Csv => Format::Csv,
         },
         emit: args.emit.into(),
-        joints: match args.joints {
-            JointGroup::All => Joints::All,
-            JointGroup::Arm => Joints::Arm,
-            JointGroup::Hand => Joints::Hand,
+        joints: match (args.joints, args.group) {
+            (Some(JointGroup::All), _) => Joints::All,
+            (Some(JointGroup::Arm), _) | (_, Some(ControllerGroup::Arm)) => Joints::Arm,
+            (Some(JointGroup::Hand), _) | (_, Some(ControllerGroup::Hand)) => Joints::Hand,
+            (None, None) => match args.to {
+                Some(OutputFormat::Ros | OutputFormat::RosYaml) => Joints::Groups,
+                _ => Joints::All,
+            },
         },
         scene,
     };
@@ -197,43 +238,50 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         Ok(o) => o,
         Err(d) => return report(&d),
     };
+    if output.plan.segments.is_empty() {
+        return report(&[no_tasks(Severity::Error)]);
+    }
     match &args.output {
         None => {
-            use std::io::Write as _;
-            // A closed pipe (`| head`) is the reader's choice, not an error of ours.
-            let _ = std::io::stdout().lock().write_all(output.text.as_bytes());
+            out!("{}", output.text);
             Outcome::Ok
         }
-        Some(path) => match write_atomically(path, &output.text) {
-            Ok(()) => Outcome::Ok,
-            Err(message) => {
-                eprintln!("error: {message}");
-                Outcome::Diagnostics
+        Some(path) => {
+            let mut inputs = vec![args.file.as_path()];
+            inputs.extend(args.scene.as_deref());
+            match out::write_file(path, &inputs, &output.text) {
+                Ok(()) => Outcome::Ok,
+                Err(message) => {
+                    errln!("error: {message}");
+                    Outcome::Diagnostics
+                }
             }
-        },
+        }
     }
 }
 
-/// Write `text` to `path` through a temporary file in the same directory and a rename, so the
-/// file is either the old one or the complete new one; the temporary is removed on failure.
-#[allow(clippy::disallowed_methods)]
-pub fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| format!("-o {}: not a file name", path.display()))?;
-    let temp = dir.join(format!(
-        ".{}.lfoc-{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = std::fs::write(&temp, text).and_then(|()| std::fs::rename(&temp, path));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&temp);
-        format!("-o {}: cannot write: {e}", path.display())
-    })
+/// A file named on the command line: its text, or the outcome once the problem is printed (a
+/// file that cannot be opened is a usage error; one that is not UTF-8 or too large, a diagnostic).
+fn read(path: &std::path::Path, format: DiagFormat) -> Result<String, Outcome> {
+    match input::read_source(path) {
+        Ok(Source::Text(text)) => Ok(text),
+        Ok(Source::Unreadable { lossy, diagnostic }) => {
+            Err(report(path, &lossy, &[diagnostic], format))
+        }
+        Err(e) => Err(super::usage_error(e)),
+    }
 }
 
+/// Print the diagnostics of one file: human on stderr, the JSON document on stdout.
+fn report(
+    path: &std::path::Path,
+    source: &str,
+    diagnostics: &[Diagnostic],
+    format: DiagFormat,
+) -> Outcome {
+    match format {
+        DiagFormat::Human => err!("{}", render::human(path, source, diagnostics)),
+        DiagFormat::Json => outln!("{}", render::document(path, source, diagnostics)),
+    }
+    Outcome::Diagnostics
+}

@@ -4,9 +4,10 @@
 //! unless every file parsed: each rewrite goes to a temporary file renamed over the original,
 //! so a file is either untouched or complete.
 
+use super::out::{err, errln, out, outln};
 use std::path::{Path, PathBuf};
 
-use super::check::{read_source, Source};
+use super::input::{read_source, Source};
 use super::{render, Format, Outcome};
 use crate::diag::has_errors;
 use crate::library::Library;
@@ -26,6 +27,12 @@ pub struct Args {
 }
 
 pub fn run(args: &Args, format: Format) -> Outcome {
+    if args.write && args.files.iter().any(|f| f.as_os_str() == "-") {
+        return super::usage_error(
+            "fmt --write -: standard input cannot be rewritten in place; drop --write to print \
+             the canonical form",
+        );
+    }
     let library = Library::standard();
     let mut usage = false;
     let mut failed = false;
@@ -52,7 +59,7 @@ pub fn run(args: &Args, format: Format) -> Outcome {
             _ => {
                 failed = true;
                 match format {
-                    Format::Human => eprint!("{}", render::human(path, &source, &diagnostics)),
+                    Format::Human => err!("{}", render::human(path, &source, &diagnostics)),
                     Format::Json => {
                         if let serde_json::Value::Array(items) =
                             render::json_value(path, &source, &diagnostics)
@@ -66,14 +73,14 @@ pub fn run(args: &Args, format: Format) -> Outcome {
     }
     if format == Format::Json && failed {
         let doc = serde_json::json!({ "schema": render::JSON_SCHEMA, "diagnostics": json_items });
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&doc).expect("JSON serialises")
         );
     }
     if usage || failed {
         if failed {
-            eprintln!("lfoc fmt: not formatting files with errors; nothing was written");
+            errln!("lfoc fmt: not formatting files with errors; nothing was written");
         }
         return if usage {
             Outcome::Usage
@@ -85,7 +92,7 @@ pub fn run(args: &Args, format: Format) -> Outcome {
         let mut differ = false;
         for (path, source, text) in &formatted {
             if source != text {
-                println!("{}", path.display());
+                outln!("{}", path.display());
                 differ = true;
             }
         }
@@ -98,42 +105,16 @@ pub fn run(args: &Args, format: Format) -> Outcome {
     if args.write {
         for (path, source, text) in &formatted {
             if source != text {
-                if let Err(e) = write_atomically(path, text) {
-                    return super::usage_error(format!("{}: cannot write: {e}", path.display()));
+                if let Err(message) = super::out::rewrite_file(path, text) {
+                    errln!("error: {message}");
+                    return Outcome::Diagnostics;
                 }
             }
         }
         return Outcome::Ok;
     }
     for (_, _, text) in &formatted {
-        print!("{text}");
+        out!("{text}");
     }
     Outcome::Ok
-}
-
-/// Write `text` to a temporary file beside `path`, then rename it over `path`.
-#[allow(clippy::disallowed_methods)] // the CLI may touch the file system
-pub(super) fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    use std::io::Write as _;
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir
-        .unwrap_or_else(|| Path::new("."))
-        .join(format!(".{name}.lfoc-fmt-{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(text.as_bytes())?;
-        file.sync_all()?;
-        if let Ok(meta) = std::fs::metadata(path) {
-            std::fs::set_permissions(&tmp, meta.permissions())?;
-        }
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }

@@ -1,6 +1,7 @@
 //! `lfoc ik`: inverse kinematics of a target for one tool pose, or for every pose of a CSV file in
 //! the format of the shared IK benchmark sets.
 
+use super::out::{errln, out};
 use super::{Format, Outcome};
 use crate::geometry::{pose, Pose, Quat, Vec3};
 use crate::robot::chain::Chain;
@@ -43,13 +44,13 @@ pub fn run(args: &IkArgs, format: Format) -> Outcome {
     };
     match ik_on_chain(&chain, args, csv.as_deref(), format) {
         Ok(report) => {
-            print!("{}", report.stdout);
-            eprintln!("{}", report.summary);
+            out!("{}", report.stdout);
+            errln!("{}", report.summary);
             Outcome::Ok
         }
         Err(IkFailure::Usage(message)) => super::usage_error(message),
         Err(IkFailure::Input(message)) => {
-            eprintln!("error: {message}");
+            errln!("error: {message}");
             Outcome::Diagnostics
         }
     }

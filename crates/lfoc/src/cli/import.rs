@@ -8,9 +8,10 @@
 //! importer's warnings (why each hole is there, plan states the scene cannot take) go to
 //! stderr.
 
+use super::out::{err, errln, out};
 use std::path::{Path, PathBuf};
 
-use super::check::{read_source, Source};
+use super::input::{read_source, Source};
 use super::{render, Format, Outcome};
 use crate::diag::{has_errors, Diagnostic};
 use crate::import::{self, Imported};
@@ -75,7 +76,7 @@ pub fn run(args: &Args, format: Format) -> Outcome {
         Ok(imported) => finish(args, format, &plan, &name, &library, imported),
         Err(diagnostics) => {
             report(format, &args.file, &plan, &diagnostics);
-            eprintln!("lfoc import: nothing was written");
+            errln!("lfoc import: nothing was written");
             Outcome::Diagnostics
         }
     }
@@ -102,16 +103,23 @@ fn finish(
         report(format, &program_path, &imported.text, &verdict.diagnostics);
     }
     if !verdict.is_clean() && !verdict.to_finish {
-        eprintln!("lfoc import: the imported program does not check; nothing was written");
+        errln!("lfoc import: the imported program does not check; nothing was written");
         return Outcome::Diagnostics;
     }
     let written = match &args.output {
-        Some(out) => match super::fmt::write_atomically(out, &imported.text) {
-            Ok(()) => Outcome::Ok,
-            Err(e) => return super::usage_error(format!("{}: cannot write: {e}", out.display())),
-        },
+        Some(out) => {
+            let mut inputs = vec![args.file.as_path()];
+            inputs.extend(args.scene.as_deref());
+            match super::out::write_file(out, &inputs, &imported.text) {
+                Ok(()) => Outcome::Ok,
+                Err(message) => {
+                    errln!("error: {message}");
+                    return Outcome::Diagnostics;
+                }
+            }
+        }
         None => {
-            print!("{}", imported.text);
+            out!("{}", imported.text);
             Outcome::Ok
         }
     };
@@ -124,7 +132,7 @@ fn finish(
         } else {
             ""
         };
-        eprintln!(
+        errln!(
             "lfoc import: the program was written with {holes} hole{}{scene} to fill in before it compiles",
             if holes == 1 { "" } else { "s" }
         );
@@ -160,7 +168,7 @@ fn read_text(path: &Path, format: Format) -> Result<String, Outcome> {
 
 fn report(format: Format, path: &Path, source: &str, diagnostics: &[Diagnostic]) {
     match format {
-        Format::Human => eprint!("{}", render::human(path, source, diagnostics)),
-        Format::Json => eprintln!("{}", render::json(path, source, diagnostics)),
+        Format::Human => err!("{}", render::human(path, source, diagnostics)),
+        Format::Json => errln!("{}", render::document(path, source, diagnostics)),
     }
 }

@@ -12,8 +12,12 @@ mod explain;
 mod fmt;
 mod ik;
 mod import;
+pub(crate) mod input;
 mod observe;
+pub(crate) mod out;
 pub mod render;
+
+use out::errln;
 mod robot;
 
 const EXAMPLES: &str = "\
@@ -33,6 +37,9 @@ pub struct Cli {
     /// (json, ros, ros-yaml, csv) and `--message-format` chooses how diagnostics are printed.
     #[arg(long, global = true, value_enum, value_name = "FORMAT")]
     pub format: Option<FormatArg>,
+    /// Refuse input files larger than this many bytes (suffixes k, M, G; default 8M).
+    #[arg(long, global = true, value_name = "BYTES", value_parser = input::parse_size)]
+    pub max_input_size: Option<u64>,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -121,14 +128,22 @@ pub fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    if let Some(limit) = cli.max_input_size {
+        input::set_limit(limit);
+    }
+    out::finish(run(&cli)).into()
+}
+
+/// The subcommand, before standard output is flushed.
+fn run(cli: &Cli) -> Outcome {
     if let Command::Compile(args) = &cli.command {
-        return compile::run_with(args, cli.format).into();
+        return compile::run_with(args, cli.format);
     }
     let format = match FormatArg::diagnostics(cli.format) {
         Ok(f) => f,
-        Err(outcome) => return outcome.into(),
+        Err(outcome) => return outcome,
     };
-    let outcome = match &cli.command {
+    match &cli.command {
         Command::Check(args) => check::run(args, format),
         Command::Fmt(args) => fmt::run(args, format),
         Command::Compile(args) => compile::run(args, format),
@@ -137,12 +152,11 @@ pub fn main() -> ExitCode {
         Command::Ik(args) => ik::run(args, format),
         Command::Observe(args) => observe::run(args, format),
         Command::Import(args) => import::run(args, format),
-    };
-    outcome.into()
+    }
 }
 
 /// Print a usage problem (a bad flag value, a missing file named on the command line).
 pub(crate) fn usage_error(message: impl std::fmt::Display) -> Outcome {
-    eprintln!("error: {message}");
+    errln!("error: {message}");
     Outcome::Usage
 }

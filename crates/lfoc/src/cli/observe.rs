@@ -2,7 +2,7 @@
 //! The program goes to stdout, or to OUT atomically (a temporary file in the same folder, then
 //! a rename), and only when observation succeeded: on any error nothing is written.
 
-use std::io::Write;
+use super::out::{err, errln, out, outln};
 use std::path::{Path, PathBuf};
 
 use super::{Format, Outcome};
@@ -47,12 +47,19 @@ pub fn run(args: &Args, format: Format) -> Outcome {
                 }
             };
             match &args.output {
-                Some(path) => match write_atomically(path, &text) {
-                    Ok(()) => Outcome::Ok,
-                    Err(e) => super::usage_error(format!("{}: {e}", path.display())),
-                },
+                Some(path) => {
+                    let inputs = demo_files(&args.demo);
+                    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+                    match super::out::write_file(path, &inputs, &text) {
+                        Ok(()) => Outcome::Ok,
+                        Err(message) => {
+                            errln!("error: {message}");
+                            Outcome::Diagnostics
+                        }
+                    }
+                }
                 None => {
-                    print!("{text}");
+                    out!("{text}");
                     Outcome::Ok
                 }
             }
@@ -64,28 +71,6 @@ pub fn run(args: &Args, format: Format) -> Outcome {
     }
 }
 
-#[allow(clippy::disallowed_methods)] // the CLI is where files are written
-fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map_or("out.lfo".into(), |n| n.to_string_lossy().into_owned());
-    let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut file = std::fs::File::create(&temp)?;
-        file.write_all(text.as_bytes())?;
-        file.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
-}
-
 /// Print diagnostics: `file:line:col: severity[code]: message` plus notes and help, or one JSON
 /// document on stdout.
 fn report(problems: &[FileDiagnostic], format: Format) {
@@ -95,13 +80,14 @@ fn report(problems: &[FileDiagnostic], format: Format) {
     match format {
         Format::Human => {
             for p in problems {
-                eprint!("{}", human(p));
+                err!("{}", human(p));
             }
         }
         Format::Json => {
             let items: Vec<serde_json::Value> = problems.iter().map(json).collect();
-            let doc = serde_json::json!({ "schema": "lfoc.diagnostics/1", "diagnostics": items });
-            println!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
+            let doc =
+                serde_json::json!({ "schema": super::render::JSON_SCHEMA, "diagnostics": items });
+            outln!("{}", serde_json::to_string_pretty(&doc).unwrap_or_default());
         }
     }
 }
@@ -146,4 +132,12 @@ fn json(p: &FileDiagnostic) -> serde_json::Value {
         "notes": d.notes,
         "help": d.help,
     })
+}
+
+/// The files of a demonstration directory, the inputs `-o` must not overwrite.
+#[allow(clippy::disallowed_methods)] // the CLI may touch the file system
+fn demo_files(demo: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(demo)
+        .map(|entries| entries.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default()
 }

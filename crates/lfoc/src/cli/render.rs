@@ -2,6 +2,12 @@
 //! snippets with a fixed theme (no colour, unicode box drawing, 100 columns), so its output is
 //! the same on every terminal and in snapshots; [`json`] is lfoc's own machine-readable form
 //! (miette's JSON has byte offsets but no line and column).
+//!
+//! Both are bounded (issue 15): at most [`MAX_DIAGNOSTICS`] of a file's diagnostics are shown,
+//! the rest counted in one last line; a diagnostic whose source lines are longer than
+//! [`MAX_LINE`] characters, hold control characters or whose label spans many lines is drawn
+//! by [`plain`] instead, which echoes one window of the primary line, so a 100 MB one-line
+//! program cannot turn into gigabytes of snippets.
 
 use std::fmt;
 use std::path::Path;
@@ -17,15 +23,33 @@ pub const JSON_SCHEMA: &str = "lfoc.diagnostics/1";
 
 const WIDTH: usize = 100;
 
+/// The most diagnostics of one file that are shown; the rest are counted in one line.
+pub const MAX_DIAGNOSTICS: usize = 50;
+
+/// The longest source line (in characters) echoed whole.
+pub const MAX_LINE: usize = 160;
+
+/// The longest message, label, note or help text (in characters) printed whole.
+const MAX_TEXT: usize = 400;
+
+/// The most lines a label may span and still be drawn by miette.
+const MAX_LABEL_LINES: usize = 12;
+
 /// Every diagnostic of one file, drawn for people.
 pub fn human(path: &Path, source: &str, diagnostics: &[Diagnostic]) -> String {
+    let (shown, omitted) = diagnostics.split_at(diagnostics.len().min(MAX_DIAGNOSTICS));
     let handler = GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor())
         .with_width(WIDTH)
         .with_links(false)
         .with_context_lines(1);
     let named = NamedSource::new(path.display().to_string(), source.to_owned());
     let mut out = String::new();
-    for d in diagnostics {
+    for d in shown {
+        let d = &bounded(d);
+        if !echo_is_bounded(source, d) {
+            out.push_str(&plain(path, source, d));
+            continue;
+        }
         let report = Report {
             diagnostic: d,
             source: &named,
@@ -36,7 +60,167 @@ pub fn human(path: &Path, source: &str, diagnostics: &[Diagnostic]) -> String {
             out.push_str(&format!("{}: {}\n", d.severity.as_str(), d.message));
         }
     }
+    if let Some(line) = omitted_summary(omitted) {
+        out.push_str(&format!("{line}; fix the ones above and check again\n"));
+    }
     out
+}
+
+/// `d` with its message, label texts, notes and help each cut to [`MAX_TEXT`] characters: a
+/// message may quote a word of the input, and a word may be megabytes long.
+fn bounded(d: &Diagnostic) -> Diagnostic {
+    let cut = |text: &str| -> String {
+        if text.chars().count() <= MAX_TEXT {
+            text.to_string()
+        } else {
+            text.chars().take(MAX_TEXT).chain(['…']).collect()
+        }
+    };
+    let mut d = d.clone();
+    d.message = cut(&d.message);
+    for label in &mut d.labels {
+        label.message = cut(&label.message);
+    }
+    for note in &mut d.notes {
+        *note = cut(note);
+    }
+    d.help = d.help.as_deref().map(cut);
+    d
+}
+
+/// "and K more diagnostics not shown (E errors, W warnings)", or `None` when none were left out.
+fn omitted_summary(omitted: &[Diagnostic]) -> Option<String> {
+    if omitted.is_empty() {
+        return None;
+    }
+    let errors = omitted
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .count();
+    Some(format!(
+        "and {} more diagnostics not shown ({errors} errors, {} warnings)",
+        omitted.len(),
+        omitted.len() - errors
+    ))
+}
+
+/// Whether miette's snippet of `d` stays small: every line it shows (each label's lines and one
+/// line of context either side) is at most [`MAX_LINE`] characters without control characters,
+/// and no label spans more than [`MAX_LABEL_LINES`] lines.
+fn echo_is_bounded(source: &str, d: &Diagnostic) -> bool {
+    d.labels.iter().all(|l| {
+        let start = floor_boundary(source, l.span.start);
+        let end = floor_boundary(source, l.span.end.max(l.span.start));
+        if source[start..end].bytes().filter(|&b| b == b'\n').count() > MAX_LABEL_LINES {
+            return false;
+        }
+        let before = source[..start].rfind('\n').map_or(0, |i| i + 1);
+        let before = source[..before.saturating_sub(1)]
+            .rfind('\n')
+            .map_or(0, |i| i + 1);
+        let after = |from: usize| source[from..].find('\n').map_or(source.len(), |i| from + i);
+        let last = after(end);
+        let last = if last < source.len() {
+            after(last + 1)
+        } else {
+            last
+        };
+        source[before..last]
+            .split('\n')
+            .all(|line| line.chars().count() <= MAX_LINE && !line.chars().any(is_unprintable))
+    })
+}
+
+/// A control character other than a tab or the `\r` of a CRLF line end.
+fn is_unprintable(c: char) -> bool {
+    c.is_control() && c != '\t' && c != '\r'
+}
+
+/// `offset` clamped to the source and moved back to a character boundary.
+fn floor_boundary(source: &str, offset: usize) -> usize {
+    let mut i = offset.min(source.len());
+    while !source.is_char_boundary(i) {
+        i -= 1;
+    }
+    i
+}
+
+/// A diagnostic whose lines are too long (or unprintable) to echo: the message, the place, a
+/// window of at most [`MAX_LINE`] characters of the primary line around the label with a caret,
+/// the other labels by position, and the help.
+pub fn plain(path: &Path, source: &str, d: &Diagnostic) -> String {
+    let mut out = format!("{}[{}]: {}\n", d.severity.as_str(), d.code, d.message);
+    let Some(primary) = d.labels.first() else {
+        return out + &help_lines(d);
+    };
+    let start = floor_boundary(source, primary.span.start);
+    let (line, column) = line_col(source, start);
+    out.push_str(&format!("  --> {}:{line}:{column}\n", path.display()));
+    let line_start = source[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = source[start..]
+        .find('\n')
+        .map_or(source.len(), |i| start + i);
+    let before: Vec<char> = source[line_start..start].chars().collect();
+    let first = before.len().saturating_sub(MAX_LINE / 2);
+    let after: String = source[start..line_end].chars().take(MAX_LINE / 2).collect();
+    let shown = |text: &str| -> String {
+        text.chars()
+            .map(|c| {
+                if is_unprintable(c) || c == '\r' {
+                    '\u{fffd}'
+                } else {
+                    c
+                }
+            })
+            .collect()
+    };
+    let head: String = before[first..].iter().collect();
+    let lead = if first > 0 { "…" } else { "" };
+    let cut = source[start..line_end].chars().count() > MAX_LINE / 2;
+    let tail = if cut { "…" } else { "" };
+    out.push_str(&format!(
+        "   │ {lead}{}{}{tail}\n",
+        shown(&head),
+        shown(&after)
+    ));
+    let width = source[start..floor_boundary(source, primary.span.end.max(start))]
+        .chars()
+        .take_while(|&c| c != '\n')
+        .count()
+        .clamp(1, MAX_LINE / 2);
+    let indent = lead.chars().count() + head.chars().count();
+    out.push_str(&format!(
+        "   │ {}{} {}\n",
+        " ".repeat(indent),
+        "^".repeat(width),
+        primary.message
+    ));
+    for label in &d.labels[1..] {
+        let (l, c) = line_col(source, label.span.start);
+        out.push_str(&format!("   = {l}:{c}: {}\n", label.message));
+    }
+    out + &help_lines(d)
+}
+
+fn help_lines(d: &Diagnostic) -> String {
+    let mut out = String::new();
+    if let Some(help) = &d.help {
+        out.push_str(&format!("  help: {help}\n"));
+    }
+    for note in &d.notes {
+        out.push_str(&format!("  note: {note}\n"));
+    }
+    out
+}
+
+/// The diagnostics of one file as the `lfoc.diagnostics/1` document every command prints:
+/// `{"schema": "lfoc.diagnostics/1", "diagnostics": [...]}`.
+pub fn document(path: &Path, source: &str, diagnostics: &[Diagnostic]) -> String {
+    let doc = serde_json::json!({
+        "schema": JSON_SCHEMA,
+        "diagnostics": json_value(path, source, diagnostics),
+    });
+    serde_json::to_string_pretty(&doc).expect("diagnostic JSON serialises")
 }
 
 /// The diagnostics of one file as a JSON array (one object per diagnostic).
@@ -48,10 +232,27 @@ pub fn json(path: &Path, source: &str, diagnostics: &[Diagnostic]) -> String {
 /// [`json`] as a value, for the CLI to combine several files into one document.
 pub fn json_value(path: &Path, source: &str, diagnostics: &[Diagnostic]) -> serde_json::Value {
     let file = path.display().to_string();
-    let items: Vec<JsonDiagnostic<'_>> = diagnostics
+    let (shown, omitted) = diagnostics.split_at(diagnostics.len().min(MAX_DIAGNOSTICS));
+    let summary = omitted_summary(omitted);
+    let shown: Vec<Diagnostic> = shown.iter().map(bounded).collect();
+    let mut items: Vec<JsonDiagnostic<'_>> = shown
         .iter()
         .map(|d| JsonDiagnostic::new(&file, source, d))
         .collect();
+    if let Some(message) = &summary {
+        items.push(JsonDiagnostic {
+            file: &file,
+            line: None,
+            column: None,
+            span: None,
+            severity: Severity::Warning.as_str(),
+            code: "lfoc::limit::more-diagnostics",
+            message,
+            labels: Vec::new(),
+            notes: &[],
+            help: Some("fix the ones above and check again"),
+        });
+    }
     serde_json::to_value(items).expect("diagnostic JSON serialises")
 }
 

@@ -1,5 +1,6 @@
 //! `lfoc targets`, `lfoc fk`, `lfoc ik`: inspecting and debugging robot targets.
 
+use super::out::{errln, outln};
 use serde_json::{json, Value};
 
 use super::{Format, Outcome};
@@ -45,16 +46,19 @@ pub fn targets(_args: &TargetsArgs, format: Format) -> Outcome {
                     })
                 })
                 .collect();
-            println!("{}", json!({ "targets": list }));
+            outln!("{}", json!({ "targets": list }));
         }
         Format::Human => {
-            println!(
+            outln!(
                 "{:<10} {:>3}  {:<18} {:<38} description",
-                "target", "dof", "hand", "chain"
+                "target",
+                "dof",
+                "hand",
+                "chain"
             );
             for t in &rows {
                 let chain = format!("{} → {}", t.chain.base_link, t.chain.tip_link);
-                println!(
+                outln!(
                     "{:<10} {:>3}  {:<18} {:<38} {}",
                     t.name,
                     t.dof(),
@@ -101,28 +105,28 @@ pub fn fk(args: &FkArgs, format: Format) -> Outcome {
                 "links": links,
                 "laban": laban.map(|(u, f)| json!({ "upper_arm": u.name(), "forearm": f.name() })),
             });
-            println!("{out}");
+            outln!("{out}");
         }
         Format::Human => {
-            println!(
+            outln!(
                 "{} ({} joints, hand {})",
                 target.name,
                 target.dof(),
                 target.hand.name
             );
-            println!("tool in base   {}", pose_text(&base_from_tool));
-            println!("tool in world  {}", pose_text(&world_from_tool));
-            println!(
+            outln!("tool in base   {}", pose_text(&base_from_tool));
+            outln!("tool in world  {}", pose_text(&world_from_tool));
+            outln!(
                 "tip {:<10} {}",
                 target.chain.tip_link,
                 pose_text(&target.base_from_tip(q))
             );
             if let Some((u, f)) = laban {
-                println!("laban          upper arm {u}, forearm {f}");
+                outln!("laban          upper arm {u}, forearm {f}");
             }
-            println!("links in base:");
+            outln!("links in base:");
             for (name, pose) in &links {
-                println!("  {name:<22} {}", pose_text(pose));
+                outln!("  {name:<22} {}", pose_text(pose));
             }
         }
     }
@@ -194,16 +198,19 @@ fn report(diagnostics: &[Diagnostic], format: Format) -> Outcome {
                     })
                 })
                 .collect();
-            println!("{}", json!({ "diagnostics": list }));
+            outln!(
+                "{}",
+                json!({ "schema": super::render::JSON_SCHEMA, "diagnostics": list })
+            );
         }
         Format::Human => {
             for d in diagnostics {
-                eprintln!("{}[{}]: {}", d.severity.as_str(), d.code, d.message);
+                errln!("{}[{}]: {}", d.severity.as_str(), d.code, d.message);
                 for n in &d.notes {
-                    eprintln!("  note: {n}");
+                    errln!("  note: {n}");
                 }
                 if let Some(h) = &d.help {
-                    eprintln!("  help: {h}");
+                    errln!("  help: {h}");
                 }
             }
         }
