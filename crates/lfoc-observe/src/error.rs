@@ -51,13 +51,21 @@ pub(crate) fn json(what: &str, source: &str, error: &serde_json::Error) -> Diagn
         "lfoc::observe::json",
         format!("{kind} in the {what} at line {line}, column {column}: {reason}"),
     )
-    .with_label(
-        Span::new(offset, (offset + 1).min(source.len().max(offset))),
-        reason,
-    )
+    .with_label(char_at(source, offset), reason)
     .with_help(format!(
         "the {what} must be the JSON documented in docs/observe.md"
     ))
+}
+
+/// The span of the whole character at byte `offset` (moved back to its first byte), so a label
+/// never ends inside a multi-byte character; empty at the end of the text.
+fn char_at(source: &str, offset: usize) -> Span {
+    let mut start = offset.min(source.len());
+    while !source.is_char_boundary(start) {
+        start -= 1;
+    }
+    let len = source[start..].chars().next().map_or(0, char::len_utf8);
+    Span::new(start, start + len)
 }
 
 /// The byte offset of a 1-based line and column (serde_json counts columns in bytes).

@@ -1,0 +1,199 @@
+//! Seeded mutation harness (issue 15, item 7): the stable-toolchain stand-in for the fuzz
+//! targets, kept in the normal suite. Each test mutates real inputs with a fixed seed (cut a
+//! run of characters, insert a troublesome piece, duplicate a run) and feeds them to one
+//! reader: parse + check, compile, the import JSON readers and observe's recording reader.
+//! Every result must be a value or diagnostics whose labels lie inside the text, and rendering
+//! them must not panic. A panic anywhere fails the test with the seed's iteration in the name
+//! of the input. `LFOC_MUTATIONS=N` raises the number of mutations per input for longer runs.
+#![allow(clippy::disallowed_methods)]
+
+use std::path::{Path, PathBuf};
+
+use lfoc::cli::render;
+use lfoc::diag::Diagnostic;
+use lfoc::import::{self, Format};
+use lfoc::library::Library;
+use lfoc::lower::pipeline::{compile_with, Options};
+use lfoc::observe;
+use lfoc::retarget::Retargeter;
+use lfoc::rng::SplitMix64;
+use lfoc::robot::target::Target;
+use lfoc::world::DiskWorld;
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
+/// Pieces that have broken readers before: brackets, quotes, numbers at the edge of `f64`,
+/// non-ASCII, a BOM, control characters.
+const PIECES: [&str; 20] = [
+    ",", "\"", "}", "{", "]", "[", "(", ")", ";", "é", "\u{feff}", "\u{1b}", "null", "1e308",
+    "1e-300", "-0", "NaN", "\n", "//", "[[[[",
+];
+
+fn mutations(default: usize) -> usize {
+    std::env::var("LFOC_MUTATIONS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// One to three edits of `text` drawn from `rng`.
+fn mutate(text: &str, rng: &mut SplitMix64) -> String {
+    let mut chars: Vec<char> = text.chars().collect();
+    for _ in 0..1 + rng.below(3) {
+        let at = rng.below(chars.len().max(1));
+        match rng.below(3) {
+            0 if !chars.is_empty() => {
+                let end = (at + 1 + rng.below(12)).min(chars.len());
+                chars.drain(at..end);
+            }
+            1 | 0 => {
+                let piece = PIECES[rng.below(PIECES.len())];
+                for (k, c) in piece.chars().enumerate() {
+                    chars.insert((at + k).min(chars.len()), c);
+                }
+            }
+            _ => {
+                let end = (at + 1 + rng.below(40)).min(chars.len());
+                let copy: Vec<char> = chars[at.min(end)..end].to_vec();
+                for (k, c) in copy.into_iter().enumerate() {
+                    chars.insert(end + k, c);
+                }
+            }
+        }
+    }
+    chars.into_iter().collect()
+}
+
+/// Labels inside the text on character boundaries, and both renderings complete.
+fn assert_renders(what: &str, text: &str, diagnostics: &[Diagnostic]) {
+    for d in diagnostics {
+        for l in &d.labels {
+            assert!(
+                l.span.start <= l.span.end
+                    && l.span.end <= text.len()
+                    && text.is_char_boundary(l.span.start)
+                    && text.is_char_boundary(l.span.end),
+                "{what}: label {:?} outside the text ({} bytes): {}",
+                l.span,
+                text.len(),
+                d.message
+            );
+        }
+    }
+    let _ = render::human(Path::new("m"), text, diagnostics);
+    let _ = render::document(Path::new("m"), text, diagnostics);
+}
+
+fn examples() -> Vec<(String, String)> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(Path::new(ROOT).join("examples"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "lfo"))
+        .collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|p| {
+            let name = p.file_stem().unwrap().to_string_lossy().into_owned();
+            (name, std::fs::read_to_string(p).unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn mutated_programs_parse_and_check_without_panicking() {
+    let library = Library::standard();
+    let mut rng = SplitMix64::new(15);
+    let mut runs = 0;
+    for (name, text) in examples() {
+        for i in 0..mutations(200) {
+            let mutated = mutate(&text, &mut rng);
+            let what = format!("{name} mutation {i}");
+            let (diagnostics, _) = lfoc::cli::check::check_text(&mutated, &library, true);
+            assert_renders(&what, &mutated, &diagnostics);
+            runs += 1;
+        }
+    }
+    println!("{runs} mutated programs checked");
+}
+
+#[test]
+fn mutated_programs_compile_or_fail_without_panicking() {
+    let target = Target::load(&DiskWorld, "fetch").unwrap();
+    let mut retargeter = Retargeter::new(target).unwrap();
+    let mut rng = SplitMix64::new(16);
+    let (mut compiled, mut runs) = (0, 0);
+    // Compiling is the slow reader: few mutations, on the shortest examples.
+    for (name, text) in examples()
+        .into_iter()
+        .filter(|(n, _)| n == "place_on_plate" || n == "drawer")
+    {
+        for i in 0..mutations(12) {
+            let mutated = mutate(&text, &mut rng);
+            let what = format!("{name} mutation {i}");
+            match compile_with(&mutated, &mut retargeter, &Options::default()) {
+                Ok(_) => compiled += 1,
+                Err(diagnostics) => assert_renders(&what, &mutated, &diagnostics),
+            }
+            runs += 1;
+        }
+    }
+    println!("{compiled} of {runs} mutated programs compiled");
+}
+
+#[test]
+fn mutated_plans_import_or_fail_without_panicking() {
+    let library = Library::standard();
+    let plan =
+        std::fs::read_to_string(Path::new(ROOT).join("tests/data/import/ites_place_on_plate.json"))
+            .unwrap();
+    let mut rng = SplitMix64::new(17);
+    let mut runs = 0;
+    for i in 0..mutations(150) {
+        let mutated = mutate(&plan, &mut rng);
+        for format in [Format::ChatGpt, Format::Gpt4v, Format::Ites] {
+            let what = format!("{format:?} mutation {i}");
+            match import::import(format, "m.json", &mutated, None, &library) {
+                Ok(imported) => assert_renders(&what, &mutated, &imported.warnings),
+                Err(diagnostics) => assert_renders(&what, &mutated, &diagnostics),
+            }
+            runs += 1;
+        }
+    }
+    println!("{runs} mutated plans imported");
+}
+
+/// A small Azure Kinect body-tracking file (docs/observe.md): five frames of one body.
+fn recording() -> String {
+    let joint =
+        |k: usize, f: usize| format!("[{}.5, {}.25, {}.0]", 10 * k + f, -5 * k as i64, 900 + k);
+    let frames: Vec<String> = (0..5)
+        .map(|f| {
+            let positions: Vec<String> = (0..32).map(|k| joint(k, f)).collect();
+            let orientations = vec!["[1.0, 0.0, 0.0, 0.0]"; 32].join(", ");
+            format!(
+                "{{\"frame_id\": {f}, \"timestamp_usec\": {}, \"bodies\": [{{\"body_id\": 1, \
+                 \"joint_positions\": [{}], \"joint_orientations\": [{orientations}]}}]}}",
+                f * 33_333,
+                positions.join(", ")
+            )
+        })
+        .collect();
+    format!("{{\"frames\": [{}]}}", frames.join(",\n"))
+}
+
+#[test]
+fn mutated_recordings_read_or_fail_without_panicking() {
+    let text = recording();
+    observe::recording::parse(&text).expect("the unmutated recording reads");
+    let mut rng = SplitMix64::new(18);
+    let mut runs = 0;
+    for i in 0..mutations(300) {
+        let mutated = mutate(&text, &mut rng);
+        if let Err(d) = observe::recording::parse(&mutated) {
+            assert_renders(&format!("recording mutation {i}"), &mutated, &[d]);
+        }
+        runs += 1;
+    }
+    println!("{runs} mutated recordings read");
+}
