@@ -18,16 +18,31 @@ pub struct FileDiagnostic {
 }
 
 pub(crate) fn missing_file(dir: &Path, name: &str, error: &FileError) -> FileDiagnostic {
+    // The code says which: a file that is absent, one that is not UTF-8 text, one that cannot
+    // be read (a directory, no permission); only the first is "missing".
+    let (code, fix) = match error {
+        FileError::NotFound { .. } => (
+            "lfoc::observe::missing-file",
+            format!("`{name}` is missing in {}", dir.display()),
+        ),
+        FileError::NotUtf8 { .. } => (
+            "lfoc::observe::not-utf8",
+            format!("`{name}` exists but is not UTF-8 text; save it as UTF-8"),
+        ),
+        FileError::Io { .. } => (
+            "lfoc::observe::unreadable-file",
+            format!("`{name}` exists but cannot be read; check that it is a file you may read"),
+        ),
+    };
     FileDiagnostic {
         path: dir.join(name),
         diagnostic: Diagnostic::error(
-            "lfoc::observe::missing-file",
+            code,
             format!("cannot read the demonstration file `{name}`: {error}"),
         )
         .with_help(format!(
             "a demonstration folder holds body.json, transcript.json, camera.json and scene.lfo \
-             (docs/observe.md); `{name}` is missing or unreadable in {}",
-            dir.display()
+             (docs/observe.md); {fix}"
         )),
     }
 }

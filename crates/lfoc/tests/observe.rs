@@ -651,6 +651,26 @@ fn a_missing_file_is_named() {
 }
 
 #[test]
+#[allow(clippy::disallowed_methods)] // the test writes a demonstration folder to disk
+fn a_file_that_is_not_utf8_is_not_called_missing() {
+    let dir = std::env::temp_dir().join(format!("lfoc-observe-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("body.json"), b"{\"frames\": [\xff]}").unwrap();
+    let problems = observe::observe_dir(&lfoc::world::DiskWorld, &dir).unwrap_err();
+    let codes: Vec<&str> = problems.iter().map(|p| p.diagnostic.code).collect();
+    assert_eq!(
+        codes,
+        [
+            "lfoc::observe::not-utf8",
+            "lfoc::observe::missing-file",
+            "lfoc::observe::missing-file",
+            "lfoc::observe::missing-file"
+        ]
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn truncated_recordings_never_panic() {
     let texts = demo();
     for cut_at in [0, 1, 10, 500, texts.body.len() / 3, texts.body.len() - 2] {
