@@ -59,7 +59,10 @@ pub fn read_source(path: &Path) -> Result<Source, String> {
             lossy: String::new(),
             diagnostic: Diagnostic::error(
                 "lfoc::io::too-large",
-                format!("the file is larger than the input limit of {limit} bytes"),
+                format!(
+                    "{} is larger than the input limit of {limit} bytes",
+                    shown_name(path)
+                ),
             )
             .with_help(
                 "if the file is meant, raise the limit with --max-input-size (for example \
@@ -75,15 +78,20 @@ enum Read {
     TooLarge { limit: u64 },
 }
 
+/// `path` as messages name it: `<stdin>` for `-`.
+fn shown_name(path: &Path) -> String {
+    if path == Path::new("-") {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    }
+}
+
 /// The bytes of `path` or standard input, at most the input limit.
 #[allow(clippy::disallowed_methods)] // the CLI may touch the file system
 fn read_bytes(path: &Path) -> Result<Read, String> {
     let limit = LIMIT.load(Ordering::Relaxed);
-    let shown = if path == Path::new("-") {
-        "<stdin>".to_string()
-    } else {
-        path.display().to_string()
-    };
+    let shown = shown_name(path);
     let reader: Box<dyn std::io::Read> = if path == Path::new("-") {
         Box::new(std::io::stdin().lock())
     } else {
