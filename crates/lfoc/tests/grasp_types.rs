@@ -70,15 +70,19 @@ fn task_kinds(source: &str) -> BTreeSet<String> {
 }
 
 /// (target, example, grasp type) triples that fail in the collision check, not in expansion:
-/// the side grasp of `shelf` with the fingertip (`active`) or hook (`lazy`) grasp rolls the
-/// hand so that the arm's lowering search finds only configurations through the robot's own
-/// head or chest. They belong to the lowering search (crates/lfoc-lower/src/pipeline), not to
-/// the held-object pose; each must fail with `lfoc::collision::contact` and nothing else, and
-/// the test fails when one starts compiling (remove it here).
+/// `drawer` with every grasp type on both targets, where the hand (and on Fetch the wrist and
+/// forearm) sinks 5 to 8 cm into the table from the first pose on, the same failure for each
+/// grasp type. It is the example's known failure (`examples_compile.rs`, KNOWN_UNREACHABLE):
+/// the lowering search finds no collision-free approach to the low drawer handle yet (issue
+/// 20), not a held-object pose. Each must fail with `lfoc::collision::contact` and nothing
+/// else, and the test fails when one starts compiling (remove it here).
 const KNOWN_COLLIDING: &[(&str, &str, &str)] = &[
-    ("fetch", "shelf", "active"),
-    ("fetch", "shelf", "lazy"),
-    ("nextage", "shelf", "lazy"),
+    ("fetch", "drawer", "passive"),
+    ("fetch", "drawer", "active"),
+    ("fetch", "drawer", "lazy"),
+    ("nextage", "drawer", "passive"),
+    ("nextage", "drawer", "active"),
+    ("nextage", "drawer", "lazy"),
 ];
 
 #[test]

@@ -156,14 +156,14 @@ pub fn run_with(args: &Args, format: Option<FormatArg>) -> Outcome {
 }
 
 /// A flag that has no effect with the others given, as a usage message: the hand plan has one
-/// form (JSON), and `--joints` selects the columns of the ROS and CSV forms only.
+/// text form, and `--joints` selects the columns of the ROS and CSV forms only.
 fn inapplicable(args: &Args, to: OutputFormat) -> Option<String> {
     let name = |f: OutputFormat| {
         clap::ValueEnum::to_possible_value(&f).map_or(String::new(), |v| v.get_name().to_string())
     };
     if args.emit == EmitKind::HandPlan && to != OutputFormat::Json {
         return Some(format!(
-            "--emit hand-plan --format {}: the hand plan is printed as JSON only; drop the \
+            "--emit hand-plan --format {}: the hand plan has one text form; drop the \
              output form or emit the trajectory",
             name(to)
         ));
