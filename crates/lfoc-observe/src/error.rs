@@ -18,16 +18,31 @@ pub struct FileDiagnostic {
 }
 
 pub(crate) fn missing_file(dir: &Path, name: &str, error: &FileError) -> FileDiagnostic {
+    // The code says which: a file that is absent, one that is not UTF-8 text, one that cannot
+    // be read (a directory, no permission); only the first is "missing".
+    let (code, fix) = match error {
+        FileError::NotFound { .. } => (
+            "lfoc::observe::missing-file",
+            format!("`{name}` is missing in {}", dir.display()),
+        ),
+        FileError::NotUtf8 { .. } => (
+            "lfoc::observe::not-utf8",
+            format!("`{name}` exists but is not UTF-8 text; save it as UTF-8"),
+        ),
+        FileError::Io { .. } => (
+            "lfoc::observe::unreadable-file",
+            format!("`{name}` exists but cannot be read; check that it is a file you may read"),
+        ),
+    };
     FileDiagnostic {
         path: dir.join(name),
         diagnostic: Diagnostic::error(
-            "lfoc::observe::missing-file",
+            code,
             format!("cannot read the demonstration file `{name}`: {error}"),
         )
         .with_help(format!(
             "a demonstration folder holds body.json, transcript.json, camera.json and scene.lfo \
-             (docs/observe.md); `{name}` is missing or unreadable in {}",
-            dir.display()
+             (docs/observe.md); {fix}"
         )),
     }
 }
@@ -51,13 +66,21 @@ pub(crate) fn json(what: &str, source: &str, error: &serde_json::Error) -> Diagn
         "lfoc::observe::json",
         format!("{kind} in the {what} at line {line}, column {column}: {reason}"),
     )
-    .with_label(
-        Span::new(offset, (offset + 1).min(source.len().max(offset))),
-        reason,
-    )
+    .with_label(char_at(source, offset), reason)
     .with_help(format!(
         "the {what} must be the JSON documented in docs/observe.md"
     ))
+}
+
+/// The span of the whole character at byte `offset` (moved back to its first byte), so a label
+/// never ends inside a multi-byte character; empty at the end of the text.
+fn char_at(source: &str, offset: usize) -> Span {
+    let mut start = offset.min(source.len());
+    while !source.is_char_boundary(start) {
+        start -= 1;
+    }
+    let len = source[start..].chars().next().map_or(0, char::len_utf8);
+    Span::new(start, start + len)
 }
 
 /// The byte offset of a 1-based line and column (serde_json counts columns in bytes).

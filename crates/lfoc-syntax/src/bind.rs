@@ -13,12 +13,21 @@
 //! whatever order they were written in, so the AST does not depend on clause order.
 
 use super::ast::*;
-use super::atom::{Arg, Atom, RawQuantity, RawVector, Word};
+use super::atom::{Arg, Atom, RawQuantity};
 use super::error::SyntaxError;
 use super::suggest::suggest;
 use crate::library::{Element, Pattern, Slot, SlotKind};
 use lfoc_core::laban::{Azimuth, LabanDirection as Symbol, Level};
 use lfoc_core::span::Span;
+
+mod laban;
+mod range;
+mod shape;
+mod value;
+
+use laban::laban;
+use shape::shape;
+use value::{direction, points, position};
 
 const AXIS_WORDS: [&str; 3] = ["x", "y", "z"];
 
@@ -290,7 +299,11 @@ impl<'a, 's> Binder<'a, 's, '_> {
                 }
             },
             (SlotKind::Length | SlotKind::Angle | SlotKind::Number, Atom::Quantity(q)) => {
-                self.quantity(q, &slot.kind).map(Value::Quantity)
+                let q = self.quantity(q, &slot.kind)?;
+                if slot.kind == SlotKind::Length {
+                    self.ok(range::length(&q, "a distance"))?;
+                }
+                Some(Value::Quantity(q))
             }
             (SlotKind::Position, Atom::Vector(v)) => {
                 let result = position(v);
@@ -460,359 +473,5 @@ pub(crate) fn quantity(q: &RawQuantity) -> Quantity {
         value: q.value,
         unit: q.unit,
         span: q.span,
-    }
-}
-
-/// A direction from one atom: `Ok(None)` when the atom is of another sort entirely.
-fn direction(atom: &Atom) -> Result<Option<Direction>, SyntaxError> {
-    let kind = match atom {
-        Atom::Axis { axis, negative, .. } => DirectionKind::Axis {
-            axis: *axis,
-            negative: *negative,
-        },
-        Atom::Word(w) => match w.name {
-            "x" => DirectionKind::Axis {
-                axis: Axis::X,
-                negative: false,
-            },
-            "y" => DirectionKind::Axis {
-                axis: Axis::Y,
-                negative: false,
-            },
-            "z" => DirectionKind::Axis {
-                axis: Axis::Z,
-                negative: false,
-            },
-            name => match NamedDirection::ALL.into_iter().find(|d| d.as_str() == name) {
-                Some(d) => DirectionKind::Named(d),
-                None => {
-                    let candidates = AXIS_WORDS
-                        .into_iter()
-                        .chain(NamedDirection::ALL.map(NamedDirection::as_str));
-                    return Err(SyntaxError::BadDirection {
-                        span: w.span,
-                        found: name.to_owned(),
-                        suggestion: suggest(name, candidates).map(str::to_owned),
-                    });
-                }
-            },
-        },
-        Atom::SignedWord(w) => {
-            let candidates = ["+x", "-x", "+y", "-y", "+z", "-z"];
-            return Err(SyntaxError::BadDirection {
-                span: w.span,
-                found: w.name.to_owned(),
-                suggestion: suggest(w.name, candidates).map(str::to_owned),
-            });
-        }
-        Atom::Vector(v) => {
-            if let Some((_, span)) = v.unit {
-                return Err(SyntaxError::UnexpectedUnit {
-                    span,
-                    what: "a direction vector",
-                });
-            }
-            DirectionKind::Vector(vector(v)?)
-        }
-        _ => return Ok(None),
-    };
-    Ok(Some(Direction {
-        kind,
-        span: atom.span(),
-    }))
-}
-
-/// Three unitless components; the unit, if any, is the caller's business.
-fn vector(v: &RawVector) -> Result<Vector, SyntaxError> {
-    if v.components.len() != 3 {
-        return Err(SyntaxError::VectorArity {
-            span: v.span,
-            found: v.components.len(),
-        });
-    }
-    if let Some(c) = v.components.iter().find(|c| c.unit.is_some()) {
-        return Err(SyntaxError::ComponentUnit { span: c.span });
-    }
-    let n = |i: usize| Number {
-        value: v.components[i].value,
-        span: v.components[i].span,
-    };
-    Ok(Vector {
-        components: [n(0), n(1), n(2)],
-        unit: v.unit.map(|(u, _)| u),
-        span: v.span,
-    })
-}
-
-fn position(v: &RawVector) -> Result<Vector, SyntaxError> {
-    if let Some((u, span)) = v.unit {
-        if u.is_angle() {
-            return Err(SyntaxError::WrongUnit {
-                span,
-                found: u.as_str(),
-                wants_angle: false,
-            });
-        }
-    }
-    vector(v)
-}
-
-fn points(items: &[Atom], span: Span, slot: &Slot) -> Result<PointList, SyntaxError> {
-    if items.is_empty() {
-        return Err(SyntaxError::EmptyPoints { span });
-    }
-    let mut out = Vec::with_capacity(items.len());
-    for item in items {
-        match item {
-            Atom::Vector(v) => out.push(position(v)?),
-            other => {
-                return Err(SyntaxError::WrongValue {
-                    span: other.span(),
-                    slot: format!("a point of {}", slot.name),
-                    expected: "a position `(x, y, z)`".into(),
-                    found: kind_of(other),
-                })
-            }
-        }
-    }
-    Ok(PointList { points: out, span })
-}
-
-// ---------------------------------------------------------------------------------------------
-// Labanotation
-
-const LABAN_WORDS: [&str; 8] = [
-    "left", "right", "forward", "backward", "place", "high", "middle", "low",
-];
-
-fn laban(args: &[Arg], span: Span) -> Result<Laban, SyntaxError> {
-    let mut upper = None;
-    let mut fore = None;
-    for arg in args {
-        let slot = match arg.label.as_ref().map(|l| l.name) {
-            Some("upper") => &mut upper,
-            Some("fore") => &mut fore,
-            other => {
-                let span = arg.label.as_ref().map_or(arg.span, |l| l.span);
-                return Err(SyntaxError::LabanLimb {
-                    span,
-                    found: other.map(str::to_owned),
-                    suggestion: other.and_then(|o| suggest(o, ["upper", "fore"])),
-                });
-            }
-        };
-        *slot = Some(laban_direction(arg)?);
-    }
-    match (upper, fore) {
-        (Some(upper), Some(fore)) => Ok(Laban { upper, fore, span }),
-        (None, _) => Err(SyntaxError::LabanMissingLimb {
-            span,
-            limb: "upper",
-        }),
-        (_, None) => Err(SyntaxError::LabanMissingLimb { span, limb: "fore" }),
-    }
-}
-
-fn laban_direction(arg: &Arg) -> Result<LabanDirection, SyntaxError> {
-    let value_span = match (arg.atoms.first(), arg.atoms.last()) {
-        (Some(a), Some(b)) => a.span().to(b.span()),
-        _ => arg.span,
-    };
-    let mut words: Vec<&str> = Vec::new();
-    for atom in &arg.atoms {
-        match atom {
-            Atom::Word(w) if LABAN_WORDS.contains(&w.name) => words.push(w.name),
-            Atom::Word(w) => {
-                return Err(SyntaxError::LabanUnknownWord {
-                    span: w.span,
-                    found: w.name.to_owned(),
-                    suggestion: suggest(w.name, LABAN_WORDS),
-                })
-            }
-            other => {
-                return Err(SyntaxError::LabanMalformed {
-                    span: other.span(),
-                    reason: "a Labanotation direction is made of words",
-                    help: "write for example `forward low` or `right forward middle`".into(),
-                })
-            }
-        }
-    }
-    let malformed = |reason: &'static str, help: String| SyntaxError::LabanMalformed {
-        span: value_span,
-        reason,
-        help,
-    };
-    let level_of = |w: &str| match w {
-        "high" => Some(Level::High),
-        "middle" => Some(Level::Normal),
-        "low" => Some(Level::Low),
-        _ => None,
-    };
-    let symbol = match words.as_slice() {
-        [] => {
-            return Err(malformed(
-                "no direction given",
-                "write for example `forward low`".into(),
-            ))
-        }
-        ["place", "high"] => Symbol::PlaceHigh,
-        ["place", "low"] => Symbol::PlaceLow,
-        ["place", "middle"] => {
-            return Err(malformed(
-                "`place` has only the levels `high` and `low`",
-                "write `place high` (straight up) or `place low` (straight down)".into(),
-            ))
-        }
-        [.., last] if level_of(last).is_none() => {
-            return Err(malformed(
-                "the level is missing",
-                format!(
-                    "end with a level: `{} low`, `middle` or `high`",
-                    words.join(" ")
-                ),
-            ))
-        }
-        [front @ .., last] => {
-            let level = level_of(last).expect("checked above");
-            let azimuth = match front {
-                ["forward"] => Azimuth::Forward,
-                ["backward"] => Azimuth::Backward,
-                ["left"] => Azimuth::Left,
-                ["right"] => Azimuth::Right,
-                ["left", "forward"] => Azimuth::LeftForward,
-                ["left", "backward"] => Azimuth::LeftBackward,
-                ["right", "forward"] => Azimuth::RightForward,
-                ["right", "backward"] => Azimuth::RightBackward,
-                [a @ ("forward" | "backward"), b @ ("left" | "right")] => {
-                    return Err(malformed(
-                        "the side comes first",
-                        format!("write `{b} {a} {last}`"),
-                    ))
-                }
-                _ => {
-                    return Err(malformed(
-                        "not one of the 26 directions",
-                        "a direction is `[left|right] [forward|backward] high|middle|low`, or \
-                         `place high`, `place low`"
-                            .into(),
-                    ))
-                }
-            };
-            Symbol::Cell(azimuth, level)
-        }
-    };
-    Ok(LabanDirection {
-        symbol,
-        span: value_span,
-    })
-}
-
-// ---------------------------------------------------------------------------------------------
-// Shapes
-
-const SHAPES: [&str; 3] = ["box", "cylinder", "superquadric"];
-const BOX_USAGE: &str = "box(X, Y, Z)";
-const CYLINDER_USAGE: &str = "cylinder(r R, h H)";
-const SUPERQUADRIC_USAGE: &str = "superquadric(a A, b B, c C, e1 E1, e2 E2)";
-
-fn shape(name: &Word<'_>, args: &[Arg<'_>], span: Span) -> Result<Shape, SyntaxError> {
-    let kind = match name.name {
-        "box" => {
-            let bad = || SyntaxError::ShapeArguments {
-                span,
-                shape: "box",
-                usage: BOX_USAGE,
-            };
-            if args.len() != 3 {
-                return Err(bad());
-            }
-            let mut size = Vec::with_capacity(3);
-            for arg in args {
-                match (arg.label.as_ref(), arg.atoms.as_slice()) {
-                    (None, [Atom::Quantity(q)]) => size.push(length_arg(q)?),
-                    _ => return Err(bad()),
-                }
-            }
-            let [x, y, z]: [Quantity; 3] = size.try_into().map_err(|_| bad())?;
-            ShapeKind::Box { size: [x, y, z] }
-        }
-        "cylinder" => {
-            let [r, h] = named_args(args, ["r", "h"], span, "cylinder", CYLINDER_USAGE)?;
-            ShapeKind::Cylinder {
-                radius: length_arg(r)?,
-                height: length_arg(h)?,
-            }
-        }
-        "superquadric" => {
-            let [a, b, c, e1, e2] = named_args(
-                args,
-                ["a", "b", "c", "e1", "e2"],
-                span,
-                "superquadric",
-                SUPERQUADRIC_USAGE,
-            )?;
-            for e in [e1, e2] {
-                if e.unit.is_some() {
-                    return Err(SyntaxError::UnexpectedUnit {
-                        span: e.span,
-                        what: "a superquadric exponent",
-                    });
-                }
-            }
-            ShapeKind::Superquadric {
-                semi_axes: [length_arg(a)?, length_arg(b)?, length_arg(c)?],
-                e1: quantity(e1),
-                e2: quantity(e2),
-            }
-        }
-        other => {
-            return Err(SyntaxError::ShapeUnknown {
-                span: name.span,
-                found: other.to_owned(),
-                suggestion: suggest(other, SHAPES),
-            })
-        }
-    };
-    Ok(Shape { kind, span })
-}
-
-/// Arguments written `NAME VALUE` (or `NAME: VALUE`), each exactly once, in the given order.
-fn named_args<'a, const N: usize>(
-    args: &'a [Arg],
-    names: [&str; N],
-    span: Span,
-    shape: &'static str,
-    usage: &'static str,
-) -> Result<[&'a RawQuantity; N], SyntaxError> {
-    let bad = || SyntaxError::ShapeArguments { span, shape, usage };
-    if args.len() != N {
-        return Err(bad());
-    }
-    let mut out = Vec::with_capacity(N);
-    for (arg, name) in args.iter().zip(names) {
-        let q = match (arg.label.as_ref(), arg.atoms.as_slice()) {
-            (Some(l), [Atom::Quantity(q)]) if l.name == name => q,
-            (None, [Atom::Word(w), Atom::Quantity(q)]) if w.name == name => q,
-            _ => return Err(bad()),
-        };
-        out.push(q);
-    }
-    out.try_into().map_err(|_| bad())
-}
-
-fn length_arg(q: &RawQuantity) -> Result<Quantity, SyntaxError> {
-    match q.unit {
-        Some(u) if u.is_length() => Ok(quantity(q)),
-        Some(u) => Err(SyntaxError::WrongUnit {
-            span: q.span,
-            found: u.as_str(),
-            wants_angle: false,
-        }),
-        None => Err(SyntaxError::MissingUnit {
-            span: q.span,
-            value: q.value,
-            wants_angle: false,
-        }),
     }
 }
