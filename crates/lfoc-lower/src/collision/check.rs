@@ -93,6 +93,16 @@ struct Placed {
     qd: Vec<f64>,
 }
 
+/// The part of an interval's check that does not change with time (`Checker::setup`).
+struct Setup<'a> {
+    held_elements: &'a [Element],
+    /// The held body's frame on the last chain frame.
+    last_from_held: Pose,
+    /// Per scene body, its elements placed in the world at the interval's state.
+    scene_poses: Vec<Vec<Pose>>,
+    pairs: Vec<Pair>,
+}
+
 /// Motion bounds of one moving element, or of one element relative to another: levers and their
 /// sums against the limits.
 #[derive(Clone)]
@@ -168,31 +178,7 @@ pub fn check_model(
             found: trajectory.joint_names().to_vec(),
         });
     }
-    let robot_movers = robot
-        .elements
-        .iter()
-        .map(|e| Mover::new(e.levers.clone(), robot))
-        .collect();
-    let scene_elements = world
-        .bodies
-        .iter()
-        .map(|b| match &b.named.body {
-            Body::Surface(id) => b
-                .elements
-                .iter()
-                .map(|e| cut_at_stand(&world.scene().surfaces[id.0], robot).unwrap_or(e.clone()))
-                .collect(),
-            _ => b.elements.clone(),
-        })
-        .collect();
-    let mut checker = Checker {
-        world,
-        robot,
-        trajectory,
-        robot_movers,
-        scene_elements,
-        queries: 0,
-    };
+    let mut checker = Checker::new(world, robot, trajectory);
     let mut collisions = Vec::new();
     let mut segments = Vec::new();
     let mut allowed = Vec::new();
@@ -215,12 +201,115 @@ pub fn check_model(
     })
 }
 
+/// The smallest signed distance (m) over a set of pairs at one instant, and between which
+/// bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClearanceSample {
+    pub distance: f64,
+    /// False when every pair was at least `EXACT_RANGE` apart by the bounding-sphere bound, so
+    /// that `distance` is only a lower bound.
+    pub exact: bool,
+    pub pair: (Named, Named),
+}
+
+/// The clearance at one instant, split by what the robot is kept from: the scene (robot and
+/// held elements against scene bodies), and itself (robot elements against each other, and the
+/// held body against the links). `None` where no pair of that kind is checked. Allowed contacts
+/// are not clearance (the check reports them apart, as `AllowedContact`s), so they are left out
+/// here as there.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ClearanceAt {
+    pub scene: Option<ClearanceSample>,
+    pub robot: Option<ClearanceSample>,
+}
+
+impl ClearanceAt {
+    /// The closest of the two, chosen as the check chooses (an exact distance over a bound).
+    pub fn closest(&self) -> Option<&ClearanceSample> {
+        match (&self.scene, &self.robot) {
+            (Some(a), Some(b)) => Some(if closer(b.distance, b.exact, a.distance, a.exact) {
+                b
+            } else {
+                a
+            }),
+            (a, b) => a.as_ref().or(b.as_ref()),
+        }
+    }
+}
+
+/// True when `d` (exact or a bound) replaces the current best `best`, as the check keeps its
+/// segment minimum: an exact distance beats a bound, then the smaller one.
+fn closer(d: f64, exact: bool, best: f64, best_exact: bool) -> bool {
+    (exact && !best_exact) || (exact == best_exact && d < best)
+}
+
+/// The clearance at each instant of `times` (s): what [`check_model`] measures for a segment's
+/// clearance, at given instants instead of on its own schedule, for plots. The instant belongs
+/// to the interval `Timeline::interval_at` gives, and the pairs, the held body and the allowed
+/// contacts are that interval's: every pair the check counts toward the interval's clearance
+/// (not the allowed ones, not the stand's exemptions) is measured at every instant. So at any
+/// instant of an interval the curve is at least the check's reported minimum less
+/// `REPORT_TOLERANCE`, and at the instant of that minimum it is at most the reported value.
+/// Errors as [`check_model`].
+pub fn clearance_at(
+    world: &CollisionWorld,
+    robot: &RobotModel,
+    trajectory: &Trajectory,
+    timeline: &Timeline,
+    times: &[f64],
+) -> Result<Vec<ClearanceAt>, CollisionError> {
+    if trajectory.joint_names() != robot.joint_names.as_slice() {
+        return Err(CollisionError::Joints {
+            expected: robot.joint_names.clone(),
+            found: trajectory.joint_names().to_vec(),
+        });
+    }
+    let checker = Checker::new(world, robot, trajectory);
+    let mut setups: BTreeMap<usize, Setup> = BTreeMap::new();
+    let mut samples = Vec::with_capacity(times.len());
+    for &t in times {
+        let Some(iv) = timeline.interval_at(t) else {
+            samples.push(ClearanceAt::default());
+            continue;
+        };
+        let setup = setups
+            .entry(iv.segment)
+            .or_insert_with(|| checker.setup(iv));
+        let placed = checker.place(t, &setup.last_from_held, setup.held_elements);
+        // [against the scene, within the robot]
+        let mut best: [Option<(f64, bool, &Pair)>; 2] = [None, None];
+        for pair in setup.pairs.iter().filter(|p| p.allowance.is_none()) {
+            let (d, exact) =
+                checker.measure(pair, &placed, &setup.scene_poses, setup.held_elements);
+            let kind = usize::from(!matches!(pair.b, Side::Scene(..)));
+            if best[kind].map_or(true, |(b, e, _)| closer(d, exact, b, e)) {
+                best[kind] = Some((d, exact, pair));
+            }
+        }
+        let sample = |b: Option<(f64, bool, &Pair)>| {
+            b.map(|(distance, exact, pair)| ClearanceSample {
+                distance,
+                exact,
+                pair: (checker.named(pair.a, iv), checker.named(pair.b, iv)),
+            })
+        };
+        samples.push(ClearanceAt {
+            scene: sample(best[0]),
+            robot: sample(best[1]),
+        });
+    }
+    Ok(samples)
+}
+
 /// A support surface of the scene has no edges, but the robot stands beside it, not in it: the
 /// surface is cut by the plane (normal to it) through the front of the robot's stationary body
 /// (the elements on the chain's base frame: Fetch's base and fixed torso, Nextage's stand), facing
 /// from the robot's base toward the world origin, where the task takes place. `None` when that
 /// direction is undefined (the base right below the world origin); the surface stays unbounded.
-fn cut_at_stand(surface: &lfoc_check::checked::Surface, robot: &RobotModel) -> Option<Element> {
+pub(super) fn cut_at_stand(
+    surface: &lfoc_check::checked::Surface,
+    robot: &RobotModel,
+) -> Option<Element> {
     let n = surface.normal.into_inner();
     let base = robot.world_from_base.translation.vector;
     let flat = |v: lfoc_core::geometry::Vec3| v - n * n.dot(&v);
@@ -241,6 +330,87 @@ fn cut_at_stand(surface: &lfoc_check::checked::Surface, robot: &RobotModel) -> O
         })
         .fold(toward.dot(&base), f64::max);
     Some(Element::cut_surface(surface, toward, front))
+}
+
+impl<'a> Checker<'a> {
+    /// The checker of `trajectory`: movers per robot element, and the scene's elements with
+    /// every unbounded surface cut at the robot's stand.
+    fn new(
+        world: &'a CollisionWorld,
+        robot: &'a RobotModel,
+        trajectory: &'a Trajectory,
+    ) -> Checker<'a> {
+        let robot_movers = robot
+            .elements
+            .iter()
+            .map(|e| Mover::new(e.levers.clone(), robot))
+            .collect();
+        let scene_elements = world
+            .bodies
+            .iter()
+            .map(|b| match &b.named.body {
+                Body::Surface(id) => b
+                    .elements
+                    .iter()
+                    .map(|e| {
+                        cut_at_stand(&world.scene().surfaces[id.0], robot).unwrap_or(e.clone())
+                    })
+                    .collect(),
+                _ => b.elements.clone(),
+            })
+            .collect();
+        Checker {
+            world,
+            robot,
+            trajectory,
+            robot_movers,
+            scene_elements,
+            queries: 0,
+        }
+    }
+
+    /// What an interval's checks need besides the instant: the held body's elements and its
+    /// pose on the last chain frame, every scene element placed at the interval's state, and the
+    /// pairs to check.
+    fn setup(&self, iv: &Interval) -> Setup<'a> {
+        let held_body = iv.held.as_ref().map(|h| Body::of_grasped(h.what));
+        let held_index = held_body
+            .as_ref()
+            .and_then(|b| self.world.bodies.iter().position(|s| &s.named.body == b));
+        let held_elements: &'a [Element] =
+            held_index.map_or(&[], |i| &self.world.bodies[i].elements);
+        let last_from_held = iv.held.as_ref().map_or(Pose::identity(), |h| {
+            self.robot.last_from_tool * h.tool_from_object
+        });
+        let held_movers: Vec<Mover> = held_elements
+            .iter()
+            .map(|e| {
+                let levers = self.robot.levers(
+                    self.robot.dof(),
+                    &(last_from_held * e.body_from_shape),
+                    e.radius,
+                );
+                Mover::new(levers, self.robot)
+            })
+            .collect();
+        let scene_poses: Vec<Vec<Pose>> = self
+            .world
+            .bodies
+            .iter()
+            .zip(&self.scene_elements)
+            .map(|(b, elements)| {
+                let p = self.world.place(&b.named.body, &iv.state);
+                elements.iter().map(|e| p * e.body_from_shape).collect()
+            })
+            .collect();
+        let pairs = self.pairs(iv, held_index, &held_movers);
+        Setup {
+            held_elements,
+            last_from_held,
+            scene_poses,
+            pairs,
+        }
+    }
 }
 
 impl Checker<'_> {
@@ -274,36 +444,12 @@ impl Checker<'_> {
     }
 
     fn interval(&mut self, iv: &Interval) -> (Clearance, Vec<Collision>, Vec<AllowedContact>) {
-        let held_body = iv.held.as_ref().map(|h| Body::of_grasped(h.what));
-        let held_index = held_body
-            .as_ref()
-            .and_then(|b| self.world.bodies.iter().position(|s| &s.named.body == b));
-        let held_elements: &[Element] = held_index.map_or(&[], |i| &self.world.bodies[i].elements);
-        let last_from_held = iv.held.as_ref().map_or(Pose::identity(), |h| {
-            self.robot.last_from_tool * h.tool_from_object
-        });
-        let held_movers: Vec<Mover> = held_elements
-            .iter()
-            .map(|e| {
-                let levers = self.robot.levers(
-                    self.robot.dof(),
-                    &(last_from_held * e.body_from_shape),
-                    e.radius,
-                );
-                Mover::new(levers, self.robot)
-            })
-            .collect();
-        let scene_poses: Vec<Vec<Pose>> = self
-            .world
-            .bodies
-            .iter()
-            .zip(&self.scene_elements)
-            .map(|(b, elements)| {
-                let p = self.world.place(&b.named.body, &iv.state);
-                elements.iter().map(|e| p * e.body_from_shape).collect()
-            })
-            .collect();
-        let mut pairs = self.pairs(iv, held_index, &held_movers);
+        let Setup {
+            held_elements,
+            last_from_held,
+            scene_poses,
+            mut pairs,
+        } = self.setup(iv);
         let mut clearance = Clearance {
             segment: iv.segment,
             label: iv.label.clone(),
@@ -320,15 +466,7 @@ impl Checker<'_> {
             let placed = self.place(t, &last_from_held, held_elements);
             for pair in pairs.iter_mut().filter(|p| p.next <= t) {
                 self.queries += 1;
-                let (pa, ea) = self.side(pair.a, &placed, &scene_poses, held_elements);
-                let (pb, eb) = self.side(pair.b, &placed, &scene_poses, held_elements);
-                let bound = ea.distance_bound(&pa, eb, &pb);
-                let exact = bound < EXACT_RANGE;
-                let d = if exact {
-                    signed_distance(&pa, &ea.geometry, &pb, &eb.geometry).unwrap_or(bound)
-                } else {
-                    bound
-                };
+                let (d, exact) = self.measure(pair, &placed, &scene_poses, held_elements);
                 if let Some(allowance) = pair.allowance {
                     if d < CONTACT_TOLERANCE {
                         let depth = (-d).max(0.0);
@@ -353,12 +491,9 @@ impl Checker<'_> {
                         pair.deepest = pair.deepest.max(depth);
                     }
                 } else {
-                    let better = match clearance.distance {
-                        None => true,
-                        Some(best) => {
-                            (exact && !clearance.exact) || (exact == clearance.exact && d < best)
-                        }
-                    };
+                    let better = clearance
+                        .distance
+                        .map_or(true, |best| closer(d, exact, best, clearance.exact));
                     if better {
                         clearance.distance = Some(d);
                         clearance.exact = exact;
@@ -517,6 +652,26 @@ impl Checker<'_> {
                 .map(|e| world_from_held * e.body_from_shape)
                 .collect(),
             qd,
+        }
+    }
+
+    /// The signed distance (m) of a pair at the placement `placed`, and whether it is exact:
+    /// pairs whose bounding-sphere bound is at least `EXACT_RANGE` get the bound alone.
+    fn measure(
+        &self,
+        pair: &Pair,
+        placed: &Placed,
+        scene_poses: &[Vec<Pose>],
+        held: &[Element],
+    ) -> (f64, bool) {
+        let (pa, ea) = self.side(pair.a, placed, scene_poses, held);
+        let (pb, eb) = self.side(pair.b, placed, scene_poses, held);
+        let bound = ea.distance_bound(&pa, eb, &pb);
+        if bound < EXACT_RANGE {
+            let d = signed_distance(&pa, &ea.geometry, &pb, &eb.geometry).unwrap_or(bound);
+            (d, true)
+        } else {
+            (bound, false)
         }
     }
 

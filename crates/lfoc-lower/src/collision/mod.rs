@@ -21,6 +21,8 @@
 //! - `check.rs` — conservative advancement per pair of elements; the module doc there gives the
 //!   argument that no overlap deeper than [`CONTACT_TOLERANCE`] is missed between checks.
 //! - `report.rs` — [`Collision`], [`ClearanceReport`] and their diagnostics.
+//! - `probe.rs` — [`Probe`]: every checked pair's distance at one configuration, for a check
+//!   on its own schedule (`lfoc verify`).
 //! - `parry.rs` — the one module naming `parry3d_f64`.
 //!
 //! # How lowering calls it
@@ -39,18 +41,20 @@
 mod check;
 mod element;
 mod parry;
+mod probe;
 mod report;
 mod robot;
 mod scene;
 mod timeline;
 
-pub use check::check_model;
-pub use element::{Body, Named, ShapeProblem};
+pub use check::{check_model, clearance_at, ClearanceAt, ClearanceSample};
+pub use element::{Body, Extent, Named, ShapeProblem};
+pub use probe::{PairDistance, Probe};
 pub use report::{
     scene_diagnostic, AllowedContact, Clearance, ClearanceReport, Collision, CollisionError,
 };
 pub use robot::{RobotModel, RobotShapeError};
-pub use scene::{articulated_pose, CollisionWorld, SceneError};
+pub use scene::{articulated_pose, CollisionWorld, SceneBody, SceneError};
 pub use timeline::{
     segment_end_times, Allowance, Held, Interval, Timeline, TimelineError, REST_ALLOWANCE,
 };

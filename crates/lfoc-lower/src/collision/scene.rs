@@ -126,6 +126,11 @@ impl CollisionWorld {
         }
     }
 
+    /// Every scene body: surfaces, objects, fixtures, articulated fixtures, in that order.
+    pub fn bodies(&self) -> &[SceneBody] {
+        &self.bodies
+    }
+
     pub fn scene(&self) -> &Scene {
         &self.scene
     }

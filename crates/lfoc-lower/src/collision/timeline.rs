@@ -156,6 +156,17 @@ pub fn segment_end_times(
 }
 
 impl Timeline {
+    /// The interval instant `t` (s) belongs to: the last that starts at or before `t` and has a
+    /// positive duration (a junction belongs to the segment that starts there), or the first
+    /// for an instant before every such start. `None` for an empty timeline.
+    pub fn interval_at(&self, t: f64) -> Option<&Interval> {
+        self.intervals
+            .iter()
+            .rev()
+            .find(|iv| iv.start <= t && iv.end > iv.start)
+            .or(self.intervals.first())
+    }
+
     /// Build the timeline of a lowered program: `segment_ends[i]` is the instant (s) segment `i`
     /// of `plan` ends on the timed trajectory (non-decreasing; segment 0 starts at 0).
     pub fn from_plan(

@@ -15,7 +15,7 @@ mod stages;
 pub use choose::{choose, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHOWN};
 pub use estimates::SceneEstimates;
 pub use stages::{
-    allowed_contacts_text, collision_stage, emit_stage, expand_stage, hand_spec,
+    allowed_contacts_text, arm_trajectory, collision_stage, emit_stage, expand_stage, hand_spec,
     interval_deviations, joint_limits, retarget_stage, time_stage,
     FINGER_ACCELERATION_PER_VELOCITY, MAX_REFINEMENTS,
 };

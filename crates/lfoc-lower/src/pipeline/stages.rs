@@ -439,7 +439,7 @@ pub fn allowed_contacts_text(
 
 /// The trajectory of the first `dof` joints (the arm chain): the collision model places the
 /// hand as one rigid body on the tip, so the finger joints do not move any collision element.
-fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
+pub fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
     let pieces = trajectory
         .pieces()
         .iter()
