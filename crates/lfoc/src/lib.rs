@@ -10,6 +10,7 @@ pub use lfoc_import as import;
 pub use lfoc_lower as lower;
 pub use lfoc_lower::{collision, emit, expand, plan, retarget, timing, trajectory};
 pub use lfoc_observe as observe;
+pub use lfoc_preview as preview;
 pub use lfoc_robot as robot;
 pub use lfoc_syntax as syntax;
 pub use lfoc_syntax::library;

@@ -45,6 +45,9 @@ pub struct Args {
     /// Write the output here (atomically) instead of stdout.
     #[arg(short = 'o', long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Also write the result as one self-contained HTML page (docs/preview.md).
+    #[arg(long, value_name = "FILE")]
+    pub preview: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -197,7 +200,24 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         Ok(o) => o,
         Err(d) => return report(&d),
     };
-    match &args.output {
+    let preview = match &args.preview {
+        None => None,
+        Some(path) => {
+            // The target loaded again (cheap: the compile's own copy is gone), with `--base`.
+            let target = match super::preview::load_target(&args.target, args.base.as_deref()) {
+                Ok(Ok(t)) => t,
+                Ok(Err(d)) => return report(&[d]),
+                Err(usage) => return super::usage_error(usage),
+            };
+            let page =
+                super::preview::page(&args.file, &source, &target, &output, &request.options);
+            match page {
+                Ok(page) => Some((path, page)),
+                Err(d) => return report(&d),
+            }
+        }
+    };
+    let written = match &args.output {
         None => {
             use std::io::Write as _;
             // A closed pipe (`| head`) is the reader's choice, not an error of ours.
@@ -211,6 +231,10 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
                 Outcome::Diagnostics
             }
         },
+    };
+    match preview {
+        Some((path, page)) if written == Outcome::Ok => super::preview::write(path, &page),
+        _ => written,
     }
 }
 

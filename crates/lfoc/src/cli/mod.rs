@@ -13,6 +13,7 @@ mod fmt;
 mod ik;
 mod import;
 mod observe;
+pub mod preview;
 pub mod render;
 mod robot;
 
@@ -22,6 +23,7 @@ Examples:
   lfoc check --explain examples/shelf.lfo
   lfoc fmt --check examples/*.lfo
   lfoc compile --target fetch examples/place_on_plate.lfo
+  lfoc preview --target fetch examples/place_on_plate.lfo -o place_on_plate.html
   lfoc observe demos/place_on_plate -o place_on_plate.lfo
   lfoc targets
   lfoc fk --target nextage 0 -0.7 -1.4 -0.5 0 0";
@@ -79,6 +81,8 @@ pub enum Command {
     Fmt(fmt::Args),
     /// Lower a task program to a timed joint trajectory for one robot.
     Compile(compile::Args),
+    /// Compile, then write the result as one self-contained HTML page to look at.
+    Preview(preview::Args),
     /// List the robot targets lfoc knows.
     Targets(robot::TargetsArgs),
     /// Forward kinematics of a target at a joint configuration.
@@ -132,6 +136,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::run(args, format),
         Command::Fmt(args) => fmt::run(args, format),
         Command::Compile(args) => compile::run(args, format),
+        Command::Preview(args) => preview::run(args, format),
         Command::Targets(args) => robot::targets(args, format),
         Command::Fk(args) => robot::fk(args, format),
         Command::Ik(args) => ik::run(args, format),
