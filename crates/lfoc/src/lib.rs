@@ -14,5 +14,6 @@ pub use lfoc_preview as preview;
 pub use lfoc_robot as robot;
 pub use lfoc_syntax as syntax;
 pub use lfoc_syntax::library;
+pub use lfoc_verify as verify;
 
 pub mod cli;

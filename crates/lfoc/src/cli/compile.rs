@@ -48,6 +48,9 @@ pub struct Args {
     /// Also write the result as one self-contained HTML page (docs/preview.md).
     #[arg(long, value_name = "FILE")]
     pub preview: Option<PathBuf>,
+    /// Re-check the output with `lfoc verify` (against the program) before writing it.
+    #[arg(long)]
+    pub verify: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -200,6 +203,12 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         Ok(o) => o,
         Err(d) => return report(&d),
     };
+    if args.verify {
+        let verdict = verify_output(args, &source, &request.options, &output.text, format);
+        if verdict != super::Outcome::Ok {
+            return verdict;
+        }
+    }
     let preview = match &args.preview {
         None => None,
         Some(path) => {
@@ -236,6 +245,48 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         Some((path, page)) if written == Outcome::Ok => super::preview::write(path, &page),
         _ => written,
     }
+}
+
+/// `lfoc compile --verify`: the output re-checked against the program, as `lfoc verify`
+/// would (the JSON and ROS JSON forms; the YAML and CSV forms are verified in JSON, emitted
+/// again from the same lowering, since they carry the same points).
+fn verify_output(
+    args: &Args,
+    source: &str,
+    options: &Options,
+    text: &str,
+    format: DiagFormat,
+) -> Outcome {
+    let target = match super::preview::load_target(&args.target, args.base.as_deref()) {
+        Ok(Ok(t)) => t,
+        Ok(Err(_)) | Err(_) => return Outcome::Diagnostics, // the compile loaded it already
+    };
+    let program = match super::verify::checked_program(source, options.scene.as_ref()) {
+        Ok(p) => p,
+        Err(_) => return Outcome::Diagnostics, // the compile checked it already
+    };
+    let json;
+    let text = match options.format {
+        Format::Json | Format::Ros => text,
+        _ => {
+            let request = Request {
+                source,
+                target: &args.target,
+                base: args.base.as_deref().and_then(|b| parse_base(b).ok()),
+                options: Options {
+                    format: Format::Json,
+                    ..options.clone()
+                },
+            };
+            json = match lower::compile(&DiskWorld, &request) {
+                Ok(o) => o.text,
+                Err(_) => return Outcome::Diagnostics,
+            };
+            &json
+        }
+    };
+    let name = Path::new("<compiled output>");
+    super::verify::report(name, text, &target, Some(&program), format)
 }
 
 /// Write `text` to `path` through a temporary file in the same directory and a rename, so the

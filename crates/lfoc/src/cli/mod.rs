@@ -16,6 +16,7 @@ mod observe;
 pub mod preview;
 pub mod render;
 mod robot;
+pub mod verify;
 
 const EXAMPLES: &str = "\
 Examples:
@@ -24,6 +25,7 @@ Examples:
   lfoc fmt --check examples/*.lfo
   lfoc compile --target fetch examples/place_on_plate.lfo
   lfoc preview --target fetch examples/place_on_plate.lfo -o place_on_plate.html
+  lfoc verify --target fetch place_on_plate.json --program examples/place_on_plate.lfo
   lfoc observe demos/place_on_plate -o place_on_plate.lfo
   lfoc targets
   lfoc fk --target nextage 0 -0.7 -1.4 -0.5 0 0";
@@ -83,6 +85,8 @@ pub enum Command {
     Compile(compile::Args),
     /// Compile, then write the result as one self-contained HTML page to look at.
     Preview(preview::Args),
+    /// Re-check a trajectory file against the robot and the program, independently of the compiler.
+    Verify(verify::Args),
     /// List the robot targets lfoc knows.
     Targets(robot::TargetsArgs),
     /// Forward kinematics of a target at a joint configuration.
@@ -137,6 +141,7 @@ pub fn main() -> ExitCode {
         Command::Fmt(args) => fmt::run(args, format),
         Command::Compile(args) => compile::run(args, format),
         Command::Preview(args) => preview::run(args, format),
+        Command::Verify(args) => verify::run(args, format),
         Command::Targets(args) => robot::targets(args, format),
         Command::Fk(args) => robot::fk(args, format),
         Command::Ik(args) => ik::run(args, format),
