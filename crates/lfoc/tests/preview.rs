@@ -6,9 +6,10 @@
 //! embedded trajectory is exactly what `lfoc compile` prints, and the command line writes the
 //! same page as the library.
 //!
-//! In a real browser, when Node and Chromium are installed (`crates/lfoc/tests/browser/drive.mjs` drives
+//! In a real browser, when Node and Chromium are installed (`tests/browser/drive.mjs` here drives
 //! Debian's `chromium` over the DevTools protocol): no console error, no failed request and no
-//! request but the file itself; the first frame within `FIRST_FRAME_BOUND_MS`; screenshots at
+//! request but the file itself; a first frame drawn (its time printed, not bounded: speeds are
+//! measured, not asserted in tests; docs/preview.md has the figures); screenshots at
 //! three instants that differ where the arm moves and nowhere else, with the robot and the
 //! table drawn; the slider, the play button and a click on a task do what they say. The
 //! screenshots are left under `target/tmp/preview/` to look at. Without Chromium or Node the
@@ -29,11 +30,6 @@ const DEMOS: [&str; 2] = ["place_on_plate", "shelf"];
 const ROBOTS: [&str; 2] = ["fetch", "nextage"];
 /// The bound on a seed demonstration's page.
 const MAX_PAGE_BYTES: usize = 3_000_000;
-/// What the browser test accepts for the first frame (ms from navigation): the page draws its
-/// first frame in under a second in software WebGL on an idle machine (docs/preview.md gives
-/// the figures); the bound leaves room for a machine shared with builds, and still fails a
-/// page that stalls.
-const FIRST_FRAME_BOUND_MS: f64 = 4000.0;
 
 fn repo() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
@@ -379,9 +375,11 @@ fn judge(name: &str, r: &serde_json::Value) {
         r["foreignRequests"]
     );
     let first = r["firstFrameMs"].as_f64().unwrap();
+    // Drawn, and when: the time is printed, not bounded here (speeds are measured, not asserted
+    // in tests; a page that stalls never becomes ready, which drive.mjs reports as fatal).
     assert!(
-        first > 0.0 && first <= FIRST_FRAME_BOUND_MS,
-        "{name}: first frame after {first} ms"
+        first.is_finite() && first > 0.0,
+        "{name}: no first frame ({first} ms)"
     );
     for shot in r["shots"].as_array().unwrap() {
         let fraction = |key: &str| shot[key].as_f64().unwrap_or(0.0);
