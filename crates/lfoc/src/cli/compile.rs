@@ -10,7 +10,7 @@
 
 use super::input::{self, Source};
 use super::out::{self, err, errln, out, outln};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use super::check::no_tasks;
 use super::{render, Format as DiagFormat, FormatArg, Outcome};
@@ -52,6 +52,12 @@ pub struct Args {
     /// Write the output here (atomically) instead of stdout.
     #[arg(short = 'o', long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Also write the result as one self-contained HTML page (docs/preview.md).
+    #[arg(long, value_name = "FILE")]
+    pub preview: Option<PathBuf>,
+    /// Re-check the output with `lfoc verify` (against the program) before writing it.
+    #[arg(long)]
+    pub verify: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -241,14 +247,37 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     if output.plan.segments.is_empty() {
         return report(&[no_tasks(Severity::Error)]);
     }
-    match &args.output {
+    if args.verify {
+        let verdict = verify_output(args, &source, &request.options, &output.text, format);
+        if verdict != super::Outcome::Ok {
+            return verdict;
+        }
+    }
+    let preview = match &args.preview {
+        None => None,
+        Some(path) => {
+            // The target loaded again (cheap: the compile's own copy is gone), with `--base`.
+            let target = match super::preview::load_target(&args.target, args.base.as_deref()) {
+                Ok(Ok(t)) => t,
+                Ok(Err(d)) => return report(&[d]),
+                Err(usage) => return super::usage_error(usage),
+            };
+            let page =
+                super::preview::page(&args.file, &source, &target, &output, &request.options);
+            match page {
+                Ok(page) => Some((path, page)),
+                Err(d) => return report(&d),
+            }
+        }
+    };
+    let mut inputs = vec![args.file.as_path()];
+    inputs.extend(args.scene.as_deref());
+    let written = match &args.output {
         None => {
             out!("{}", output.text);
             Outcome::Ok
         }
         Some(path) => {
-            let mut inputs = vec![args.file.as_path()];
-            inputs.extend(args.scene.as_deref());
             match out::write_file(path, &inputs, &output.text) {
                 Ok(()) => Outcome::Ok,
                 Err(message) => {
@@ -256,13 +285,59 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
                     Outcome::Diagnostics
                 }
             }
-        }
+        },
+    };
+    match preview {
+        Some((path, page)) if written == Outcome::Ok => super::preview::write(path, &inputs, &page),
+        _ => written,
     }
+}
+
+/// `lfoc compile --verify`: the output re-checked against the program, as `lfoc verify`
+/// would (the JSON and ROS JSON forms; the YAML and CSV forms are verified in JSON, emitted
+/// again from the same lowering, since they carry the same points).
+fn verify_output(
+    args: &Args,
+    source: &str,
+    options: &Options,
+    text: &str,
+    format: DiagFormat,
+) -> Outcome {
+    let target = match super::preview::load_target(&args.target, args.base.as_deref()) {
+        Ok(Ok(t)) => t,
+        Ok(Err(_)) | Err(_) => return Outcome::Diagnostics, // the compile loaded it already
+    };
+    let program = match super::verify::checked_program(source, options.scene.as_ref()) {
+        Ok(p) => p,
+        Err(_) => return Outcome::Diagnostics, // the compile checked it already
+    };
+    let json;
+    let text = match options.format {
+        Format::Json | Format::Ros => text,
+        _ => {
+            let request = Request {
+                source,
+                target: &args.target,
+                base: args.base.as_deref().and_then(|b| parse_base(b).ok()),
+                options: Options {
+                    format: Format::Json,
+                    ..options.clone()
+                },
+            };
+            json = match lower::compile(&DiskWorld, &request) {
+                Ok(o) => o.text,
+                Err(_) => return Outcome::Diagnostics,
+            };
+            &json
+        }
+    };
+    let name = Path::new("<compiled output>");
+    super::verify::report(name, text, &target, Some(&program), format)
 }
 
 /// A file named on the command line: its text, or the outcome once the problem is printed (a
 /// file that cannot be opened is a usage error; one that is not UTF-8 or too large, a diagnostic).
-fn read(path: &std::path::Path, format: DiagFormat) -> Result<String, Outcome> {
+pub(super) fn read(path: &std::path::Path, format: DiagFormat) -> Result<String, Outcome> {
     match input::read_source(path) {
         Ok(Source::Text(text)) => Ok(text),
         Ok(Source::Unreadable { lossy, diagnostic }) => {
