@@ -31,7 +31,6 @@
 pub mod checked;
 pub mod contact;
 
-
 pub mod explain;
 pub mod problem;
 mod rules;
@@ -41,12 +40,12 @@ mod state;
 use std::collections::BTreeMap;
 
 use crate::checked::{GraspType, Grasped, TaskOrigin, Value};
+use explain::Trace;
 use lfoc_core::diag::Diagnostic;
 use lfoc_core::geometry::Vec3;
-use lfoc_syntax::library::{Holds, Library, Requirement, SlotKind, TaskSignature};
 use lfoc_core::span::Span;
 use lfoc_syntax::ast;
-use explain::Trace;
+use lfoc_syntax::library::{Holds, Library, Requirement, SlotKind, TaskSignature};
 use problem::Problem;
 use scene::{Entity, Resolved};
 use state::State;

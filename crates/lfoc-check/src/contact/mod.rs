@@ -71,8 +71,8 @@ pub use index::{contact_state, contact_state_with, rotation_index, translation_i
 pub use query::{DisplacementReport, Effect, RowEffect, Twist, FEASIBILITY_TOL};
 pub use semantic::{SemanticConstraint, JOINT_STOP_TOL};
 
-use lfoc_core::geometry::{is_finite3, Unit, Vec3, Vector6};
 use cone::V;
+use lfoc_core::geometry::{is_finite3, Unit, Vec3, Vector6};
 
 /// One point contact of the object with its environment (see the module doc for the sign).
 #[derive(Clone, Copy, Debug, PartialEq)]
