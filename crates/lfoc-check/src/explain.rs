@@ -7,6 +7,7 @@ use super::scene::Resolved;
 use super::state::{joint_state, State};
 use crate::checked::{FixtureJoint, GraspType, Grasped, ObjectId};
 use crate::contact::{ContactError, ContactState};
+use lfoc_core::geometry::Pose;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trace {
@@ -20,6 +21,8 @@ pub struct Step {
     pub task: Option<(usize, usize, String)>,
     pub hand: String,
     pub bodies: Vec<Body>,
+    /// The pose of every object (world), by object id.
+    pub poses: Vec<Pose>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -112,7 +115,12 @@ impl Trace {
             let analysis = joint_state(&a.joint, state);
             bodies.push(Body::of(a.name.clone(), analysis, vec![joint]));
         }
-        self.steps.push(Step { task, hand, bodies });
+        self.steps.push(Step {
+            task,
+            hand,
+            bodies,
+            poses: s.poses.clone(),
+        });
     }
 
     /// A fixed-width table: one block per step, one row per body.

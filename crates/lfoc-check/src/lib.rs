@@ -96,6 +96,7 @@ pub fn check(source: &str, program: &ast::Program, library: &Library, options: O
             continue; // the parser reported the unknown keyword
         };
         let before = state.world();
+        let reported = problems.len();
         let cx = resolve_task(task, signature, &resolved, &mut problems);
         for id in 0..state.upright.len() {
             state.set_upright(checked::ObjectId(id), false);
@@ -113,9 +114,14 @@ pub fn check(source: &str, program: &ast::Program, library: &Library, options: O
                     }
                 }
                 for effect in &typing.effects {
-                    rules::apply(effect, &cx, &resolved, &mut state);
+                    rules::apply(effect, &cx, &resolved, &mut state, &mut problems);
                 }
             }
+        }
+        // After a rejected task the held object's state is the author's intent, not physics: a
+        // release that then finds it unsupported would only repeat that error.
+        if problems.len() > reported && state.held.is_some() {
+            state.doubtful = true;
         }
         let line = line_of(task.keyword.span.start);
         if let Some(t) = trace.as_mut() {
@@ -245,13 +251,14 @@ fn check_holds(
 }
 
 fn resolve_task<'a>(
-    task: &ast::Task,
+    task: &'a ast::Task,
     sig: &'a TaskSignature,
     r: &Resolved,
     out: &mut Vec<Problem>,
 ) -> TaskCx<'a> {
     let mut cx = TaskCx {
-        name: &sig.name,
+        // Messages name the task as the user wrote it (`stg12`, not its canonical `ptg12`).
+        name: &task.keyword.name,
         keyword: task.keyword.span,
         params: BTreeMap::new(),
         laban: None,
@@ -289,6 +296,25 @@ fn resolve_task<'a>(
                     });
                     None
                 }),
+            ast::Value::Quantity(q) if out_of_scale(q.si()) => {
+                out.push(Problem::OutOfScale {
+                    value: q.si(),
+                    span,
+                });
+                None
+            }
+            ast::Value::Position(v) if out_of_scale(v.si().amax()) => {
+                out.push(Problem::OutOfScale {
+                    value: v.si().amax(),
+                    span,
+                });
+                None
+            }
+            ast::Value::Points(ps) if ps.points.iter().any(|v| out_of_scale(v.si().amax())) => {
+                let worst = ps.points.iter().map(|v| v.si().amax()).fold(0.0, f64::max);
+                out.push(Problem::OutOfScale { value: worst, span });
+                None
+            }
             ast::Value::Quantity(q) => Some(match q.unit {
                 Some(u) if u.is_angle() => Value::Angle(q.si()),
                 Some(_) => Value::Length(q.si()),
@@ -329,6 +355,15 @@ fn resolve_task<'a>(
     }
     cx
 }
+
+/// A task parameter beyond [`MAX_MAGNITUDE`] (m or rad) is a mistake, not a motion: no table,
+/// room or joint holds it, and the numbers after it would be noise.
+fn out_of_scale(v: f64) -> bool {
+    !v.is_finite() || v.abs() > MAX_MAGNITUDE
+}
+
+/// The largest length (m) or angle (rad) a task parameter may have.
+pub const MAX_MAGNITUDE: f64 = 1000.0;
 
 fn resolve_name(
     id: &ast::Ident,

@@ -13,6 +13,7 @@ use lfoc_core::geometry::Vec3;
 use lfoc_syntax::library::Requirement;
 
 mod effects;
+mod motion;
 pub use effects::apply;
 
 /// Directions within this angle (rad) are the same axis: 1°.
@@ -117,7 +118,9 @@ pub fn require(
                 return;
             };
             let (violated, class) = (c.violated_by(&d), a.class().name());
-            if let Some(n) = violated.first().copied() {
+            // What rests on the held object rides along; its contacts do not block the motion.
+            let blocked = !violated.is_empty() && motion::blocking(r, s, id, &d);
+            if let Some(n) = violated.first().copied().filter(|_| blocked) {
                 out.push(Problem::Infeasible {
                     task: cx.name.to_owned(),
                     object: r.scene.objects[id.0].name.clone(),
@@ -135,20 +138,24 @@ pub fn require(
             let Some((id, c, a)) = analysed(s, r, held) else {
                 return;
             };
-            if c.is_feasible(&d) && !c.detaches(&d) {
+            let keeps_all = c.is_feasible(&d) && !c.detaches(&d);
+            let (class, normals) = (a.class().name().to_owned(), c.distinct_normals());
+            // A motion along every contact still detaches when it passes the end of a face.
+            let dist = cx.length("distance").unwrap_or(0.0);
+            if keeps_all && !motion::ends_a_contact(r, s, id, d * dist) {
                 out.push(Problem::DoesNotDetach {
                     task: cx.name.to_owned(),
                     object: r.scene.objects[id.0].name.clone(),
-                    class: a.class().name().to_owned(),
+                    class,
                     displacement: d,
-                    normals: c.distinct_normals(),
+                    normals,
                     span: cx.span(param),
                 });
             }
         }
         Requirement::Free => {
             let Some(id) = held else { return };
-            if s.touches[id.0].is_empty() {
+            if motion::free_but_for_riders(r, s, id) {
                 return;
             }
             let Ok((_, a)) = s.analysis(r, id) else {
@@ -164,6 +171,9 @@ pub fn require(
             });
         }
         Requirement::Supported => {
+            if s.doubtful {
+                return;
+            }
             let Some((id, c, a)) = analysed(s, r, held) else {
                 return;
             };

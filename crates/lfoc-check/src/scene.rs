@@ -18,6 +18,7 @@ use crate::contact::Contact;
 use lfoc_core::geometry::{pose, Pose, Quat, Unit, Vec3};
 
 mod geometry;
+pub mod touching;
 use geometry::initial_contacts;
 pub use geometry::{extent, footprint, resting_contacts, top_of, top_of_body, Top};
 use lfoc_core::span::Span;

@@ -21,6 +21,8 @@ pub struct State {
     /// Objects under the keep-upright semantic constraint during the current task.
     pub upright: Vec<bool>,
     pub articulated: Vec<f64>,
+    /// A task since the grasp was rejected: the release is not judged again.
+    pub doubtful: bool,
     cache: Vec<Option<Result<(ContactSet, ContactState), ContactError>>>,
 }
 
@@ -39,6 +41,7 @@ impl State {
             touches: r.contacts.clone(),
             upright: vec![false; n],
             articulated: r.scene.articulated.iter().map(|a| a.state).collect(),
+            doubtful: false,
             cache: vec![None; n],
         }
     }

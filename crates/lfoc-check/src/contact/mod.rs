@@ -60,7 +60,7 @@ mod cone;
 mod error;
 mod index;
 mod lp;
-mod polygon;
+pub(crate) mod polygon;
 mod query;
 mod semantic;
 pub mod shapes;

@@ -1,16 +1,22 @@
 //! The effects of a task on the abstract state: what the hand holds, where the held object
 //! is and what it touches, the joint state of a held fixture.
 
+use super::motion;
 use super::top_now;
-use crate::checked::{FixtureJoint, GraspType, Grasped, ObjectId, Value};
-use crate::contact::FEASIBILITY_TOL;
-use crate::scene::{extent, resting_contacts, Resolved, Toucher};
+use crate::checked::{FixtureJoint, GraspType, Grasped, Value};
+use crate::problem::Problem;
+use crate::scene::{extent, Resolved, Toucher};
 use crate::state::State;
 use crate::TaskCx;
-use lfoc_core::geometry::Vec3;
 use lfoc_syntax::library::Effect;
 
-pub fn apply(effect: &Effect, cx: &TaskCx<'_>, r: &Resolved, s: &mut State) {
+pub fn apply(
+    effect: &Effect,
+    cx: &TaskCx<'_>,
+    r: &Resolved,
+    s: &mut State,
+    out: &mut Vec<Problem>,
+) {
     match effect {
         Effect::Grasp { object, grasp_type } => {
             let Some(Value::Object(g)) = cx.value(object) else {
@@ -22,10 +28,12 @@ pub fn apply(effect: &Effect, cx: &TaskCx<'_>, r: &Resolved, s: &mut State) {
             };
             s.held = Some((*g, kind));
             s.grasp_span = Some(cx.keyword);
+            s.doubtful = false;
         }
         Effect::Release => {
             s.held = None;
             s.grasp_span = None;
+            s.doubtful = false;
         }
         Effect::Translate {
             direction,
@@ -38,7 +46,7 @@ pub fn apply(effect: &Effect, cx: &TaskCx<'_>, r: &Resolved, s: &mut State) {
             ) else {
                 return;
             };
-            move_held(s, id, d * dist);
+            motion::move_held(r, s, id, d * dist, false, cx.keyword, out);
         }
         Effect::Carry { points } => {
             let (Some(id), Some(Value::Points(ps))) = (s.held_object(), cx.value(points)) else {
@@ -46,7 +54,7 @@ pub fn apply(effect: &Effect, cx: &TaskCx<'_>, r: &Resolved, s: &mut State) {
             };
             if let Some(last) = ps.last() {
                 let delta = last - s.poses[id.0].translation.vector;
-                move_held(s, id, delta);
+                motion::move_held(r, s, id, delta, true, cx.keyword, out);
             }
         }
         Effect::Land { surface } => {
@@ -62,14 +70,7 @@ pub fn apply(effect: &Effect, cx: &TaskCx<'_>, r: &Resolved, s: &mut State) {
             let gap =
                 top.normal.dot(&c) - extent(&o.shape, &s.poses[id.0], &top.normal) - top.offset;
             s.poses[id.0].translation.vector = c - top.normal * gap;
-            // Resting contacts against the support as it is now.
-            let mut scene = r.scene.clone();
-            for (k, p) in s.poses.iter().enumerate() {
-                scene.objects[k].world_from_object = *p;
-            }
-            let (touches, _) = resting_contacts(&scene, &o.shape, &s.poses[id.0], t);
-            s.touches[id.0].extend(touches);
-            s.touched(id);
+            motion::landed(r, s, id, t, cx.span(surface), out);
         }
         Effect::Slide {
             direction,
@@ -108,22 +109,4 @@ pub fn apply(effect: &Effect, cx: &TaskCx<'_>, r: &Resolved, s: &mut State) {
             }
         }
     }
-}
-
-/// Move the held object by `delta` (m): contacts it slides along move with it, the others are
-/// gone.
-fn move_held(s: &mut State, id: ObjectId, delta: Vec3) {
-    s.poses[id.0].translation.vector += delta;
-    let length = delta.norm();
-    if length > 0.0 {
-        let d = delta / length;
-        // Contacts the motion leaves are gone; so are those it would push into (an
-        // infeasible motion has been reported, and the rest of the program is checked as if
-        // the object had been freed from them as the author meant).
-        s.touches[id.0].retain(|t| t.contact.normal.normalize().dot(&d).abs() <= FEASIBILITY_TOL);
-        for t in &mut s.touches[id.0] {
-            t.contact.point += delta;
-        }
-    }
-    s.touched(id);
 }

@@ -2,24 +2,54 @@
 //! face of a support, footprints, and the contacts of an object with its support and with the
 //! faces of fixture boxes.
 
-use super::{Resolved, Touch, Toucher, GAP_TOLERANCE};
-use crate::checked::{Fixture, FixtureId, Object, ObjectId, Scene, Shape, Support};
+use super::{touching, Resolved, Touch, Toucher, GAP_TOLERANCE};
+use crate::checked::{ObjectId, Scene, Shape, Support};
 use crate::contact::shapes::{self, BoxShape, CylinderShape, Plane, Solid};
 use crate::contact::Contact;
 use crate::problem::Problem;
 use lfoc_core::geometry::{Pose, Vec3};
 
 /// `max_{x ∈ shape} u · (x − centre)` for a world direction `u`: how far the shape reaches
-/// along `u`. A superquadric is bounded by the box of its semi-axes (exact for `e ≤ 1`).
+/// along `u`. Exact for every shape (a superquadric's from its surface, [`superquadric_support`]).
 pub fn extent(shape: &Shape, world_from_object: &Pose, u: &Vec3) -> f64 {
     let l = world_from_object.rotation.inverse() * u;
     match *shape {
         Shape::Box { size } => (l.x.abs() * size.x + l.y.abs() * size.y + l.z.abs() * size.z) / 2.0,
         Shape::Cylinder { radius, height } => radius * l.x.hypot(l.y) + height / 2.0 * l.z.abs(),
-        Shape::Superquadric { semi_axes, .. } => {
-            l.x.abs() * semi_axes.x + l.y.abs() * semi_axes.y + l.z.abs() * semi_axes.z
+        Shape::Superquadric { semi_axes, e1, e2 } => {
+            l.dot(&superquadric_support(&semi_axes, e1, e2, &l))
         }
     }
+}
+
+/// The point of a superquadric (object frame, m) farthest along `l` (object frame).
+///
+/// With `p = |cos η|^e1`, `q = |sin η|^e1` (and the same for ω with `e2`) the surface is
+/// `p^(2/e) + q^(2/e) = 1`, and `max A p + B q` on it is Hölder's: `‖(A, B)‖_r` with
+/// `r = 2 / (2 − e)`, reached at `p ∝ A^(r−1)`, `q ∝ B^(r−1)`. Applied to ω (the x–y pair) and
+/// then to η (that pair against z), this is exact, closed form, for `e < 2`; for `e ≥ 2` the
+/// shape's extreme points are its vertices (`max(A, B)`).
+pub fn superquadric_support(semi: &Vec3, e1: f64, e2: f64, l: &Vec3) -> Vec3 {
+    fn pair(a: f64, b: f64, e: f64) -> (f64, f64, f64) {
+        if a <= 0.0 && b <= 0.0 {
+            return (1.0, 0.0, 0.0);
+        }
+        if e >= 2.0 - 1e-9 {
+            return if a >= b { (1.0, 0.0, a) } else { (0.0, 1.0, b) };
+        }
+        let r = 2.0 / (2.0 - e);
+        let norm = (a.powf(r) + b.powf(r)).powf(1.0 / r);
+        let (p, q) = ((a / norm).powf(r - 1.0), (b / norm).powf(r - 1.0));
+        (p, q, norm)
+    }
+    let (ax, by, cz) = (l.x.abs() * semi.x, l.y.abs() * semi.y, l.z.abs() * semi.z);
+    let (pw, qw, k) = pair(ax, by, e2);
+    let (pe, qe, _) = pair(k, cz, e1);
+    Vec3::new(
+        semi.x * pe * pw * l.x.signum(),
+        semi.y * pe * qw * l.y.signum(),
+        semi.z * qe * l.z.signum(),
+    )
 }
 
 /// The top plane of what an object rests on: `(outward normal, offset)` with the plane
@@ -102,13 +132,11 @@ pub fn footprint(shape: &Shape, world_from_object: &Pose, n: &Vec3) -> Vec<Vec3>
                 vec![foot + axis * (height / 2.0), foot - axis * (height / 2.0)]
             }
         }
-        Shape::Superquadric { semi_axes, .. } => ring(
-            c - n * extent(shape, world_from_object, n),
-            axes[0],
-            axes[1],
-            semi_axes.x / 2.0,
-            semi_axes.y / 2.0,
-        ),
+        // A superquadric is strictly convex: it touches a plane at one point.
+        Shape::Superquadric { semi_axes, e1, e2 } => {
+            let l = r.inverse() * (-n);
+            vec![c + r * superquadric_support(&semi_axes, e1, e2, &l)]
+        }
     }
 }
 
@@ -229,56 +257,41 @@ pub(super) fn initial_contacts(
         }
         out.extend(touches);
     }
-    for (k, f) in r.scene.fixtures.iter().enumerate() {
-        if support == Some(Toucher::Fixture(FixtureId(k))) {
+    // Every other body it touches, by geometry: walls given as fixtures or surfaces, the sides
+    // of a hole, neighbouring objects. Interpenetration with anything but the `on` support (whose
+    // gap is the warning above) is an error; a pair of objects is reported once.
+    let poses: Vec<Pose> = r
+        .scene
+        .objects
+        .iter()
+        .map(|o| o.world_from_object)
+        .collect();
+    for t in touching::bodies(&r.scene, id) {
+        if Some(t) == support {
             continue;
         }
-        out.extend(fixture_contacts(o, f, FixtureId(k)));
+        match touching::between(&r.scene, &poses, id, t) {
+            Ok(found) => out.extend(found),
+            Err(depth) => {
+                let reported_by_other = matches!(t, Toucher::Object(k) if k.0 < id.0
+                    || r.scene.objects[k.0].support == Some(Support::Object(id)));
+                if !reported_by_other && touching::straddles(&r.scene, &poses, id, t, depth) {
+                    problems.push(Problem::Interference {
+                        object: o.name.clone(),
+                        with: r.toucher_name(t).to_owned(),
+                        depth,
+                        when: "is",
+                        span,
+                    });
+                }
+            }
+        }
     }
     if out.is_empty() {
         problems.push(Problem::Unsupported {
             object: o.name.clone(),
             span,
         });
-    }
-    out
-}
-
-/// Contacts between an object and the faces of a fixture box that it touches (within
-/// [`GAP_TOLERANCE`]), at the corners of the overlap of their extents across the face.
-fn fixture_contacts(o: &Object, f: &Fixture, id: FixtureId) -> Vec<Touch> {
-    let rf = f.world_from_fixture.rotation;
-    let cf = f.world_from_fixture.translation.vector;
-    let co = o.world_from_object.translation.vector;
-    let axes = [rf * Vec3::x(), rf * Vec3::y(), rf * Vec3::z()];
-    let mut out = Vec::new();
-    for i in 0..3 {
-        for sign in [1.0, -1.0] {
-            let m = axes[i] * sign;
-            let face = m.dot(&cf) + f.size[i] / 2.0;
-            let bottom = m.dot(&co) - extent(&o.shape, &o.world_from_object, &m);
-            if (bottom - face).abs() > GAP_TOLERANCE {
-                continue;
-            }
-            let (t1, t2) = (axes[(i + 1) % 3], axes[(i + 2) % 3]);
-            let interval = |t: &Vec3, k: usize| {
-                let fo = (t.dot(&cf) - f.size[k] / 2.0, t.dot(&cf) + f.size[k] / 2.0);
-                let e = extent(&o.shape, &o.world_from_object, t);
-                let oo = (t.dot(&co) - e, t.dot(&co) + e);
-                (fo.0.max(oo.0), fo.1.min(oo.1))
-            };
-            let a = interval(&t1, (i + 1) % 3);
-            let b = interval(&t2, (i + 2) % 3);
-            if a.1 - a.0 <= 1e-9 || b.1 - b.0 <= 1e-9 {
-                continue;
-            }
-            for (u, w) in [(a.0, b.0), (a.0, b.1), (a.1, b.0), (a.1, b.1)] {
-                out.push(Touch {
-                    with: Toucher::Fixture(id),
-                    contact: Contact::new(m * face + t1 * u + t2 * w, m),
-                });
-            }
-        }
     }
     out
 }
