@@ -25,9 +25,37 @@ impl Choice {
         let rolls: Vec<String> = self
             .angles(plan)
             .iter()
-            .map(|a| format!("{:.0}°", a.to_degrees()))
+            .zip(self.lifts(plan).into_iter().zip(self.tilts(plan)))
+            .map(|(a, (lift, tilt))| {
+                let mut s = format!("{:.0}°", a.to_degrees());
+                if lift != 0.0 {
+                    s += &format!(" {:.1} cm up", lift * 100.0);
+                }
+                if tilt != 0.0 {
+                    s += &format!(" tilted {:.0}°", tilt.to_degrees());
+                }
+                s
+            })
             .collect();
         format!("start {}, rolls [{}]", self.start, rolls.join(", "))
+    }
+
+    /// The raise (m) this choice gives the grasps of `plan` (`GraspRolls::lifts`).
+    pub fn lifts(&self, plan: &HandPlan) -> Vec<f64> {
+        plan.grasps
+            .iter()
+            .zip(&self.rolls)
+            .map(|(g, &k)| g.lifts.get(k).copied().unwrap_or(0.0))
+            .collect()
+    }
+
+    /// The tilt (rad) this choice gives the grasps of `plan` (`GraspRolls::tilts`).
+    pub fn tilts(&self, plan: &HandPlan) -> Vec<f64> {
+        plan.grasps
+            .iter()
+            .zip(&self.rolls)
+            .map(|(g, &k)| g.tilts.get(k).copied().unwrap_or(0.0))
+            .collect()
     }
 
     /// The roll angles (rad) this choice gives the grasps of `plan`.
@@ -43,7 +71,7 @@ impl Choice {
 /// Other first configurations tried after the rule's own (`Retargeter::retarget_from`).
 pub const START_VARIANTS: usize = 2;
 /// Most candidates `choose` lowers before it gives up.
-pub const MAX_ATTEMPTS: usize = 48;
+pub const MAX_ATTEMPTS: usize = 96;
 
 /// One plan lowered onto one robot.
 pub struct Chosen {
@@ -55,7 +83,6 @@ pub struct Chosen {
     pub deviation: (f64, f64),
     pub clearance: ClearanceReport,
 }
-
 
 /// Lower `plan` with the first choice that is reachable, within the deviation bounds and
 /// collision-free.
@@ -87,7 +114,11 @@ pub fn choose(
     let mut tried: Vec<String> = Vec::new();
     loop {
         attempts += 1;
-        let rolled = plan.rolled(&choice.angles(plan));
+        let rolled = plan.adjusted(
+            &choice.angles(plan),
+            &choice.lifts(plan),
+            &choice.tilts(plan),
+        );
         match attempt(program, retargeter, &rolled, choice.start) {
             Ok((path, trajectory, deviation, clearance)) => {
                 return Ok(Chosen {
