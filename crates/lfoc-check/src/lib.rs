@@ -113,6 +113,11 @@ pub fn check(source: &str, program: &ast::Program, library: &Library, options: O
                         rules::require(req, &cx, &resolved, &mut state, &mut problems);
                     }
                 }
+                // A task rejected by its requirements still moves what it holds, as the author
+                // meant; where it ends up is not judged again.
+                if problems.len() > reported && state.held.is_some() {
+                    state.doubtful = true;
+                }
                 for effect in &typing.effects {
                     rules::apply(effect, &cx, &resolved, &mut state, &mut problems);
                 }

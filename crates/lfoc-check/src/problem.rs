@@ -115,6 +115,17 @@ pub enum Problem {
         when: &'static str,
         span: Span,
     },
+    /// The straight path of a bring, a pick-up or a place's descent (`lowering`) takes `object`
+    /// through the solid `with`: `depth` (m) inside it with its centre `at` (world, m).
+    PassesThrough {
+        task: String,
+        object: String,
+        with: String,
+        depth: f64,
+        at: Vec3,
+        lowering: bool,
+        span: Span,
+    },
     /// Moving `support` takes it from under `object`, which cannot follow it.
     SupportRemoved {
         object: String,

@@ -72,6 +72,14 @@ impl Problem {
                     "is" => format!("move `{object}` {:.1} mm out of `{with}`, so that the two touch at most", depth * 1000.0),
                     _ => format!("move `{object}` where it fits: here it overlaps `{with}` by {:.1} mm", depth * 1000.0),
                 }),
+            PassesThrough { task, object, with, depth, at, lowering, span } => err("lfoc::check::interference", format!("`{task}` {} `{object}` through `{with}`: with its centre at {} it is {:.1} mm inside it", if *lowering { "lowers" } else { "takes" }, vec3(at), depth * 1000.0))
+                .with_label(*span, format!("the straight path crosses `{with}`"))
+                .with_note("solids cannot interpenetrate: the depth is the least translation that separates them; the path between the points of a task is a straight line")
+                .with_help(if *lowering {
+                    format!("bring `{object}` over a spot with nothing between it and where it lands, then place it")
+                } else {
+                    format!("add a via point that takes `{object}` around `{with}` (over, under or beside it)")
+                }),
             SupportRemoved { object, support, span } => err("lfoc::check::support-removed", format!("this moves `{support}` from under `{object}`, which cannot follow it and would fall"))
                 .with_label(*span, format!("`{object}` rests on `{support}`, and its other contacts stop it moving along"))
                 .with_help(format!("take `{object}` off `{support}` first, or move `{support}` so that `{object}` can ride along")),

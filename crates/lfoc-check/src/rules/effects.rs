@@ -46,16 +46,14 @@ pub fn apply(
             ) else {
                 return;
             };
-            motion::move_held(r, s, id, d * dist, false, cx.keyword, out);
+            let to = s.poses[id.0].translation.vector + d * dist;
+            motion::move_held(r, s, id, &[to], cx, out);
         }
         Effect::Carry { points } => {
             let (Some(id), Some(Value::Points(ps))) = (s.held_object(), cx.value(points)) else {
                 return;
             };
-            if let Some(last) = ps.last() {
-                let delta = last - s.poses[id.0].translation.vector;
-                motion::move_held(r, s, id, delta, true, cx.keyword, out);
-            }
+            motion::move_held(r, s, id, ps, cx, out);
         }
         Effect::Land { surface } => {
             let (Some(id), Some(t)) = (s.held_object(), cx.toucher(surface)) else {
@@ -69,8 +67,27 @@ pub fn apply(
             let c = s.poses[id.0].translation.vector;
             let gap =
                 top.normal.dot(&c) - extent(&o.shape, &s.poses[id.0], &top.normal) - top.offset;
-            s.poses[id.0].translation.vector = c - top.normal * gap;
-            motion::landed(r, s, id, t, cx.span(surface), out);
+            let to = c - top.normal * gap;
+            let skip = motion::not_judged(r, s, id);
+            let passing = if s.doubtful {
+                None
+            } else {
+                motion::passes_through(r, s, id, &[to], &skip)
+            };
+            s.poses[id.0].translation.vector = to;
+            let reported = out.len();
+            motion::landed(r, s, id, t, &skip, cx.span(surface), out);
+            if let Some((depth, with, at)) = passing.filter(|_| out.len() == reported) {
+                out.push(Problem::PassesThrough {
+                    task: cx.name.to_owned(),
+                    object: o.name.clone(),
+                    with: r.toucher_name(with).to_owned(),
+                    depth,
+                    at,
+                    lowering: true,
+                    span: cx.span(surface),
+                });
+            }
         }
         Effect::Slide {
             direction,

@@ -6,8 +6,9 @@
 use crate::checked::ObjectId;
 use crate::contact::FEASIBILITY_TOL;
 use crate::problem::Problem;
-use crate::scene::{resting_contacts, touching, Resolved, Toucher};
+use crate::scene::{extent, resting_contacts, touching, Resolved, Toucher};
 use crate::state::State;
+use crate::TaskCx;
 use lfoc_core::geometry::Vec3;
 use lfoc_core::span::Span;
 
@@ -53,7 +54,7 @@ pub fn blocking(r: &Resolved, s: &State, id: ObjectId, d: &Vec3) -> bool {
 pub fn ends_a_contact(r: &Resolved, s: &State, id: ObjectId, delta: Vec3) -> bool {
     let mut poses = s.poses.clone();
     poses[id.0].translation.vector += delta;
-    let (after, _) = touching::all(&r.scene, &poses, id);
+    let after = touching::all(&r.scene, &poses, id);
     s.touches[id.0]
         .iter()
         .any(|t| !after.iter().any(|a| a.with == t.with))
@@ -67,27 +68,94 @@ pub fn free_but_for_riders(r: &Resolved, s: &State, id: ObjectId) -> bool {
         .all(|t| matches!(t.with, Toucher::Object(k) if riders.contains(&k)))
 }
 
-/// Move the held object by `delta` (m), with what rides on it.
-/// A carry (`check_end`) that ends inside a body is interference; a translation into one has
-/// been reported by its feasibility rule.
+/// The most placements a path is tested at: a motion longer than this many half object
+/// lengths is tested more sparsely.
+const MAX_SAMPLES: usize = 512;
+
+/// Where a straight-line motion of `id` from its pose through the centre positions `points`
+/// (m) passes through a solid (a fixture or an object) not in `skip`: `(depth m, body, centre
+/// there)` at the deepest placement strictly between the start and the last point (those two
+/// are the state before and after, judged on their own). Placements are half the object's
+/// length along each leg apart, so consecutive ones overlap and a solid across the path cannot
+/// lie between two of them. Surfaces are not tested on the way ([`touching::deepest`]).
+pub fn passes_through(
+    r: &Resolved,
+    s: &State,
+    id: ObjectId,
+    points: &[Vec3],
+    skip: &[Toucher],
+) -> Option<(f64, Toucher, Vec3)> {
+    let shape = r.scene.objects[id.0].shape;
+    let mut poses = s.poses.clone();
+    let mut from = poses[id.0].translation.vector;
+    let mut deepest: Option<(f64, Toucher, Vec3)> = None;
+    for (leg, &to) in points.iter().enumerate() {
+        let d = to - from;
+        let length = d.norm();
+        if length > 1e-9 {
+            let u = d / length;
+            let reach = extent(&shape, &poses[id.0], &u) + extent(&shape, &poses[id.0], &-u);
+            let step = (reach / 2.0).max(1e-3);
+            let n = ((length / step).ceil() as usize).clamp(1, MAX_SAMPLES);
+            let last_leg = leg + 1 == points.len();
+            for k in 1..=n {
+                if last_leg && k == n {
+                    break;
+                }
+                let at = from + d * (k as f64 / n as f64);
+                poses[id.0].translation.vector = at;
+                if let Some((depth, t)) = touching::deepest(&r.scene, &poses, id, skip, false) {
+                    if deepest.map_or(true, |(b, _, _)| depth > b) {
+                        deepest = Some((depth, t, at));
+                    }
+                }
+            }
+        }
+        from = to;
+    }
+    deepest
+}
+
+/// Move the held object along the straight legs through the centre positions `path` (m), with
+/// what rides on it. Where it ends inside a body, or passes through a solid on the way, is
+/// interference, unless the task was already rejected (then the motion is the author's intent,
+/// and a second error would only repeat the first).
 pub fn move_held(
     r: &Resolved,
     s: &mut State,
     id: ObjectId,
-    delta: Vec3,
-    check_end: bool,
-    span: Span,
+    path: &[Vec3],
+    cx: &TaskCx<'_>,
     out: &mut Vec<Problem>,
 ) {
+    let Some(&last) = path.last() else { return };
+    let span = cx.keyword;
+    let delta = last - s.poses[id.0].translation.vector;
+    let skip = not_judged(r, s, id);
+    let passing = if s.doubtful {
+        None
+    } else {
+        passes_through(r, s, id, path, &skip)
+    };
     let mut moved = vec![false; r.scene.objects.len()];
     translate(r, s, id, delta, &mut moved);
-    if check_end && !s.doubtful {
-        if let (_, Some((depth, t))) = touching::all(&r.scene, &s.poses, id) {
+    if !s.doubtful {
+        if let Some((depth, t)) = touching::deepest(&r.scene, &s.poses, id, &skip, true) {
             out.push(Problem::Interference {
                 object: r.scene.objects[id.0].name.clone(),
                 with: r.toucher_name(t).to_owned(),
                 depth,
                 when: "would end",
+                span,
+            });
+        } else if let Some((depth, t, at)) = passing {
+            out.push(Problem::PassesThrough {
+                task: cx.name.to_owned(),
+                object: r.scene.objects[id.0].name.clone(),
+                with: r.toucher_name(t).to_owned(),
+                depth,
+                at,
+                lowering: false,
                 span,
             });
         }
@@ -118,6 +186,18 @@ pub fn move_held(
     }
 }
 
+/// The bodies a motion of `id` is not judged against: what rides on it, and what it is already
+/// inside (reported where that began: the scene, or the task that put it there).
+pub fn not_judged(r: &Resolved, s: &State, id: ObjectId) -> Vec<Toucher> {
+    let mut skip: Vec<Toucher> = riders(r, s, id).into_iter().map(Toucher::Object).collect();
+    skip.extend(
+        touching::inside(&r.scene, &s.poses, id)
+            .into_iter()
+            .map(|(_, t)| t),
+    );
+    skip
+}
+
 fn rested_on(s: &State, k: ObjectId, c: ObjectId) -> bool {
     s.touches[k.0]
         .iter()
@@ -135,7 +215,7 @@ fn translate(r: &Resolved, s: &mut State, id: ObjectId, delta: Vec3, moved: &mut
     for k in riders {
         translate(r, s, k, delta, moved);
     }
-    let (touches, _) = touching::all(&r.scene, &s.poses, id);
+    let touches = touching::all(&r.scene, &s.poses, id);
     s.touches[id.0] = touches;
     s.touched(id);
 }
@@ -167,6 +247,7 @@ pub fn landed(
     s: &mut State,
     id: ObjectId,
     support: Toucher,
+    skip: &[Toucher],
     span: Span,
     out: &mut Vec<Problem>,
 ) {
@@ -183,6 +264,7 @@ pub fn landed(
         }
         match touching::between(&r.scene, &s.poses, id, t) {
             Ok(found) => touches.extend(found),
+            Err(_) if skip.contains(&t) => {}
             Err(depth) => {
                 let deeper = deepest.map_or(true, |(d, _)| depth > d);
                 if deeper && touching::straddles(&r.scene, &s.poses, id, t, depth) {

@@ -305,23 +305,54 @@ pub fn between(scene: &Scene, poses: &[Pose], id: ObjectId, t: Toucher) -> Resul
         .collect())
 }
 
-/// Every contact of object `id` at its pose in `poses` (bodies in [`bodies`] order), and the
-/// deepest interpenetration `(depth m, body)` if any.
-pub fn all(scene: &Scene, poses: &[Pose], id: ObjectId) -> (Vec<Touch>, Option<(f64, Toucher)>) {
-    let mut touches = Vec::new();
+/// Every contact of object `id` at its pose in `poses` (bodies in [`bodies`] order); a body it
+/// is inside gives none (interference is judged by [`inside`] and [`deepest`]).
+pub fn all(scene: &Scene, poses: &[Pose], id: ObjectId) -> Vec<Touch> {
+    bodies(scene, id)
+        .filter_map(|t| between(scene, poses, id, t).ok())
+        .flatten()
+        .collect()
+}
+
+/// The bodies object `id` at `poses[id]` interpenetrates (a surface only when it crosses it,
+/// [`straddles`]), each with the depth (m), in [`bodies`] order.
+pub fn inside(scene: &Scene, poses: &[Pose], id: ObjectId) -> Vec<(f64, Toucher)> {
+    let shape = scene.objects[id.0].shape;
+    let pose = poses[id.0];
+    bodies(scene, id)
+        .filter_map(|t| match meet(&shape, &pose, &body(scene, poses, t)) {
+            Meeting::Inside(depth) if straddles(scene, poses, id, t, depth) => Some((depth, t)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The deepest interpenetration `(depth m, body)` of object `id` at `poses[id]` with a body not
+/// in `skip`; with `surfaces` false only solids (fixtures, objects) count. The test along a
+/// path leaves surfaces out: a surface is an infinite plane standing in for a bounded top (a
+/// table, a shelf), so crossing it on the way is no evidence of passing through material,
+/// while a solid is exact.
+pub fn deepest(
+    scene: &Scene,
+    poses: &[Pose],
+    id: ObjectId,
+    skip: &[Toucher],
+    surfaces: bool,
+) -> Option<(f64, Toucher)> {
+    let shape = scene.objects[id.0].shape;
+    let pose = poses[id.0];
     let mut deepest: Option<(f64, Toucher)> = None;
     for t in bodies(scene, id) {
-        match between(scene, poses, id, t) {
-            Ok(found) => touches.extend(found),
-            Err(depth) => {
-                let deeper = deepest.map_or(true, |(d, _)| depth > d);
-                if deeper && straddles(scene, poses, id, t, depth) {
-                    deepest = Some((depth, t));
-                }
+        if skip.contains(&t) || (!surfaces && matches!(t, Toucher::Surface(_))) {
+            continue;
+        }
+        if let Meeting::Inside(depth) = meet(&shape, &pose, &body(scene, poses, t)) {
+            if deepest.map_or(true, |(d, _)| depth > d) && straddles(scene, poses, id, t, depth) {
+                deepest = Some((depth, t));
             }
         }
     }
-    (touches, deepest)
+    deepest
 }
 
 /// An object wholly on the material side of a surface (a shelf-top plane above a cup on the
