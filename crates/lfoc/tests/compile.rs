@@ -798,12 +798,14 @@ fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
         "/../../tests/data/compile/shelf_without_via.lfo"
     ))
     .unwrap();
+    // The checker judges the carry's straight path (issue 17), so the program is refused before
+    // lowering, at the same task and naming the same board.
     let errors = lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
-        .expect_err("collision");
+        .expect_err("interference");
     let carry = source.find("stg12").unwrap();
     assert!(
-        errors.iter().any(|d| d.code == "lfoc::collision::contact"
-            && d.message.contains("fixture \"shelf\"")
+        errors.iter().any(|d| d.code == "lfoc::check::interference"
+            && d.message.contains("through `shelf`")
             && d.primary_span().map(|s| s.start) == Some(carry)),
         "{errors:#?}"
     );

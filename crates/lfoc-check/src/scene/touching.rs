@@ -160,9 +160,32 @@ fn candidates(shape: &Shape, pose: &Pose, other: &Body) -> Vec<Vec3> {
         .collect()
 }
 
+/// The radius of a sphere about the shape's centre that holds it (m): a superquadric lies in
+/// the box of its semi-axes for every exponent.
+fn radius(shape: &Shape) -> f64 {
+    match *shape {
+        Shape::Box { size } => size.norm() / 2.0,
+        Shape::Cylinder { radius, height } => radius.hypot(height / 2.0),
+        Shape::Superquadric { semi_axes, .. } => semi_axes.norm(),
+    }
+}
+
 /// How the object `(shape, pose)` meets `other`: the candidate direction of largest
 /// separation decides.
 fn meet(shape: &Shape, pose: &Pose, other: &Body) -> Meeting {
+    // Broad phase: bodies whose bounding spheres (a half-space: its plane) are more than the
+    // tolerance apart cannot touch, and most pairs of a scene are such.
+    let c = pose.translation.vector;
+    let apart = match other {
+        Body::HalfSpace { n, offset } => n.dot(&c) - offset - radius(shape),
+        Body::Solid {
+            shape: other_shape,
+            pose: other_pose,
+        } => (c - other_pose.translation.vector).norm() - radius(shape) - radius(other_shape),
+    };
+    if apart > GAP_TOLERANCE {
+        return Meeting::Apart;
+    }
     let mut best: Option<(f64, Vec3)> = None;
     for m in candidates(shape, pose, other) {
         let s = separation(shape, pose, other, &m);
