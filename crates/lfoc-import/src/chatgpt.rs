@@ -48,6 +48,8 @@ pub fn read(text: &str, root: &Json) -> Result<Plan, ImportError> {
     };
     let mut plan = Plan {
         before: cohesion::states(root.get("environment_before")),
+        assets: cohesion::names(root.get("environment_before"), "assets"),
+        objects: cohesion::names(root.get("environment_before"), "objects"),
         after: cohesion::states(root.get("environment_after"))
             .into_iter()
             .map(|(o, s, _)| (o, s))
@@ -62,6 +64,13 @@ pub fn read(text: &str, root: &Json) -> Result<Plan, ImportError> {
     let mut pending: Vec<(Option<Laterality>, Step)> = Vec::new();
     for call in calls {
         let hand = hand_of(&call)?;
+        let hand = match said_hand(&call, hand, &hands) {
+            Some((used, warning)) => {
+                plan.warnings.push(warning);
+                used
+            }
+            None => hand,
+        };
         let held = hands.held(hand).clone();
         let task = match call.name.as_str() {
             "move_hand" if held.is_none() => {
@@ -138,6 +147,70 @@ fn hand_of(call: &Call) -> Result<Option<Laterality>, ImportError> {
             expected: "no argument, or the hand (`left` or `right`) in a dual-arm plan",
         }),
     }
+}
+
+/// The hand a step's instruction names ("… with the left hand", "move the right hand …").
+fn instruction_hand(step: &Step) -> Option<Laterality> {
+    let text = step.instruction.as_deref()?.to_lowercase();
+    let says = |side: &str| {
+        ["hand", "arm"]
+            .iter()
+            .any(|h| text.contains(&format!("{side} {h}")))
+    };
+    match (says("left"), says("right")) {
+        (true, false) => Some(Laterality::Left),
+        (false, true) => Some(Laterality::Right),
+        _ => None,
+    }
+}
+
+/// A dual-arm step whose call and instruction name different hands: which one is used, and
+/// the warning that says so. The instruction's hand is used when the action acts on a held
+/// object (everything but `move_hand` and `grasp_object`) and that hand holds one while the
+/// call's hand holds something else or nothing; otherwise the call's hand.
+fn said_hand(
+    call: &Call,
+    hand: Option<Laterality>,
+    hands: &Hands,
+) -> Option<(Option<Laterality>, lfoc_core::diag::Diagnostic)> {
+    let called = hand?;
+    let said = instruction_hand(&call.step)?;
+    if said == called {
+        return None;
+    }
+    let needs_held = !matches!(call.name.as_str(), "move_hand" | "grasp_object");
+    let said_holds = hands.held(Some(said)).clone().filter(|o| !o.is_empty());
+    let called_holds = hands.held(Some(called)).clone().filter(|o| !o.is_empty());
+    let used = if needs_held && said_holds.is_some() {
+        said
+    } else {
+        called
+    };
+    let holding = |h: &Option<String>| match h {
+        Some(o) => format!("holds `{o}`"),
+        None => "holds nothing".to_owned(),
+    };
+    let warning = lfoc_core::diag::Diagnostic::warning(
+        super::error::HAND_MISMATCH,
+        format!(
+            "step {} `{}` names the {} hand but its instruction the {} hand; the {} hand is used",
+            call.step.index,
+            call.step.action,
+            called.as_str(),
+            said.as_str(),
+            used.as_str()
+        ),
+    )
+    .with_note(call.step.describe())
+    .with_note(format!(
+        "here the {} hand {} and the {} hand {}",
+        called.as_str(),
+        holding(&called_holds),
+        said.as_str(),
+        holding(&said_holds)
+    ))
+    .with_help("correct the step's hand argument or its instruction in the plan");
+    Some((Some(used), warning))
 }
 
 /// What each hand holds while reading (only to tell an approach from a carry).

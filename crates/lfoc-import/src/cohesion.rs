@@ -167,6 +167,19 @@ pub fn states(env: Option<&Json>) -> Vec<(String, State, String)> {
     out
 }
 
+/// The bare names of an environment's list `key` (`assets`, `objects`), in order.
+pub fn names(env: Option<&Json>, key: &str) -> Vec<String> {
+    env.and_then(|e| e.get(key))
+        .and_then(Json::as_array)
+        .map(|list| {
+            list.iter()
+                .filter_map(Json::as_str)
+                .map(bare_name)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -54,6 +54,8 @@ pub const BAD_ARGUMENTS: &str = "lfoc::import::bad-arguments";
 pub const ABSENT: &str = "lfoc::import::absent-from-scene";
 pub const HOLE: &str = "lfoc::import::hole";
 pub const STATE: &str = "lfoc::import::state";
+pub const HAND_MISMATCH: &str = "lfoc::import::hand-mismatch";
+pub const SECOND_ARM: &str = "lfoc::import::second-arm";
 
 impl ImportError {
     pub fn to_diagnostic(&self) -> Diagnostic {

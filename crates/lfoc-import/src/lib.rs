@@ -32,6 +32,7 @@ pub mod ites;
 pub mod json;
 pub mod plan;
 pub mod scene;
+pub mod symbolic;
 
 use error::{offset_of, ImportError, STATE};
 use lfoc_core::diag::Diagnostic;
@@ -71,6 +72,10 @@ pub struct Imported {
     pub origins: Vec<Step>,
     /// Holes left in the program and plan states that could not be represented.
     pub warnings: Vec<Diagnostic>,
+    /// Without a scene: the errors of the checks that need no geometry
+    /// ([`symbolic::check`]), each on its task. `None` when a scene was given (the checker
+    /// judges the program).
+    pub symbolic: Option<Vec<symbolic::Finding>>,
 }
 
 impl Imported {
@@ -125,18 +130,26 @@ pub struct Verdict {
     /// has no scene (no `--scene`), so that every name is unknown and the checker cannot tell
     /// a wrong plan from missing geometry.
     pub to_finish: bool,
+    /// The program has a scene and the checker found no error: it can be compiled as it is.
+    pub complete: bool,
 }
 
 impl Verdict {
-    /// No checker error at all: the program can be compiled as it is.
+    /// No error at all (without a scene: none of the checks that need no geometry).
     pub fn is_clean(&self) -> bool {
         !lfoc_core::diag::has_errors(&self.diagnostics)
     }
 }
 
+/// The note of a program checked without a scene.
+pub const NO_GEOMETRY: &str = "lfoc::import::no-geometry";
+
 /// Type-check an imported program (`check::check` on `imported.text`) and lead each
 /// diagnostic back to the plan step its task came from. `file` names the plan in the notes.
 pub fn check(imported: &Imported, file: &str, library: &Library) -> Verdict {
+    if let Some(findings) = &imported.symbolic {
+        return check_symbolic(imported, findings, file);
+    }
     let checked = lfoc_check::check(
         &imported.text,
         &imported.program,
@@ -149,9 +162,45 @@ pub fn check(imported: &Imported, file: &str, library: &Library) -> Verdict {
             .iter()
             .filter(|d| d.is_error())
             .all(|d| d.code == HOLE_IN_CHECK);
+    let complete = imported.program.scene.is_some() && !lfoc_core::diag::has_errors(&diagnostics);
     Verdict {
         diagnostics,
         to_finish,
+        complete,
+    }
+}
+
+/// The verdict without a scene: the symbolic findings, each labelled on its task and traced
+/// back to its step, then one note that the geometric checks did not run. No error comes from
+/// the missing geometry itself: the holes are the importer's warnings, one each.
+fn check_symbolic(imported: &Imported, findings: &[symbolic::Finding], file: &str) -> Verdict {
+    let mut diagnostics: Vec<Diagnostic> = findings
+        .iter()
+        .map(|f| match imported.program.tasks.get(f.task) {
+            Some(task) => f.diagnostic.clone().with_label(
+                task.span,
+                format!("the task of plan step {}", imported.origins[f.task].index),
+            ),
+            None => f.diagnostic.clone(),
+        })
+        .collect();
+    diagnostics = trace_back(diagnostics, imported, file);
+    let errors = lfoc_core::diag::has_errors(&diagnostics);
+    diagnostics.push(
+        Diagnostic::warning(
+            NO_GEOMETRY,
+            "no scene was given: only the checks that need no geometry ran (what each hand \
+             holds, detach before move, attach before release, open and closed handles)",
+        )
+        .with_help(
+            "pass `--scene` with the objects' shapes and positions for the full check and to \
+             fill the holes",
+        ),
+    );
+    Verdict {
+        diagnostics,
+        to_finish: !errors,
+        complete: false,
     }
 }
 
@@ -182,8 +231,29 @@ pub fn import(
         Format::Ites => ites::read(text, &root),
     }
     .map_err(fail)?;
-    let mut warnings = Vec::new();
+    let mut warnings = plan.warnings.clone();
     let scene = scene.map(|s| with_states(s, &plan, &mut warnings));
+    let symbolic = match scene {
+        Some(_) => None,
+        None => {
+            let sym = symbolic::SymbolicScene::of(&plan);
+            // The hand-state checks need a plan (an environment, a sequence), not a single
+            // task template (an ITES `PTG11.json`).
+            let has_environment = !(plan.before.is_empty()
+                && plan.after.is_empty()
+                && plan.assets.is_empty()
+                && plan.objects.is_empty());
+            let findings = if has_environment {
+                symbolic::check(&plan, &sym)
+            } else {
+                Vec::new()
+            };
+            let (errors, notes): (Vec<_>, Vec<_>) =
+                findings.into_iter().partition(|f| f.diagnostic.is_error());
+            warnings.extend(notes.into_iter().map(|f| f.diagnostic));
+            Some((sym, errors))
+        }
+    };
     let items = scene.as_ref().map(scene::items);
     let (tasks, holes) = fill::fill(&plan, items.as_deref()).map_err(fail)?;
     warnings.extend(holes);
@@ -197,10 +267,14 @@ pub fn import(
     if scene.is_none() {
         lines.push("No scene was given: names refer to a scene that `--scene` supplies.".into());
     }
+    if let Some((sym, _)) = &symbolic {
+        lines.extend(sym.describe());
+    }
     let hand = plan
         .hand
         .or_else(|| tasks.iter().find_map(|t| t.hand))
         .unwrap_or(ast::Laterality::Right);
+    warnings.extend(symbolic::second_arm(&plan, hand));
     let program = build::program(
         build::Header {
             lines,
@@ -227,6 +301,7 @@ pub fn import(
         program,
         origins: tasks.into_iter().map(|t| t.step).collect(),
         warnings,
+        symbolic: symbolic.map(|(_, errors)| errors),
     })
 }
 

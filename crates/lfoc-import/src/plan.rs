@@ -157,6 +157,10 @@ pub struct Plan {
     pub tasks: Vec<PlanTask>,
     /// Object name → state, before the plan runs.
     pub before: Vec<(String, State, String)>,
+    /// The names the plan's initial environment lists: `assets` (fixed: tables, shelves, a
+    /// fridge) and `objects` (what a hand may grasp), bare, in order.
+    pub assets: Vec<String>,
+    pub objects: Vec<String>,
     /// Object name → state, after the plan ran (used to find landing surfaces).
     pub after: Vec<(String, State)>,
     /// The plan's one-line summary, if it has one.
@@ -165,6 +169,9 @@ pub struct Plan {
     pub trailing: Vec<Step>,
     /// The hand the plan says performs it (a single-arm plan's ITES `hand_laterality`).
     pub hand: Option<Laterality>,
+    /// What reading found doubtful but could decide (a step whose hand argument and
+    /// instruction disagree).
+    pub warnings: Vec<lfoc_core::diag::Diagnostic>,
 }
 
 /// Strip the `<…>` that ChatGPT and GPT-4V plans put around names.

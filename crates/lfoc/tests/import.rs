@@ -532,7 +532,8 @@ fn the_cli_writes_atomically_and_only_on_success_or_holes() {
     assert_eq!(code, 2);
     let (code, _, _) = lfoc(&["import", "--from", "palm", fixture]);
     assert_eq!(code, 2);
-    // Without a scene every name is unknown: the program is a draft, written, and exit 1.
+    // Without a scene only the checks that need no geometry run: the program is a draft with
+    // holes, written, and exit 1.
     let draft = scratch.join("draft.lfo");
     let (code, _, stderr) = lfoc(&[
         "import",
@@ -543,7 +544,7 @@ fn the_cli_writes_atomically_and_only_on_success_or_holes() {
         &draft.to_string_lossy(),
     ]);
     assert_eq!(code, 1, "{stderr}");
-    assert!(stderr.contains("lfoc::check::no-scene"), "{stderr}");
+    assert!(stderr.contains("lfoc::import::no-geometry"), "{stderr}");
     assert!(stderr.contains("no scene (pass `--scene`)"), "{stderr}");
     assert!(read(&draft).contains("grasp "));
     // A scene file with errors is reported against that file.

@@ -115,7 +115,7 @@ fn finish(
             Outcome::Ok
         }
     };
-    if verdict.is_clean() {
+    if verdict.complete {
         written
     } else {
         let holes = imported.holes().len();
