@@ -110,20 +110,35 @@ pub(crate) fn gap(from: f64, to: f64, max: f64, body_id: u32) -> Diagnostic {
     .with_help("record this part of the demonstration again, keeping the demonstrator in view")
 }
 
+pub(crate) const TOO_SHORT: &str = "lfoc::observe::too-short";
+
 pub(crate) fn too_short(frames: usize, seconds: f64) -> Diagnostic {
     Diagnostic::error(
-        "lfoc::observe::too-short",
+        TOO_SHORT,
         format!("the recording is too short to segment: {frames} frames, {seconds:.2} s"),
     )
     .with_help("a demonstration needs at least one motion between two stops of 0.3 s or more")
 }
 
-pub(crate) fn no_motion(seconds: f64) -> Diagnostic {
+/// `hands`: (side, speed peak, noise floor, threshold), m/s, for each hand examined.
+pub(crate) fn no_motion(seconds: f64, hands: &[(&str, f64, f64, f64)]) -> Diagnostic {
+    let examined: Vec<String> = hands
+        .iter()
+        .map(|(side, peak, floor, threshold)| {
+            format!(
+                "the {side} hand's speed peaks at {peak:.3} m/s (noise floor {floor:.3} m/s, a \
+                 motion must peak above {threshold:.3} m/s)"
+            )
+        })
+        .collect();
     Diagnostic::error(
         "lfoc::observe::no-motion",
-        format!("the demonstrator's hand never moves in the {seconds:.2} s of the recording"),
+        format!(
+            "neither of the demonstrator's hands moves in the {seconds:.2} s of the recording: {}",
+            examined.join("; ")
+        ),
     )
-    .with_help("each task is one motion of the hand between two stops; none was found")
+    .with_help("each task is one motion of a hand between two stops; none was found")
 }
 
 pub(crate) fn segment_without_utterance(index: usize, time: TimeRange) -> Diagnostic {
@@ -181,6 +196,27 @@ pub(crate) fn no_object(kind: &str, text: &str, time: TimeRange, names: &[String
     .with_help("name the object in the utterance, or add it to scene.lfo")
 }
 
+pub(crate) fn other_hand_holds(
+    task: &str,
+    text: &str,
+    time: TimeRange,
+    side: &str,
+    held: &str,
+) -> Diagnostic {
+    Diagnostic::error(
+        "lfoc::observe::nothing-held",
+        format!(
+            "the `{task}` (\"{text}\") at t = {:.2}–{:.2} s is made by the {side} hand, which \
+             holds nothing: the other hand holds `{held}`",
+            time.start, time.end
+        ),
+    )
+    .with_help(
+        "a program acts with one hand at a time: release the object before the other hand \
+         works, or check that the motion is not the other hand's",
+    )
+}
+
 pub(crate) fn nothing_held(kind: &str, text: &str, time: TimeRange) -> Diagnostic {
     Diagnostic::error(
         "lfoc::observe::nothing-held",
@@ -215,6 +251,30 @@ pub(crate) fn warning_nearest_object(object: &str, distance: f64, time: TimeRang
             distance * 100.0
         ),
     )
+}
+
+pub(crate) const WORDS_AND_GEOMETRY: &str = "lfoc::observe::words-and-geometry";
+
+/// The words named `said`, the geometry shows `seen`: geometry wins.
+pub(crate) fn warning_words_and_geometry(
+    task: &str,
+    said: &str,
+    seen: &str,
+    why: &str,
+    time: TimeRange,
+) -> Diagnostic {
+    Diagnostic::warning(
+        WORDS_AND_GEOMETRY,
+        format!(
+            "the {task} at t = {:.2}–{:.2} s is said to be of `{said}`, but the recording shows \
+             `{seen}`: `{seen}` is written",
+            time.start, time.end
+        ),
+    )
+    .with_note(why.to_owned())
+    .with_help(format!(
+        "if `{said}` is right, check the scene's positions (scene.lfo) and the camera pose"
+    ))
 }
 
 /// Byte span of a 1-based line/column, for tests and callers that know a place.

@@ -12,7 +12,9 @@
 //!       ──track──▶ track::Track      (the demonstrator's joints in the world frame on a uniform
 //!                                     time grid; dropped frames bridged, long gaps rejected)
 //!       ──segment──▶ segment::Segment (stop-and-go: stops are sustained minima of the smoothed
-//!                                     hand speed; a segment is the motion between two stops)
+//!                                     hand speed; a segment is the motion between two stops;
+//!                                     hands::working_segments keeps, motion by motion, the
+//!                                     hand that works)
 //!       ──recognise──▶ task kinds, objects, grasp types (first verb of the utterance through the
 //!                                     verb table of lfo_theory.md §6.3)
 //!       ──parameters──▶ Observation  (positions, directions, via points, rotation, Labanotation)
@@ -29,7 +31,10 @@ use lfoc_core::geometry::{Pose, Unit, Vec3};
 use lfoc_core::world::World;
 
 pub mod camera;
+pub mod choose;
 pub mod error;
+mod fit;
+pub mod hands;
 pub mod laban;
 pub mod params;
 pub mod recognise;
@@ -185,6 +190,9 @@ pub struct ObservedTask {
     pub rotation: Option<ObservedRotation>,
     pub start_laban: Laban,
     pub end_laban: Laban,
+    /// The hand that performs the task (`hands.rs` decides it per motion); written as the
+    /// task's `hand` clause when it is not the program's hand.
+    pub hand: Laterality,
 }
 
 /// What observation produced: the recognised program before it is written as text.
@@ -194,6 +202,7 @@ pub struct Observation {
     pub scene_text: String,
     /// The hand model from `scene.lfo`'s `hand` line, or the default.
     pub hand_model: String,
+    /// The program's hand: the hand of the first grasp.
     pub laterality: Laterality,
     pub tasks: Vec<ObservedTask>,
     /// `world_from_camera` as read from `camera.json`.
@@ -239,21 +248,22 @@ pub fn observe(texts: &DemoTexts) -> Result<Observation, Vec<FileDiagnostic>> {
     };
     let scene_points: Vec<Vec3> = scene.items.iter().filter_map(|i| i.grasp_point()).collect();
     let track = track::build(&recording, &world_from_camera, &scene_points).map_err(body)?;
-    // Segment on the hand that moves most; if the first grasp shows the other hand nearer to
-    // the object, that hand demonstrates, and the segmentation is redone on it.
-    let mut side = params::most_active_hand(&track);
-    let mut recognised = segment_and_recognise(&track, side, &utterances, &scene, &body, &speech)?;
-    if let Some(at_grasp) = params::laterality(&track, &recognised, &scene) {
-        if at_grasp != side {
-            side = at_grasp;
-            recognised = segment_and_recognise(&track, side, &utterances, &scene, &body, &speech)?;
-        }
-    }
-    let extracted = params::extract(&track, &recognised, &scene, side).map_err(speech)?;
+    // Each motion with the hand that makes it (hands.rs), then the words, then the numbers.
+    let segments = hands::working_segments(&track).map_err(body)?;
+    let assigned = segment::assign_utterances(&segments, &utterances).map_err(speech)?;
+    let recognised = recognise::recognise(&assigned, &scene).map_err(speech)?;
+    let extracted = params::extract(&track, &recognised, &scene).map_err(speech)?;
+    // The program's hand: the one of the first grasp (lfo_theory.md §2.3), else of the first task.
+    let laterality = extracted
+        .tasks
+        .iter()
+        .find(|t| t.kind == TaskKind::Grasp)
+        .or(extracted.tasks.first())
+        .map_or(Laterality::Right, |t| t.hand);
     Ok(Observation {
         scene_text: scene.block_text.clone(),
         hand_model: scene.hand_model.clone(),
-        laterality: side,
+        laterality,
         tasks: extracted.tasks,
         world_from_camera,
         warnings: extracted
@@ -262,19 +272,6 @@ pub fn observe(texts: &DemoTexts) -> Result<Observation, Vec<FileDiagnostic>> {
             .map(|d| tag(texts, TRANSCRIPT_FILE, d))
             .collect(),
     })
-}
-
-fn segment_and_recognise(
-    track: &track::Track,
-    side: Laterality,
-    utterances: &[transcript::Utterance],
-    scene: &scene::SceneIndex,
-    body: &dyn Fn(Diagnostic) -> Vec<FileDiagnostic>,
-    speech: &dyn Fn(Vec<Diagnostic>) -> Vec<FileDiagnostic>,
-) -> Result<Vec<recognise::Recognised>, Vec<FileDiagnostic>> {
-    let segmentation = segment::segment(track, params::hand_joint(side)).map_err(body)?;
-    let assigned = segment::assign_utterances(&segmentation, utterances).map_err(speech)?;
-    recognise::recognise(&assigned, scene).map_err(speech)
 }
 
 fn tag(texts: &DemoTexts, name: &str, diagnostic: Diagnostic) -> FileDiagnostic {

@@ -7,8 +7,10 @@
 //! → `grab`, `placed` → `place`, `carries` → `carry`, `brought` → `bring`) and looked up in
 //! [`VERBS`]. A word that is not a known verb is a diagnostic listing the known ones.
 //!
-//! A scene name is mentioned when its words (split at `_`) occur in order, the last one maybe
-//! plural. Grasp types are recorded when said: power/passive, precision/active, hook/lazy.
+//! A scene name is mentioned when its head word (the last of its `_`-separated words) is said,
+//! by itself, in the plural or by a synonym ([`SYNONYMS`]); partial names count ("the upper
+//! board"), and names the words leave tied are all kept for the geometry to decide
+//! (`params`). Grasp types are recorded when said: power/passive, precision/active, hook/lazy.
 
 use lfoc_check::checked::GraspType;
 use lfoc_core::diag::Diagnostic;
@@ -108,31 +110,78 @@ fn lemma_candidates(word: &str) -> Vec<String> {
     out
 }
 
-/// Scene names mentioned in `words`, in order of first mention.
+/// Words that name the same thing in a demonstrator's mouth and in a scene (each group is
+/// one meaning): "the mug" is the scene's `cup`, "the top board" its `shelf_upper_board`.
+pub const SYNONYMS: &[&[&str]] = &[
+    &["cup", "mug", "glass"],
+    &["board", "shelf", "plank", "rack"],
+    &["upper", "top", "higher", "high", "upstairs"],
+    &["lower", "bottom", "low"],
+    &["middle", "center", "centre"],
+    &["plate", "dish", "saucer"],
+    &["tray", "platter"],
+    &["box", "carton", "package", "block", "cube"],
+    &["bottle", "flask"],
+    &["can", "tin"],
+    &["table", "desk", "counter", "worktop"],
+    &["handle", "knob"],
+    &["bin", "trash", "basket", "wastebasket"],
+    &["sponge", "cloth", "rag"],
+];
+
+/// Whether a spoken word says a name's word: the same word, its plural, or a synonym (or a
+/// synonym's plural).
+pub fn says(spoken: &str, name_word: &str) -> bool {
+    let plain = |w: &str| {
+        spoken == w || spoken.strip_suffix('s') == Some(w) || spoken.strip_suffix("es") == Some(w)
+    };
+    plain(name_word)
+        || SYNONYMS
+            .iter()
+            .find(|group| group.contains(&name_word))
+            .is_some_and(|group| group.iter().any(|w| plain(w)))
+}
+
+/// Scene names mentioned in `words`, in order of mention. A name is mentioned when its head
+/// (its last `_`-separated word: `board` of `shelf_upper_board`) is said, by itself or by a
+/// synonym; its score is the number of its words said. Partial names are names: "the upper
+/// board" mentions `shelf_upper_board` (score 2). Of the names whose head is the same spoken
+/// word, only those with the highest score are kept: "the upper board" does not mention
+/// `shelf_lower_board` (score 1), but "the board" mentions both, and the caller breaks the tie
+/// by geometry.
 pub fn mentioned(words: &[String], scene: &SceneIndex) -> Vec<String> {
-    let mut found: Vec<(usize, String)> = Vec::new();
+    // (position of the head word, score, name)
+    let mut found: Vec<(usize, usize, String)> = Vec::new();
     for item in &scene.items {
-        let parts: Vec<String> = item
-            .name
-            .to_lowercase()
-            .split('_')
-            .map(str::to_owned)
-            .collect();
-        let hit = (0..words.len()).find(|&i| {
-            i + parts.len() <= words.len()
-                && parts.iter().enumerate().all(|(k, p)| {
-                    let w = &words[i + k];
-                    w == p
-                        || (k + 1 == parts.len()
-                            && (*w == format!("{p}s") || *w == format!("{p}es")))
-                })
-        });
-        if let Some(i) = hit {
-            found.push((i, item.name.clone()));
-        }
+        let lower = item.name.to_lowercase();
+        let parts: Vec<&str> = lower.split('_').filter(|p| !p.is_empty()).collect();
+        let Some((head, modifiers)) = parts.split_last() else {
+            continue;
+        };
+        let Some(at) = words.iter().position(|w| says(w, head)) else {
+            continue;
+        };
+        let score = 1 + modifiers
+            .iter()
+            .filter(|m| words.iter().any(|w| says(w, m)))
+            .count();
+        found.push((at, score, item.name.clone()));
     }
-    found.sort();
-    found.into_iter().map(|(_, n)| n).collect()
+    let best = |at: usize| {
+        found
+            .iter()
+            .filter(|f| f.0 == at)
+            .map(|f| f.1)
+            .max()
+            .unwrap_or(0)
+    };
+    let mut kept: Vec<(usize, String)> = found
+        .iter()
+        .filter(|f| f.1 == best(f.0))
+        .map(|f| (f.0, f.2.clone()))
+        .collect();
+    kept.sort();
+    kept.into_iter().map(|(_, n)| n).collect()
 }
 
 fn grasp_type(words: &[String]) -> Option<GraspType> {
@@ -225,5 +274,29 @@ mod tests {
         .unwrap();
         let ws = words("Put the Drawer handle on the plates, near the table.");
         assert_eq!(mentioned(&ws, &scene), ["drawer_handle", "plate", "table"]);
+    }
+
+    #[test]
+    fn partial_names_and_synonyms_are_mentions_and_ties_are_kept() {
+        let scene = SceneIndex::parse(
+            "scene { shelf_lower_board = fixture box(1 cm, 1 cm, 1 cm) at (0, 0, 0); shelf_upper_board = fixture box(1 cm, 1 cm, 1 cm) at (0, 0, 0.2); cup = object box(1 cm, 1 cm, 1 cm) at (0, 0, 0); serving_tray = fixture box(1 cm, 1 cm, 1 cm) at (0, 0, 0); }",
+        )
+        .unwrap();
+        let said = |text: &str| mentioned(&words(text), &scene);
+        assert_eq!(
+            said("put the cup on the upper board"),
+            ["cup", "shelf_upper_board"]
+        );
+        assert_eq!(
+            said("put the mug on the top shelf"),
+            ["cup", "shelf_upper_board"]
+        );
+        assert_eq!(said("set it on the bottom board"), ["shelf_lower_board"]);
+        assert_eq!(
+            said("place it on the board"),
+            ["shelf_lower_board", "shelf_upper_board"]
+        );
+        assert_eq!(said("bring it over the tray"), ["serving_tray"]);
+        assert!(said("release it").is_empty());
     }
 }

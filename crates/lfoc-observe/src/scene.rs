@@ -37,12 +37,30 @@ pub struct SceneItem {
     pub handle: Option<Vec3>,
     /// How much further a drawer can open (m): its `travel` minus its `open`.
     pub travel: Option<f64>,
+    /// The height of the item's top (world z, m): a horizontal plane's offset, a solid's centre
+    /// plus half its height. `None` for a plane that is not horizontal.
+    pub top: Option<f64>,
+    /// Half the solid's extent along z (m); `None` for a surface.
+    pub half_height: Option<f64>,
+    /// Half the solid's footprint along x and y (m, the circumscribed square of a yawed box);
+    /// `None` for a surface (a plane has no edges).
+    pub footprint: Option<(f64, f64)>,
 }
 
 impl SceneItem {
     /// Where a hand grasps the item: its handle if it has one, else its position.
     pub fn grasp_point(&self) -> Option<Vec3> {
         self.handle.or(self.position)
+    }
+
+    /// Whether a point's x, y lie over the item's top (always, for a plane).
+    pub fn covers_xy(&self, p: Vec3) -> bool {
+        match (self.footprint, self.position) {
+            (Some((hx, hy)), Some(c)) => {
+                (p.x - c.x).abs() <= hx + 1e-9 && (p.y - c.y).abs() <= hy + 1e-9
+            }
+            _ => true,
+        }
     }
 
     /// Objects, drawers and doors can be grasped; surfaces and fixtures cannot.
@@ -101,7 +119,41 @@ impl SceneIndex {
     }
 }
 
+/// Half the footprint of a shape along x and y (m); a yawed shape by its circumscribed square.
+fn footprint(shape: &ast::ShapeKind, yawed: bool) -> (f64, f64) {
+    let (hx, hy) = match shape {
+        ast::ShapeKind::Box { size } => (size[0].si() / 2.0, size[1].si() / 2.0),
+        ast::ShapeKind::Cylinder { radius, .. } => (radius.si(), radius.si()),
+        ast::ShapeKind::Superquadric { semi_axes, .. } => (semi_axes[0].si(), semi_axes[1].si()),
+    };
+    if yawed {
+        let r = hx.hypot(hy);
+        (r, r)
+    } else {
+        (hx, hy)
+    }
+}
+
 fn item(i: &ast::SceneItem) -> SceneItem {
+    let solid = |shape: &ast::Shape, at: &ast::Vector, yawed: bool| {
+        let half = shape.kind.half_height();
+        (
+            Some(at.si().z + half),
+            Some(half),
+            Some(footprint(&shape.kind, yawed)),
+        )
+    };
+    let (top, half_height, footprint) = match &i.kind {
+        ast::SceneItemKind::Surface(s) => {
+            let n = s.normal.world();
+            let horizontal = n.z > 1.0 - 1e-9;
+            (horizontal.then(|| s.offset.si()), None, None)
+        }
+        ast::SceneItemKind::Object(o) => solid(&o.shape, &o.at, o.yaw.is_some()),
+        ast::SceneItemKind::Fixture(f) => solid(&f.shape, &f.at, f.yaw.is_some()),
+        ast::SceneItemKind::Drawer(d) => solid(&d.shape, &d.at, false),
+        ast::SceneItemKind::Door(d) => solid(&d.shape, &d.at, false),
+    };
     let (kind, position, handle, travel) = match &i.kind {
         ast::SceneItemKind::Surface(_) => (ItemKind::Surface, None, None, None),
         ast::SceneItemKind::Object(o) => (ItemKind::Object, Some(o.at.si()), None, None),
@@ -123,6 +175,9 @@ fn item(i: &ast::SceneItem) -> SceneItem {
         position,
         handle,
         travel,
+        top,
+        half_height,
+        footprint,
     }
 }
 

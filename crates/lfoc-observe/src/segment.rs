@@ -22,6 +22,8 @@
 use lfoc_core::diag::Diagnostic;
 use lfoc_core::geometry::Vec3;
 
+use lfoc_check::checked::Laterality;
+
 use super::track::Track;
 use super::transcript::Utterance;
 use super::TimeRange;
@@ -57,6 +59,8 @@ pub struct Segment {
     /// When the smoothed hand speed peaks (s), and the peak (m/s).
     pub peak_time: f64,
     pub peak_speed: f64,
+    /// The hand that makes the motion (the hand segmented; `hands` decides per motion).
+    pub side: Laterality,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -177,12 +181,14 @@ pub fn segment(track: &Track, hand_joint: usize) -> Result<Segmentation, Diagnos
                     },
                     peak_time: track.time(peak_index),
                     peak_speed,
+                    side: if hand_joint == super::recording::joint::HAND_LEFT {
+                        Laterality::Left
+                    } else {
+                        Laterality::Right
+                    },
                 }
             })
             .collect();
-    if segments.is_empty() {
-        return Err(super::error::no_motion(n as f64 * dt));
-    }
     Ok(Segmentation {
         hand_joint,
         speed,
@@ -199,16 +205,13 @@ pub fn segment(track: &Track, hand_joint: usize) -> Result<Segmentation, Diagnos
 /// order); a segment with none, or an utterance after the last peak, means the transcript does
 /// not line up with the motion.
 pub fn assign_utterances(
-    segmentation: &Segmentation,
+    segments: &[Segment],
     utterances: &[Utterance],
 ) -> Result<Vec<(Segment, Vec<Utterance>)>, Vec<Diagnostic>> {
-    let mut out: Vec<(Segment, Vec<Utterance>)> = segmentation
-        .segments
-        .iter()
-        .map(|s| (*s, Vec::new()))
-        .collect();
+    let mut out: Vec<(Segment, Vec<Utterance>)> =
+        segments.iter().map(|s| (*s, Vec::new())).collect();
     let mut problems = Vec::new();
-    let last_peak = segmentation.segments.last().map_or(0.0, |s| s.peak_time);
+    let last_peak = segments.last().map_or(0.0, |s| s.peak_time);
     for u in utterances {
         let mid = u.time.mid();
         match out.iter_mut().find(|(s, _)| mid <= s.peak_time) {

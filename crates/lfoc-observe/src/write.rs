@@ -5,6 +5,9 @@
 //! degrees to a tenth) before the canonical formatter prints them, so the same observation
 //! always gives the same text.
 //!
+//! A task made by the other hand than the program's (a demonstration that uses both hands in
+//! turn) carries `hand left|right`.
+//!
 //! A direction within [`AXIS_SNAP_DEG`] of a world axis is written as that axis (`+z`): a
 //! demonstrated "straight up" is never exactly vertical, and the axis is what was meant; any
 //! other direction is written as its unit vector.
@@ -47,6 +50,9 @@ pub fn raw_program_text(observation: &Observation) -> String {
         out.push('\n');
         out.push_str(&comment(task, i == 0));
         out.push_str(&task_text(task));
+        if task.hand != observation.laterality {
+            out.push_str(&format!(" hand {}", super::hands::side_name(task.hand)));
+        }
         out.push_str(";\n");
     }
     out

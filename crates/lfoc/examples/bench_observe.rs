@@ -55,6 +55,7 @@ fn task(
         rotation: None,
         start_laban: arm,
         end_laban: arm,
+        hand: Laterality::Right,
     }
 }
 
