@@ -39,6 +39,7 @@
 //! `fixture "shelf_board"`, with the instant and the penetration depth (tests/collision.rs).
 
 mod check;
+mod configuration;
 mod element;
 mod parry;
 mod probe;
@@ -48,6 +49,9 @@ mod scene;
 mod timeline;
 
 pub use check::{check_model, clearance_at, ClearanceAt, ClearanceSample};
+pub use configuration::{
+    joint_bounds, segment_interval, ConfigurationSpace, SpaceError, CONTINUOUS_RANGE,
+};
 pub use element::{Body, Extent, Named, ShapeProblem};
 pub use probe::{PairDistance, Probe};
 pub use report::{
