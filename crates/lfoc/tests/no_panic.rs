@@ -4,7 +4,9 @@
 //! reader: parse + check, compile, the import JSON readers and observe's recording reader.
 //! Every result must be a value or diagnostics whose labels lie inside the text, and rendering
 //! them must not panic. A panic anywhere fails the test with the seed's iteration in the name
-//! of the input. `LFOC_MUTATIONS=N` raises the number of mutations per input for longer runs.
+//! of the input. `LFOC_MUTATIONS=N` raises the number of mutations per input for longer runs;
+//! `LFOC_FUZZ_SECONDS=S` instead mutates each input for S seconds (a time-boxed long run, as
+//! fuzz/README.md reports; the default suite is count-bound and deterministic).
 #![allow(clippy::disallowed_methods)]
 
 use std::path::{Path, PathBuf};
@@ -29,11 +31,30 @@ const PIECES: [&str; 20] = [
     "1e-300", "-0", "NaN", "\n", "//", "[[[[",
 ];
 
-fn mutations(default: usize) -> usize {
-    std::env::var("LFOC_MUTATIONS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
+/// How many mutations of one input to run: `default`, `LFOC_MUTATIONS`, or as many as fit in
+/// `LFOC_FUZZ_SECONDS` (the count then grows until the time is spent).
+struct Budget {
+    count: usize,
+    until: Option<std::time::Instant>,
+}
+
+impl Budget {
+    /// Whether mutation `i` (0-based) of this input runs.
+    fn more(&self, i: usize) -> bool {
+        match self.until {
+            Some(until) => std::time::Instant::now() < until,
+            None => i < self.count,
+        }
+    }
+}
+
+fn mutations(default: usize) -> Budget {
+    let env = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<u64>().ok());
+    Budget {
+        count: env("LFOC_MUTATIONS").map_or(default, |n| n as usize),
+        until: env("LFOC_FUZZ_SECONDS")
+            .map(|s| std::time::Instant::now() + std::time::Duration::from_secs(s)),
+    }
 }
 
 /// One to three edits of `text` drawn from `rng`.
@@ -106,7 +127,8 @@ fn mutated_programs_parse_and_check_without_panicking() {
     let mut rng = SplitMix64::new(15);
     let mut runs = 0;
     for (name, text) in examples() {
-        for i in 0..mutations(200) {
+        let budget = mutations(200);
+        for i in (0..).take_while(|&i| budget.more(i)) {
             let mutated = mutate(&text, &mut rng);
             let what = format!("{name} mutation {i}");
             let (diagnostics, _) = lfoc::cli::check::check_text(&mutated, &library, true);
@@ -128,7 +150,8 @@ fn mutated_programs_compile_or_fail_without_panicking() {
         .into_iter()
         .filter(|(n, _)| n == "place_on_plate" || n == "drawer")
     {
-        for i in 0..mutations(12) {
+        let budget = mutations(12);
+        for i in (0..).take_while(|&i| budget.more(i)) {
             let mutated = mutate(&text, &mut rng);
             let what = format!("{name} mutation {i}");
             match compile_with(&mutated, &mut retargeter, &Options::default()) {
@@ -149,7 +172,8 @@ fn mutated_plans_import_or_fail_without_panicking() {
             .unwrap();
     let mut rng = SplitMix64::new(17);
     let mut runs = 0;
-    for i in 0..mutations(150) {
+    let budget = mutations(150);
+    for i in (0..).take_while(|&i| budget.more(i)) {
         let mutated = mutate(&plan, &mut rng);
         for format in [Format::ChatGpt, Format::Gpt4v, Format::Ites] {
             let what = format!("{format:?} mutation {i}");
@@ -188,7 +212,8 @@ fn mutated_recordings_read_or_fail_without_panicking() {
     observe::recording::parse(&text).expect("the unmutated recording reads");
     let mut rng = SplitMix64::new(18);
     let mut runs = 0;
-    for i in 0..mutations(300) {
+    let budget = mutations(300);
+    for i in (0..).take_while(|&i| budget.more(i)) {
         let mutated = mutate(&text, &mut rng);
         if let Err(d) = observe::recording::parse(&mutated) {
             assert_renders(&format!("recording mutation {i}"), &mutated, &[d]);
