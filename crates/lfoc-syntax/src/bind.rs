@@ -17,7 +17,6 @@ use super::atom::{Arg, Atom, RawQuantity};
 use super::error::SyntaxError;
 use super::suggest::suggest;
 use crate::library::{Element, Pattern, Slot, SlotKind};
-use lfoc_core::laban::{Azimuth, LabanDirection as Symbol, Level};
 use lfoc_core::span::Span;
 
 mod laban;
