@@ -14,6 +14,11 @@ pub enum FileError {
     NotUtf8 { path: PathBuf, offset: usize },
     #[error("{path}: {reason}")]
     Io { path: PathBuf, reason: String },
+    /// Refused before it was read whole (the command line's input limit, `--max-input-size`).
+    #[error(
+        "{path}: larger than the input limit of {limit} bytes; raise it with --max-input-size"
+    )]
+    TooLarge { path: PathBuf, limit: u64 },
 }
 
 pub trait World {

@@ -33,6 +33,10 @@ pub(crate) fn missing_file(dir: &Path, name: &str, error: &FileError) -> FileDia
             "lfoc::observe::unreadable-file",
             format!("`{name}` exists but cannot be read; check that it is a file you may read"),
         ),
+        FileError::TooLarge { .. } => (
+            "lfoc::io::too-large",
+            format!("`{name}` is larger than the input limit; if it is meant, raise the limit with --max-input-size"),
+        ),
     };
     FileDiagnostic {
         path: dir.join(name),
@@ -98,6 +102,41 @@ fn offset_of(source: &str, line: usize, column: usize) -> usize {
 /// A problem in a value that parsed as JSON but is out of range (a joint count, a quaternion).
 pub(crate) fn bad_value(code: &'static str, message: String, help: String) -> Diagnostic {
     Diagnostic::error(code, message).with_help(help)
+}
+
+pub(crate) fn camera_not_unit([x, y, z, w]: [f64; 4], norm: f64) -> Diagnostic {
+    Diagnostic::error(
+        "lfoc::observe::camera",
+        format!(
+            "the camera rotation [{x}, {y}, {z}, {w}] (x, y, z, w) is not a unit quaternion \
+             (norm {norm:.6})"
+        ),
+    )
+    .with_help("write `rotation_xyzw` as a unit quaternion, w last".to_string())
+}
+
+/// `rotation_wxyz`, the key before lfoc's one quaternion order: refused, with the rewrite.
+pub(crate) fn camera_wxyz([w, x, y, z]: [f64; 4]) -> Diagnostic {
+    Diagnostic::error(
+        "lfoc::observe::camera",
+        "`rotation_wxyz` (w first) is no longer read: lfoc writes every quaternion w last",
+    )
+    .with_help(format!(
+        "write the same rotation as `\"rotation_xyzw\": [{x}, {y}, {z}, {w}]` \
+         (docs/cli.md, \"Quaternions\")"
+    ))
+}
+
+pub(crate) fn camera_no_rotation() -> Diagnostic {
+    Diagnostic::error(
+        "lfoc::observe::camera",
+        "the camera transform has no rotation: `world_from_camera` needs `rotation_xyzw`",
+    )
+    .with_help(
+        "add `\"rotation_xyzw\": [x, y, z, w]`, the camera's orientation in the world as a unit \
+         quaternion, w last"
+            .to_string(),
+    )
 }
 
 pub(crate) fn no_frames() -> Diagnostic {

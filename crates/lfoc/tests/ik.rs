@@ -379,6 +379,9 @@ fn pose_csv_round_trip_and_bad_rows() {
     assert_eq!(rows.len(), 2);
     assert_eq!(rows[1].line, 4);
     assert!(rows[0].q.is_none());
+    // Columns are found by name: the same poses written w last read the same.
+    let w_last = "x,y,z,qx,qy,qz,qw\n0.3,-0.2,0.1,0,0,0,1\n\n0.2,-0.3,0.0,1,0,0,0\n";
+    assert_eq!(poses_csv::parse_poses(w_last, &names).unwrap(), rows);
 
     let nan = "x,y,z,qw,qx,qy,qz\n0.3,NaN,0.1,1,0,0,0\n";
     let err = poses_csv::parse_poses(nan, &names).unwrap_err();

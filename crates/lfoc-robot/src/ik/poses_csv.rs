@@ -1,7 +1,8 @@
 //! The text format of the shared IK target sets (`../shared/bench/ik/README.md`), so that any
 //! set can be solved by `lfoc ik --csv` and scored from outside: a header row naming the
-//! columns, then one row per pose. Pose columns are `x,y,z` (m) and `qw,qx,qy,qz` (a unit
-//! quaternion) of the tip in the base frame; columns named after the chain's joints, when
+//! columns, then one row per pose. Pose columns are `x,y,z` (m) and `qx,qy,qz,qw` (a unit
+//! quaternion) of the tip in the base frame, found by name, so they may come in any order (the
+//! shared sets write `qw` first, lfoc's outputs write `w` last: both read the same); columns named after the chain's joints, when
 //! present, are the configuration the pose was made from. Other columns are ignored. A solution
 //! file has the joint columns, then `status,position_error,orientation_error,iterations,restarts`.
 
@@ -25,7 +26,8 @@ pub struct PoseRow {
     pub q: Option<Vec<f64>>,
 }
 
-const POSE_COLUMNS: [&str; 7] = ["x", "y", "z", "qw", "qx", "qy", "qz"];
+/// The pose columns, looked up by name; `parse_poses` reads the numbers in this order.
+const POSE_COLUMNS: [&str; 7] = ["x", "y", "z", "qx", "qy", "qz", "qw"];
 
 /// Cells under a header; blank lines are skipped. Only the columns a caller asks for are
 /// parsed as numbers, so other columns may hold anything.
@@ -43,7 +45,7 @@ fn parse_table(text: &str) -> Result<Table<'_>, CsvError> {
     let Some((_, header_line)) = lines.next() else {
         return Err(CsvError {
             line: 1,
-            message: "the file is empty; expected a header row such as `x,y,z,qw,qx,qy,qz`".into(),
+            message: "the file is empty; expected a header row such as `x,y,z,qx,qy,qz,qw`".into(),
         });
     };
     let header: Vec<&str> = header_line.split(',').map(str::trim).collect();
@@ -109,7 +111,8 @@ pub fn parse_poses(text: &str, joint_names: &[&str]) -> Result<Vec<PoseRow>, Csv
         *slot = column(&table, name).ok_or_else(|| CsvError {
             line: 1,
             message: format!(
-                "the header has no column `{name}`; a pose file needs `{}`",
+                "the header has no column `{name}`; a pose file needs the columns `{}` (in \
+                 any order)",
                 POSE_COLUMNS.join(",")
             ),
         })?;
@@ -120,13 +123,13 @@ pub fn parse_poses(text: &str, joint_names: &[&str]) -> Result<Vec<PoseRow>, Csv
     numbers(&table, &wanted)?
         .into_iter()
         .map(|(line, v)| {
-            let quaternion = nalgebra::Quaternion::new(v[3], v[4], v[5], v[6]);
+            let quaternion = nalgebra::Quaternion::new(v[6], v[3], v[4], v[5]);
             let norm = quaternion.norm();
             if (norm - 1.0).abs() > 1e-3 {
                 return Err(CsvError {
                     line,
                     message: format!(
-                        "the quaternion (qw,qx,qy,qz) has norm {norm:.6}; it must be a unit quaternion (within 1e-3)"
+                        "the quaternion (qx,qy,qz,qw) has norm {norm:.6}; it must be a unit quaternion (within 1e-3)"
                     ),
                 });
             }

@@ -1,13 +1,14 @@
 //! `lfoc ik`: inverse kinematics of a target for one tool pose, or for every pose of a CSV file in
 //! the format of the shared IK benchmark sets.
 
+use super::input::Source;
 use super::out::{errln, out};
 use super::{Format, Outcome};
 use crate::geometry::{pose, Pose, Quat, Vec3};
 use crate::robot::chain::Chain;
 use crate::robot::ik::{poses_csv, IkError, IkRequest, IkSolution, IkSolver};
 use crate::robot::target::Target;
-use crate::world::{DiskWorld, World};
+use crate::world::DiskWorld;
 
 #[derive(clap::Args, Debug)]
 pub struct IkArgs {
@@ -15,19 +16,33 @@ pub struct IkArgs {
     #[arg(long)]
     pub target: String,
     /// Pose of the tool frame (or of --tip) in the robot's base frame: x,y,z (m) and a unit
-    /// quaternion qw,qx,qy,qz.
-    #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,qw,qx,qy,qz")]
+    /// quaternion qx,qy,qz,qw, w last like every quaternion lfoc prints (`fk`'s `quat_xyzw`
+    /// pastes in as it is; docs/cli.md "Quaternions").
+    #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,qx,qy,qz,qw")]
     pub pose: Option<String>,
+    /// The quaternion order of --pose: `xyzw` (the default, lfoc's one order) or `wxyz` (w
+    /// first, as in the IK benchmark sets' columns), said explicitly.
+    #[arg(long, value_enum, default_value_t = QuatOrder::Xyzw, requires = "pose")]
+    pub quat_order: QuatOrder,
     /// Solve for this link instead of the tool frame.
     #[arg(long, value_name = "LINK")]
     pub tip: Option<String>,
     /// Start configuration, one value per joint (default: the middle of every joint's limits).
     #[arg(long, num_args = 1.., allow_negative_numbers = true, value_name = "q")]
     pub seed: Vec<f64>,
-    /// Solve every pose of a CSV file in the format of ../shared/bench/ik/ (columns
-    /// x,y,z,qw,qx,qy,qz) and write one solution row per pose to stdout.
+    /// Solve every pose of a CSV file in the format of ../shared/bench/ik/ (columns named
+    /// x,y,z,qx,qy,qz,qw, in any order) and write one solution row per pose to stdout.
     #[arg(long, value_name = "FILE", conflicts_with = "pose")]
     pub csv: Option<std::path::PathBuf>,
+}
+
+/// The order of a quaternion's four numbers on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum QuatOrder {
+    /// w last: qx,qy,qz,qw (lfoc's order).
+    Xyzw,
+    /// w first: qw,qx,qy,qz.
+    Wxyz,
 }
 
 pub fn run(args: &IkArgs, format: Format) -> Outcome {
@@ -36,8 +51,12 @@ pub fn run(args: &IkArgs, format: Format) -> Outcome {
         Err(message) => return super::usage_error(message),
     };
     let csv = match &args.csv {
-        Some(path) => match DiskWorld.read(path) {
-            Ok(text) => Some(text),
+        Some(path) => match super::input::read_source(path) {
+            Ok(Source::Text(text)) => Some(text),
+            Ok(Source::Unreadable { diagnostic, .. }) => {
+                errln!("error: {}: {}", path.display(), diagnostic.message);
+                return Outcome::Diagnostics;
+            }
             Err(e) => return super::usage_error(e),
         },
         None => None,
@@ -130,7 +149,7 @@ pub(crate) fn ik_on_chain(
             })
         }
         (None, Some(text)) => {
-            let target = parse_pose(text).map_err(IkFailure::Usage)?;
+            let target = parse_pose(text, args.quat_order).map_err(IkFailure::Usage)?;
             let solution = solve(target).map_err(|e| match e {
                 IkError::NotFinite { .. } | IkError::WrongLength { .. } => {
                     IkFailure::Usage(format!("--pose {text}: {e}"))
@@ -149,24 +168,30 @@ pub(crate) fn ik_on_chain(
             })
         }
         (None, None) => Err(IkFailure::Usage(
-            "give a target pose with --pose x,y,z,qw,qx,qy,qz or a file of poses with --csv FILE"
+            "give a target pose with --pose x,y,z,qx,qy,qz,qw or a file of poses with --csv FILE"
                 .into(),
         )),
     }
 }
 
-/// `x,y,z,qw,qx,qy,qz` → a pose; the quaternion is normalised if it is within 1e-3 of unit.
-fn parse_pose(text: &str) -> Result<Pose, String> {
+/// `x,y,z,qx,qy,qz,qw` (or `x,y,z,qw,qx,qy,qz` with `order` wxyz) → a pose; the quaternion is
+/// normalised if it is within 1e-3 of unit.
+fn parse_pose(text: &str, order: QuatOrder) -> Result<Pose, String> {
+    let names = match order {
+        QuatOrder::Wxyz => ["x", "y", "z", "qw", "qx", "qy", "qz"],
+        QuatOrder::Xyzw => ["x", "y", "z", "qx", "qy", "qz", "qw"],
+    };
     let values: Vec<&str> = text.split(',').map(str::trim).collect();
     if values.len() != 7 {
         return Err(format!(
-            "--pose {text}: {} values, expected 7 (x,y,z,qw,qx,qy,qz)",
-            values.len()
+            "--pose {text}: {} values, expected 7 ({})",
+            values.len(),
+            names.join(",")
         ));
     }
     let mut v = [0.0; 7];
     for (k, (slot, cell)) in v.iter_mut().zip(&values).enumerate() {
-        let name = ["x", "y", "z", "qw", "qx", "qy", "qz"][k];
+        let name = names[k];
         *slot = match cell.parse::<f64>() {
             Ok(x) if x.is_finite() => x,
             _ => {
@@ -176,11 +201,15 @@ fn parse_pose(text: &str) -> Result<Pose, String> {
             }
         };
     }
-    let quaternion = nalgebra::Quaternion::new(v[3], v[4], v[5], v[6]);
+    let quaternion = match order {
+        QuatOrder::Wxyz => nalgebra::Quaternion::new(v[3], v[4], v[5], v[6]),
+        QuatOrder::Xyzw => nalgebra::Quaternion::new(v[6], v[3], v[4], v[5]),
+    };
     let norm = quaternion.norm();
     if (norm - 1.0).abs() > 1e-3 {
         return Err(format!(
-            "--pose {text}: the quaternion qw,qx,qy,qz has norm {norm:.6}; give a unit quaternion"
+            "--pose {text}: the quaternion {} has norm {norm:.6}; give a unit quaternion",
+            names[3..].join(",")
         ));
     }
     Ok(pose(

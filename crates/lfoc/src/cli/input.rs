@@ -115,6 +115,52 @@ fn read_bytes(path: &Path) -> Result<Read, String> {
     Ok(Read::Bytes(bytes))
 }
 
+/// The disk as the CLI lets the core read it (observe's demonstration folder): every file under
+/// the same input limit as a file named on the command line, a byte-order mark dropped; a file
+/// over the limit is `FileError::TooLarge`, never read whole.
+pub struct LimitedDisk;
+
+impl crate::world::World for LimitedDisk {
+    #[allow(clippy::disallowed_methods)] // the CLI may touch the file system
+    fn read(&self, path: &Path) -> Result<String, crate::world::FileError> {
+        use crate::world::FileError;
+        let io = |e: std::io::Error| match e.kind() {
+            std::io::ErrorKind::NotFound => FileError::NotFound {
+                path: path.to_owned(),
+            },
+            _ => FileError::Io {
+                path: path.to_owned(),
+                reason: e.to_string(),
+            },
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        if file.metadata().is_ok_and(|m| m.is_dir()) {
+            return Err(FileError::Io {
+                path: path.to_owned(),
+                reason: "is a directory".into(),
+            });
+        }
+        let limit = LIMIT.load(Ordering::Relaxed);
+        let mut bytes = Vec::new();
+        file.take(limit.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() as u64 > limit {
+            return Err(FileError::TooLarge {
+                path: path.to_owned(),
+                limit,
+            });
+        }
+        if bytes.starts_with(b"\xEF\xBB\xBF") {
+            bytes.drain(..3);
+        }
+        String::from_utf8(bytes).map_err(|e| FileError::NotUtf8 {
+            path: path.to_owned(),
+            offset: e.utf8_error().valid_up_to(),
+        })
+    }
+}
+
 /// UTF-8 text without a leading byte-order mark, or the lossy copy and where the first bad
 /// byte is.
 fn decode(mut bytes: Vec<u8>) -> Source {

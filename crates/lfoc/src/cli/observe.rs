@@ -9,7 +9,7 @@ use super::{Format, Outcome};
 use crate::diag::{Diagnostic, Severity};
 use crate::observe::{self, FileDiagnostic};
 use crate::span::line_col;
-use crate::world::{DiskWorld, World};
+use crate::world::World;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -28,7 +28,7 @@ pub fn run(args: &Args, format: Format) -> Outcome {
             args.demo.display()
         ));
     }
-    match observe::observe_dir(&DiskWorld, &args.demo) {
+    match observe::observe_dir(&super::input::LimitedDisk, &args.demo) {
         Ok(observation) => {
             report(&observation.warnings, format);
             let text = match observe::write::program_text(&observation) {
@@ -94,7 +94,7 @@ fn report(problems: &[FileDiagnostic], format: Format) {
 
 fn place(p: &FileDiagnostic) -> Option<(usize, usize)> {
     let span = p.diagnostic.primary_span()?;
-    let source = DiskWorld.read(&p.path).ok()?;
+    let source = super::input::LimitedDisk.read(&p.path).ok()?;
     Some(line_col(&source, span.start))
 }
 

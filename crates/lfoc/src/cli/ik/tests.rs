@@ -50,16 +50,18 @@ fn args(pose: Option<String>, seed: Vec<f64>) -> IkArgs {
     IkArgs {
         target: "arm".into(),
         pose,
+        quat_order: QuatOrder::Xyzw,
         tip: None,
         seed,
         csv: None,
     }
 }
 
+/// `x,y,z,qx,qy,qz,qw`, the order of `--pose`.
 fn pose_text(p: &Pose) -> String {
     let t = p.translation.vector;
     let q = p.rotation.quaternion();
-    format!("{},{},{},{},{},{},{}", t.x, t.y, t.z, q.w, q.i, q.j, q.k)
+    format!("{},{},{},{},{},{},{}", t.x, t.y, t.z, q.i, q.j, q.k, q.w)
 }
 
 const Q: [f64; 6] = [0.4, -0.3, 1.1, 0.7, -0.9, 0.2];
@@ -88,7 +90,8 @@ fn a_pose_is_solved_and_printed() {
 #[test]
 fn a_csv_of_poses_gives_one_row_per_pose() {
     let chain = arm();
-    let mut text = String::from("x,y,z,qw,qx,qy,qz\n");
+    // The CSV's columns are named, so they may come in any order: these rows are w last.
+    let mut text = String::from("x,y,z,qx,qy,qz,qw\n");
     for k in 0..3 {
         let q: Vec<f64> = Q.iter().map(|v| v * (1.0 - 0.2 * k as f64)).collect();
         text.push_str(&pose_text(&chain.base_from_tip(&q)));
@@ -140,7 +143,7 @@ fn bad_command_lines_and_unreachable_poses() {
     assert!(m.contains("norm 0.000000"), "{m}");
     let m = usage(ik_on_chain(
         &chain,
-        &args(Some("0.3,0,0.3,1,0,0,0".into()), vec![0.0; 4]),
+        &args(Some("0.3,0,0.3,0,0,0,1".into()), vec![0.0; 4]),
         None,
         Format::Human,
     ));
@@ -156,11 +159,29 @@ fn bad_command_lines_and_unreachable_poses() {
     ));
     assert!(m.contains("--pose") && m.contains("--csv"), "{m}");
 
-    let far = args(Some("3,0,0,1,0,0,0".into()), vec![]);
+    let far = args(Some("3,0,0,0,0,0,1".into()), vec![]);
     match ik_on_chain(&chain, &far, None, Format::Human) {
         Err(IkFailure::Input(m)) => assert!(m.contains("best attempt is"), "{m}"),
         other => panic!("expected an unreachable pose, got {other:?}"),
     }
+}
+
+#[test]
+fn the_pose_is_w_last_unless_the_order_says_w_first() {
+    let (s, c) = (0.3_f64.sin(), 0.3_f64.cos());
+    let w_last = parse_pose(&format!("0.1,0.2,0.3,{s},0,0,{c}"), QuatOrder::Xyzw).unwrap();
+    let w_first = parse_pose(&format!("0.1,0.2,0.3,{c},{s},0,0"), QuatOrder::Wxyz).unwrap();
+    assert!(w_last.rotation.angle_to(&w_first.rotation) < 1e-12);
+    assert!((w_last.rotation.angle() - 0.6).abs() < 1e-12);
+    assert_eq!(w_last.rotation.axis().map(|a| a.x), Some(1.0));
+    // The identity written w first is a half turn when read w last: the order matters.
+    let half = parse_pose("0,0,0,1,0,0,0", QuatOrder::Xyzw).unwrap();
+    assert!((half.rotation.angle() - std::f64::consts::PI).abs() < 1e-12);
+    let m = parse_pose("0,0,0,2,0,0,0", QuatOrder::Xyzw).unwrap_err();
+    assert!(
+        m.contains("quaternion qx,qy,qz,qw has norm 2.000000"),
+        "{m}"
+    );
 }
 
 #[test]
