@@ -44,6 +44,41 @@ pub struct Manifest {
 pub struct ChainSpec {
     pub base: String,
     pub tip: String,
+    /// Which of the robot's arms the chain is: which hand of a program (`hand left|right`) it
+    /// can perform.
+    pub arm: ArmSide,
+}
+
+/// Where the planned arm sits on the robot, seen from behind it (its own left and right).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ArmSide {
+    /// The left arm of a two-armed robot: performs a program's left hand.
+    Left,
+    /// The right arm: performs a program's right hand.
+    Right,
+    /// A single arm on the body's centre line (Fetch): performs either hand.
+    Centre,
+}
+
+impl ArmSide {
+    /// The word of the manifest (`left`, `right`, `centre`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ArmSide::Left => "left",
+            ArmSide::Right => "right",
+            ArmSide::Centre => "centre",
+        }
+    }
+
+    /// Whether this arm performs a program's left (`true`) or right (`false`) hand.
+    pub fn performs(self, left: bool) -> bool {
+        match self {
+            ArmSide::Centre => true,
+            ArmSide::Left => left,
+            ArmSide::Right => !left,
+        }
+    }
 }
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use crate::chain::Chain;
 use crate::hand::{self, Hand, HandError};
 use crate::laban::{self, ArmModel, LabanError, LabanRanges, LabanRule};
-use crate::manifest::{Manifest, PoseSpec};
+use crate::manifest::{ArmSide, Manifest, PoseSpec};
 use crate::urdf::{self, Body, SearchPath, UrdfError};
 use crate::Shape;
 use lfoc_core::diag::Diagnostic;
@@ -65,6 +65,8 @@ pub struct Target {
     /// Where the manifest came from (`robots/<name>/manifest.toml` for bundled robots).
     pub manifest_path: PathBuf,
     pub chain: Chain,
+    /// Which arm the chain is (`[chain] arm`): which hands of a program it performs.
+    pub arm_side: ArmSide,
     /// Planner limits per chain joint (rad/s, m/s; rad/s², m/s²).
     pub velocity: Vec<f64>,
     pub acceleration: Vec<f64>,
@@ -142,12 +144,11 @@ impl Target {
         let dir = Path::new(name_or_dir);
         match world.read(&dir.join("manifest.toml")) {
             Ok(_) => Target::from_dir(world, dir),
-            Err(FileError::NotFound { .. }) if !name_or_dir.contains(['/', '\\', '.']) => {
-                Err(TargetError::Unknown {
-                    name: name_or_dir.to_owned(),
-                    known: Target::bundled_names().join(", "),
-                })
-            }
+            // Neither a bundled name nor a directory with a manifest: the name is wrong.
+            Err(FileError::NotFound { .. }) => Err(TargetError::Unknown {
+                name: name_or_dir.to_owned(),
+                known: Target::bundled_names().join(", "),
+            }),
             Err(e) => Err(e.into()),
         }
     }
@@ -277,6 +278,7 @@ impl Target {
             description: m.description,
             manifest_path: file,
             chain,
+            arm_side: m.chain.arm,
             velocity,
             acceleration,
             world_from_base,

@@ -261,12 +261,69 @@ pub fn load(world: &dyn World, path: &Path, search: &SearchPath) -> Result<Robot
 }
 
 /// Parse URDF text; `file` names it in errors and anchors relative mesh paths.
+/// The deepest element nesting read (`robot` › `link` › `visual` › `geometry` › `mesh` is 5).
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// The line (1-based) where the element nesting first passes [`MAX_XML_DEPTH`], and that depth;
+/// one byte scan that skips comments, declarations, processing instructions and quoted values.
+fn too_deep(text: &str) -> Option<(usize, usize)> {
+    let bytes = text.as_bytes();
+    let (mut depth, mut i) = (0usize, 0usize);
+    while let Some(k) = bytes[i..].iter().position(|&b| b == b'<') {
+        i += k;
+        let rest = &text[i..];
+        let skip_to = |end: &str| rest.find(end).map_or(bytes.len(), |e| i + e + end.len());
+        if rest.starts_with("<!--") {
+            i = skip_to("-->");
+        } else if rest.starts_with("<![CDATA[") {
+            i = skip_to("]]>");
+        } else if rest.starts_with("<?") || rest.starts_with("<!") {
+            i = skip_to(">");
+        } else if rest.starts_with("</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(">");
+        } else {
+            // A start tag: find its end outside quoted attribute values.
+            let mut quote = None;
+            let mut j = i + 1;
+            while j < bytes.len() {
+                match (quote, bytes[j]) {
+                    (None, b'"' | b'\'') => quote = Some(bytes[j]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if j >= bytes.len() || bytes[j - 1] != b'/' {
+                depth += 1;
+                if depth > MAX_XML_DEPTH {
+                    let line = 1 + bytes[..i].iter().filter(|&&b| b == b'\n').count();
+                    return Some((line, depth));
+                }
+            }
+            i = (j + 1).min(bytes.len());
+        }
+    }
+    None
+}
+
 pub fn parse(
     text: &str,
     file: &Path,
     world: &dyn World,
     search: &SearchPath,
 ) -> Result<Robot, UrdfError> {
+    if let Some((line, depth)) = too_deep(text) {
+        // The XML reader recurses per element: 50,000 nested `<link>` overflowed its stack.
+        return Err(UrdfError::Malformed {
+            file: file.to_owned(),
+            reason: format!(
+                "elements are nested {depth} deep at line {line}; a URDF needs about 6 levels \
+                 and lfoc reads at most {MAX_XML_DEPTH}"
+            ),
+        });
+    }
     let parsed = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Malformed {
         file: file.to_owned(),
         reason: e.to_string(),
@@ -750,5 +807,27 @@ impl Robot {
             upper_from_lower *= joint.parent_from_child(q);
         }
         Ok(upper_from_lower)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nesting_is_counted_past_comments_quotes_and_empty_elements() {
+        let ok = "<?xml version=\"1.0\"?>\n<!-- <a><a> -->\n<robot name=\"r>\"><link name=\"a\"><visual/></link></robot>";
+        assert_eq!(too_deep(ok), None);
+        let deep = format!(
+            "<robot>\n{}{}</robot>",
+            "<link>".repeat(50_000),
+            "</link>".repeat(50_000)
+        );
+        assert_eq!(too_deep(&deep), Some((2, MAX_XML_DEPTH + 1)));
+        let flat = format!(
+            "<robot>{}</robot>",
+            "<link name=\"x\"></link>".repeat(10_000)
+        );
+        assert_eq!(too_deep(&flat), None);
     }
 }

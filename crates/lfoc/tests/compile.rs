@@ -795,7 +795,11 @@ fn format_chooses_the_output_form_and_to_is_its_alias() {
         "json",
         example,
     ]);
-    assert_eq!(code, Some(1));
+    assert_eq!(
+        code,
+        Some(2),
+        "a --target that names no robot is a bad flag value"
+    );
     let value: serde_json::Value = serde_json::from_str(&json).expect("JSON diagnostics");
     assert!(json.contains("lfoc::target::unknown"), "{value}");
 }
@@ -863,4 +867,44 @@ fn ros_groups_are_one_message_per_controller_on_one_time_base() {
             "{name}/{target}: one time base"
         );
     }
+}
+
+#[test]
+fn a_hand_the_target_has_no_arm_for_is_an_error_naming_its_arm() {
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/place_on_plate.lfo"
+    ))
+    .unwrap();
+    let left = source.replace("hand right shadow_lite;", "hand left shadow_lite;");
+    assert_ne!(
+        left, source,
+        "the example declares `hand right shadow_lite;`"
+    );
+    // Nextage's chain is its right arm: the left hand is an error at the word `left`.
+    let errors = lfoc::lower::compile_with(&left, &mut retargeter("nextage"), &Options::default())
+        .expect_err("no left arm on nextage");
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    let d = &errors[0];
+    assert_eq!(d.code, "lfoc::target::no-arm-for-hand");
+    assert!(
+        d.message.contains("no left arm") && d.message.contains("the right arm"),
+        "{}",
+        d.message
+    );
+    assert!(d.message.contains("RARM_JOINT5_Link"), "{}", d.message);
+    let at = left.find("hand left").unwrap() + "hand ".len();
+    assert_eq!((d.labels[0].span.start, d.labels[0].span.end), (at, at + 4));
+    assert!(d.help.as_deref().unwrap_or("").contains("`hand right`"));
+    // A task's own `hand left` clause is caught the same way, at its word.
+    let clause = source.replace("ptg11 up 10 cm;", "ptg11 up 10 cm hand left;");
+    let errors =
+        lfoc::lower::compile_with(&clause, &mut retargeter("nextage"), &Options::default())
+            .expect_err("a task's left hand on nextage");
+    assert_eq!(errors[0].code, "lfoc::target::no-arm-for-hand");
+    let at = clause.find("hand left").unwrap() + "hand ".len();
+    assert_eq!(errors[0].labels[0].span.start, at);
+    // Fetch's one arm is on its centre line: it performs either hand.
+    lfoc::lower::compile_with(&left, &mut retargeter("fetch"), &Options::default())
+        .expect("fetch performs a left hand");
 }

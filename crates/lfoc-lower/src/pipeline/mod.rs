@@ -15,7 +15,7 @@ mod stages;
 pub use choose::{choose, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHOWN};
 pub use estimates::SceneEstimates;
 pub use stages::{
-    allowed_contacts_text, collision_stage, emit_stage, expand_stage, hand_spec,
+    allowed_contacts_text, arm_stage, collision_stage, emit_stage, expand_stage, hand_spec,
     interval_deviations, joint_limits, retarget_stage, time_stage,
     FINGER_ACCELERATION_PER_VELOCITY, MAX_REFINEMENTS,
 };
@@ -118,9 +118,30 @@ pub fn compile_with(
     }
     let checked = check::check(source, &program, &library, check::Options::default());
     match checked.program {
-        Some(p) if !diag::has_errors(&checked.diagnostics) => lower(&p, retargeter, options),
+        Some(p) if !diag::has_errors(&checked.diagnostics) => {
+            arm_stage(retargeter.target(), &named_hands(&program))?;
+            lower(&p, retargeter, options)
+        }
         _ => Err(checked.diagnostics),
     }
+}
+
+/// Every hand the program names, `true` for left, with the span of its word: the `hand`
+/// declaration and each task's `hand` clause.
+fn named_hands(program: &lfoc_syntax::ast::Program) -> Vec<(bool, Option<lfoc_core::span::Span>)> {
+    use lfoc_syntax::ast::{Laterality, Value};
+    let declared = program
+        .hand
+        .iter()
+        .map(|h| (h.laterality == Laterality::Left, Some(h.laterality_span)));
+    let clauses = program
+        .tasks
+        .iter()
+        .filter_map(|t| match &t.param("hand")?.value {
+            Value::Word(word) => Some((word.name == "left", Some(word.span))),
+            _ => None,
+        });
+    declared.chain(clauses).collect()
 }
 
 /// A checked program to the output text: expand → choose (retarget → time → collision check,
@@ -130,6 +151,8 @@ pub fn lower(
     retargeter: &mut Retargeter,
     options: &Options,
 ) -> Result<Output, Vec<Diagnostic>> {
+    let left = program.hand.laterality == checked::Laterality::Left;
+    arm_stage(retargeter.target(), &[(left, None)])?;
     let plan = expand_stage(program, retargeter.target())?;
     if options.emit == EmitKind::HandPlan {
         let text = plan.to_text() + &allowed_contacts_text(program, &plan)?;

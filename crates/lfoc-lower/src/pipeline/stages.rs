@@ -485,3 +485,47 @@ pub fn emit_stage(
     };
     emit::emit(&lowered, options.format, options.joints)
 }
+
+/// The first robot-aware check: every hand the program names has an arm on the target. The
+/// checker knows no robot, so `hand left` on a target whose chain is its right arm is caught
+/// here, before expansion, naming the arm the target has. `hands` are the program's hands,
+/// `true` for left, each with the span of its word when the source is at hand.
+pub fn arm_stage(
+    target: &Target,
+    hands: &[(bool, Option<lfoc_core::span::Span>)],
+) -> Result<(), Vec<Diagnostic>> {
+    let side = target.arm_side;
+    let problems: Vec<Diagnostic> = hands
+        .iter()
+        .filter(|(left, _)| !side.performs(*left))
+        .map(|&(left, span)| {
+            let wanted = if left { "left" } else { "right" };
+            let mut d = Diagnostic::error(
+                "lfoc::target::no-arm-for-hand",
+                format!(
+                    "`hand {wanted}`: the target `{}` has no {wanted} arm; its one planned arm \
+                     is the {} arm (chain {} → {})",
+                    target.name,
+                    side.name(),
+                    target.chain.base_link,
+                    target.chain.tip_link
+                ),
+            )
+            .with_help(format!(
+                "write `hand {}` if that hand can do the task, or compile for a target whose \
+                 arm performs a {wanted} hand (`lfoc targets` lists each target's arm; the \
+                 manifest's `[chain] arm` says which it is)",
+                side.name()
+            ));
+            if let Some(span) = span {
+                d = d.with_label(span, format!("the {wanted} hand"));
+            }
+            d
+        })
+        .collect();
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(problems)
+    }
+}

@@ -283,5 +283,5 @@ fn report(
         DiagFormat::Human => err!("{}", render::human(path, source, diagnostics)),
         DiagFormat::Json => outln!("{}", render::document(path, source, diagnostics)),
     }
-    Outcome::Diagnostics
+    super::outcome_for(diagnostics)
 }

@@ -155,6 +155,27 @@ fn run(cli: &Cli) -> Outcome {
     }
 }
 
+/// The exit of a command that printed `diagnostics` with at least one error: 1, the input is
+/// wrong, unless an error is about the command line itself, like any bad flag value: a
+/// `--target` that names no robot, `fk` joint values of the wrong count or outside the limits.
+/// Then 2. docs/cli.md, "Exit codes".
+pub(crate) fn outcome_for(diagnostics: &[crate::diag::Diagnostic]) -> Outcome {
+    const ABOUT_THE_COMMAND_LINE: [&str; 4] = [
+        "lfoc::target::unknown",
+        "lfoc::fk::arity",
+        "lfoc::fk::not-finite",
+        "lfoc::fk::out-of-range",
+    ];
+    if diagnostics
+        .iter()
+        .any(|d| ABOUT_THE_COMMAND_LINE.contains(&d.code))
+    {
+        Outcome::Usage
+    } else {
+        Outcome::Diagnostics
+    }
+}
+
 /// Print a usage problem (a bad flag value, a missing file named on the command line).
 pub(crate) fn usage_error(message: impl std::fmt::Display) -> Outcome {
     errln!("error: {message}");

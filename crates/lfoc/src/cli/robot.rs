@@ -42,6 +42,7 @@ pub fn targets(_args: &TargetsArgs, format: Format) -> Outcome {
                         "joints": t.joint_names(),
                         "base": t.chain.base_link,
                         "tip": t.chain.tip_link,
+                        "arm": t.arm_side.name(),
                         "hand": t.hand.name,
                     })
                 })
@@ -50,18 +51,20 @@ pub fn targets(_args: &TargetsArgs, format: Format) -> Outcome {
         }
         Format::Human => {
             outln!(
-                "{:<10} {:>3}  {:<18} {:<38} description",
+                "{:<10} {:>3}  {:<7} {:<18} {:<38} description",
                 "target",
                 "dof",
+                "arm",
                 "hand",
                 "chain"
             );
             for t in &rows {
                 let chain = format!("{} → {}", t.chain.base_link, t.chain.tip_link);
                 outln!(
-                    "{:<10} {:>3}  {:<18} {:<38} {}",
+                    "{:<10} {:>3}  {:<7} {:<18} {:<38} {}",
                     t.name,
                     t.dof(),
+                    t.arm_side.name(),
                     t.hand.name,
                     chain,
                     t.description
@@ -215,7 +218,7 @@ fn report(diagnostics: &[Diagnostic], format: Format) -> Outcome {
             }
         }
     }
-    Outcome::Diagnostics
+    super::outcome_for(diagnostics)
 }
 
 /// Round to 9 decimals (nanometres, nanoradians) so output is stable across platforms.
