@@ -11,30 +11,33 @@
 //! The bundled robots are embedded with `include_str!`, so the binary works anywhere; a user's
 //! robot is a directory with a `manifest.toml`, read through `World`.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
-use lfoc_core::diag::Diagnostic;
-use lfoc_core::geometry::Pose;
 use crate::chain::Chain;
-use crate::hand::{self, Hand, HandError};
+use crate::hand::{Hand, HandError};
 use crate::laban::{self, ArmModel, LabanError, LabanRanges, LabanRule};
 use crate::manifest::{Manifest, PoseSpec};
 use crate::urdf::{self, Body, SearchPath, UrdfError};
+use lfoc_core::diag::Diagnostic;
+use lfoc_core::geometry::Pose;
+
+mod assemble;
 use crate::Shape;
+use assemble::{limits, load_hand, pose, roles};
 use lfoc_core::world::{FileError, MemoryWorld, World};
 
 /// The robots shipped with lfoc: (name, manifest text, URDF text).
 pub const BUNDLED: &[(&str, &str, &str)] = &[
     (
         "fetch",
-        include_str!("../../../robots/fetch/manifest.toml"),
-        include_str!("../../../robots/fetch/fetch.urdf"),
+        include_str!("../../../../robots/fetch/manifest.toml"),
+        include_str!("../../../../robots/fetch/fetch.urdf"),
     ),
     (
         "nextage",
-        include_str!("../../../robots/nextage/manifest.toml"),
-        include_str!("../../../robots/nextage/nextage.urdf"),
+        include_str!("../../../../robots/nextage/manifest.toml"),
+        include_str!("../../../../robots/nextage/nextage.urdf"),
     ),
 ];
 
@@ -384,106 +387,4 @@ impl Target {
         frames.extend(links);
         frames
     }
-}
-
-fn pose(spec: &PoseSpec, what: &str) -> Result<Pose, String> {
-    hand::pose_of(&spec.xyz, &spec.rpy, what)
-}
-
-fn load_hand(world: &dyn World, dir: &Path, name: &str) -> Result<Hand, TargetError> {
-    if name.ends_with(".toml") {
-        let path = dir.join(name);
-        let text = world.read(&path)?;
-        return Ok(Hand::parse(&text, &path)?);
-    }
-    match Hand::bundled(name) {
-        Some(hand) => Ok(hand?),
-        None => Err(TargetError::Manifest {
-            file: dir.join("manifest.toml"),
-            reason: format!(
-                "hand = \"{name}\" is not a bundled hand ({}) nor a .toml path",
-                hand::BUNDLED
-                    .iter()
-                    .map(|(n, _)| *n)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        }),
-    }
-}
-
-fn limits(m: &Manifest, chain: &Chain) -> Result<(Vec<f64>, Vec<f64>), String> {
-    if let Some(extra) = m
-        .limits
-        .keys()
-        .find(|k| !chain.joints.iter().any(|j| &j.name == *k))
-    {
-        return Err(format!(
-            "[limits.{extra}]: {extra} is not a joint of the chain ({})",
-            chain.joint_names().join(", ")
-        ));
-    }
-    let mut velocity = Vec::with_capacity(chain.dof());
-    let mut acceleration = Vec::with_capacity(chain.dof());
-    for joint in &chain.joints {
-        let l = m.limits.get(&joint.name).ok_or_else(|| {
-            format!(
-                "[limits.{}] is missing: every chain joint needs velocity and acceleration limits",
-                joint.name
-            )
-        })?;
-        for (what, v) in [("velocity", l.velocity), ("acceleration", l.acceleration)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "[limits.{}] {what} = {v} must be a positive number",
-                    joint.name
-                ));
-            }
-        }
-        if l.velocity > joint.velocity {
-            return Err(format!(
-                "[limits.{}] velocity = {} exceeds the URDF's limit {}; the manifest may only tighten it",
-                joint.name, l.velocity, joint.velocity
-            ));
-        }
-        velocity.push(l.velocity);
-        acceleration.push(l.acceleration);
-    }
-    Ok((velocity, acceleration))
-}
-
-fn roles(m: &Manifest, chain: &Chain) -> Result<BodyRoles, String> {
-    let index = |role: &str, names: &[String]| -> Result<Vec<usize>, String> {
-        names
-            .iter()
-            .map(|n| {
-                chain
-                    .joints
-                    .iter()
-                    .position(|j| &j.name == n)
-                    .ok_or_else(|| format!("[roles] {role}: {n} is not a joint of the chain"))
-            })
-            .collect()
-    };
-    let roles = BodyRoles {
-        positional: index("positional", &m.roles.positional)?,
-        configurational: index("configurational", &m.roles.configurational)?,
-        orientational: index("orientational", &m.roles.orientational)?,
-    };
-    let mut assigned: BTreeMap<usize, ()> = BTreeMap::new();
-    for &j in roles
-        .positional
-        .iter()
-        .chain(&roles.configurational)
-        .chain(&roles.orientational)
-    {
-        assigned.insert(j, ());
-    }
-    if let Some(j) = (0..chain.dof()).find(|j| !assigned.contains_key(j)) {
-        return Err(format!(
-            "[roles]: {} has no role; every chain joint needs at least one",
-            chain.joints[j].name
-        ));
-    }
-    Ok(roles)
 }
