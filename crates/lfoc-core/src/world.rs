@@ -14,11 +14,43 @@ pub enum FileError {
     NotUtf8 { path: PathBuf, offset: usize },
     #[error("{path}: {reason}")]
     Io { path: PathBuf, reason: String },
+    #[error("{path}: {size} bytes, more than the {limit} bytes lfoc reads from such a file")]
+    TooLarge {
+        path: PathBuf,
+        size: u64,
+        limit: u64,
+    },
 }
 
 pub trait World {
     /// The text of a file. Relative paths are relative to the process's working directory.
     fn read(&self, path: &Path) -> Result<String, FileError>;
+
+    /// The bytes of a file (binary formats such as STL meshes), refused unread when it is
+    /// larger than `limit` bytes. The default reads the text.
+    fn read_bytes(&self, path: &Path, limit: u64) -> Result<Vec<u8>, FileError> {
+        let bytes = self.read(path)?.into_bytes();
+        if bytes.len() as u64 > limit {
+            return Err(FileError::TooLarge {
+                path: path.to_owned(),
+                size: bytes.len() as u64,
+                limit,
+            });
+        }
+        Ok(bytes)
+    }
+}
+
+fn io_error(path: &Path, e: std::io::Error) -> FileError {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => FileError::NotFound {
+            path: path.to_owned(),
+        },
+        _ => FileError::Io {
+            path: path.to_owned(),
+            reason: e.to_string(),
+        },
+    }
 }
 
 /// The real file system.
@@ -27,19 +59,26 @@ pub struct DiskWorld;
 impl World for DiskWorld {
     #[allow(clippy::disallowed_methods)]
     fn read(&self, path: &Path) -> Result<String, FileError> {
-        let bytes = std::fs::read(path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => FileError::NotFound {
-                path: path.to_owned(),
-            },
-            _ => FileError::Io {
-                path: path.to_owned(),
-                reason: e.to_string(),
-            },
-        })?;
+        let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
         String::from_utf8(bytes).map_err(|e| FileError::NotUtf8 {
             path: path.to_owned(),
             offset: e.utf8_error().valid_up_to(),
         })
+    }
+
+    #[allow(clippy::disallowed_methods)]
+    fn read_bytes(&self, path: &Path, limit: u64) -> Result<Vec<u8>, FileError> {
+        let size = std::fs::metadata(path)
+            .map_err(|e| io_error(path, e))?
+            .len();
+        if size > limit {
+            return Err(FileError::TooLarge {
+                path: path.to_owned(),
+                size,
+                limit,
+            });
+        }
+        std::fs::read(path).map_err(|e| io_error(path, e))
     }
 }
 

@@ -15,6 +15,9 @@ pub mod hand;
 pub mod ik;
 pub mod laban;
 pub mod manifest;
+pub mod mesh;
+pub mod meshes;
+pub mod package;
 pub mod target;
 pub mod urdf;
 
@@ -40,8 +43,14 @@ pub enum Shape {
     Sphere {
         radius: f64,
     },
-    /// A mesh file the compiler does not read; `path` is where its `package://` or relative
-    /// filename resolved, `None` when no search-path entry held the package.
+    /// The convex hull of `points` (m, in the shape's frame): one piece of a collision mesh,
+    /// as [`meshes`] approximates it when the target loads.
+    Convex {
+        points: Vec<[f64; 3]>,
+    },
+    /// A mesh file as the URDF names it; `path` is where its `package://` or relative
+    /// filename resolved, `None` when no search-path entry held the package. Loading a target
+    /// replaces it by [`Shape::Convex`] pieces.
     Mesh {
         uri: String,
         path: Option<std::path::PathBuf>,

@@ -19,6 +19,10 @@ pub struct Manifest {
     /// Directories (relative to the manifest's directory) searched for `package://` paths.
     #[serde(default)]
     pub search_path: Vec<String>,
+    /// URDF links that are the hand the `hand` file describes (a vendor URDF that includes
+    /// its gripper): their collision geometry is left out, the hand file's shapes stand for it.
+    #[serde(default)]
+    pub hand_links: Vec<String>,
     pub chain: ChainSpec,
     /// Values of movable joints outside the chain (rad or m), to place the links they carry.
     #[serde(default)]

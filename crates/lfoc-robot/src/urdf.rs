@@ -3,9 +3,9 @@
 //! builds a [`Chain`] between two named links.
 //!
 //! Any user's URDF works: `package://pkg/rest` mesh paths resolve against a [`SearchPath`] the
-//! way ROS finds packages (a root holding `pkg/package.xml`, or a root that is itself the package
-//! because its `package.xml` names `pkg`). Meshes are never read: collision meshes are kept as
-//! [`Shape::Mesh`] with the resolved path, for the collision stage to load or approximate.
+//! way ROS finds packages ([`crate::package`]). Meshes are not read here: collision meshes are
+//! kept as [`Shape::Mesh`] with the resolved path; loading a target turns them into convex
+//! pieces ([`crate::meshes`]).
 //!
 //! Chain extraction walks from the tip up to the base through the unique parent joint of each
 //! link. It fails, naming the file and the element, when a link is missing, a joint names a
@@ -25,11 +25,7 @@ use crate::{Collision, Shape};
 use lfoc_core::geometry::{self, Pose, Unit, Vec3};
 use lfoc_core::world::{FileError, World};
 
-/// Directories searched for `package://` paths, in order.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct SearchPath {
-    pub roots: Vec<PathBuf>,
-}
+pub use crate::package::SearchPath;
 
 /// A robot description as read from a URDF file: links and joints in file order.
 #[derive(Clone, Debug, PartialEq)]
@@ -416,7 +412,8 @@ impl Ctx<'_> {
                     self.finite(&element, "<mesh scale>", &scale)?;
                     Shape::Mesh {
                         uri: filename.clone(),
-                        path: self.resolve(filename),
+                        path: crate::package::resolve(self.world, self.search, self.file, filename)
+                            .path,
                         scale,
                     }
                 }
@@ -480,37 +477,6 @@ impl Ctx<'_> {
             mimic: joint.mimic.as_ref().map(|m| m.joint.clone()),
         })
     }
-
-    /// Where a mesh filename points, if it can be found.
-    fn resolve(&self, uri: &str) -> Option<PathBuf> {
-        if let Some(rest) = uri.strip_prefix("package://") {
-            let (package, inner) = rest.split_once('/')?;
-            return self.search.roots.iter().find_map(|root| {
-                if self
-                    .world
-                    .read(&root.join(package).join("package.xml"))
-                    .is_ok()
-                {
-                    return Some(root.join(package).join(inner));
-                }
-                let manifest = self.world.read(&root.join("package.xml")).ok()?;
-                names_package(&manifest, package).then(|| root.join(inner))
-            });
-        }
-        if let Some(path) = uri.strip_prefix("file://") {
-            return Some(PathBuf::from(path));
-        }
-        Some(self.file.parent().unwrap_or(Path::new("")).join(uri))
-    }
-}
-
-/// True when a ROS `package.xml` declares `<name>package</name>`.
-fn names_package(package_xml: &str, package: &str) -> bool {
-    package_xml
-        .split("<name>")
-        .skip(1)
-        .filter_map(|s| s.split_once("</name>"))
-        .any(|(name, _)| name.trim() == package)
 }
 
 impl Robot {

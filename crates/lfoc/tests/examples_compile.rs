@@ -96,3 +96,92 @@ fn stem(file: &std::path::Path) -> String {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default()
 }
+
+/// (target, example) pairs that do not compile with the parallel gripper (issue 14, item 5): the
+/// test fails when a listed pair compiles or an unlisted one fails. The gripper's model, its
+/// postures and the skills are not yet fitted to it:
+/// - wipe (both robots): the fingers go 5.0 mm into the table along the wipe (the program's
+///   via points are 15 mm above it, for the Shadow hand);
+/// - fetch shelf: forearm_roll_link 17 mm into the table;
+/// - nextage at `[placement_with.parallel_gripper]` (0.185 m closer): the upper arm sinks into
+///   the waist box (place_on_plate, wipe; up to 33 mm), and the departs of door, drawer and
+///   shelf run into RARM_JOINT1's or RARM_JOINT4's limit.
+const KNOWN_GRIPPER_FAILURES: &[(&str, &str)] = &[
+    ("fetch", "shelf"),
+    ("fetch", "wipe"),
+    ("nextage", "door"),
+    ("nextage", "drawer"),
+    ("nextage", "place_on_plate"),
+    ("nextage", "shelf"),
+    ("nextage", "wipe"),
+];
+
+/// The hand is swapped by the target alone: with the manifest's `hand` line changed to the
+/// parallel gripper, every example (each names `shadow_lite`) lowers with the target's hand, and
+/// says so in one warning.
+#[test]
+fn the_targets_hand_runs_when_the_program_names_another() {
+    use lfoc::robot::target::BUNDLED;
+    use lfoc::world::MemoryWorld;
+    let files = examples();
+    let mut failures = Vec::new();
+    for (name, manifest, urdf) in BUNDLED {
+        let switched =
+            manifest.replacen("hand = \"shadow_lite\"", "hand = \"parallel_gripper\"", 1);
+        assert_ne!(&switched, manifest, "{name}: the manifest has a hand line");
+        let file = if *name == "fetch" {
+            "fetch.urdf"
+        } else {
+            "nextage.urdf"
+        };
+        let world = MemoryWorld {
+            files: vec![
+                (PathBuf::from("mine/manifest.toml"), switched),
+                (PathBuf::from(format!("mine/{file}")), urdf.to_string()),
+            ],
+        };
+        let target = Target::load(&world, "mine").expect("switched target loads");
+        assert_eq!(target.hand.name, "parallel_gripper");
+        let mut retargeter = Retargeter::new(target).expect("bundled chain");
+        for file in &files {
+            let source = std::fs::read_to_string(file).expect("example readable");
+            assert!(source.contains("hand right shadow_lite;"));
+            match compile_with(&source, &mut retargeter, &Options::default()) {
+                Ok(output) => {
+                    assert_eq!(output.plan.hand_model, "parallel_gripper");
+                    assert_eq!(output.notes.len(), 1, "{name} {}", file.display());
+                    assert_eq!(output.notes[0].code, "lfoc::lower::hand-substituted");
+                    assert!(output.notes[0].message.contains("`shadow_lite`"));
+                }
+                Err(diagnostics) => {
+                    let why = diagnostics
+                        .iter()
+                        .map(|d| format!("{}: {}", d.code, d.message))
+                        .collect::<Vec<_>>()
+                        .join("; ");
+                    assert!(
+                        !why.contains("hand-mismatch"),
+                        "{name} {}: {why}",
+                        file.display()
+                    );
+                    eprintln!("{name} {} with the gripper: {why}", stem(file));
+                    failures.push((*name, stem(file)));
+                }
+            }
+        }
+    }
+    let failed: Vec<(&str, &str)> = failures.iter().map(|(t, e)| (*t, e.as_str())).collect();
+    let regressions: Vec<_> = failed
+        .iter()
+        .filter(|p| !KNOWN_GRIPPER_FAILURES.contains(p))
+        .collect();
+    let fixed: Vec<_> = KNOWN_GRIPPER_FAILURES
+        .iter()
+        .filter(|p| !failed.contains(p))
+        .collect();
+    assert!(regressions.is_empty(), "newly failing: {regressions:?}");
+    assert!(
+        fixed.is_empty(),
+        "now compiling, remove from KNOWN_GRIPPER_FAILURES: {fixed:?}"
+    );
+}

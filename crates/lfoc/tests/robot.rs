@@ -376,16 +376,30 @@ fn user_robot_from_directory_resolves_package_paths() {
     let dir = Path::new(DATA).join("user_robot");
     let t = Target::load(&DiskWorld, dir.to_str().unwrap()).unwrap();
     assert_eq!(t.joint_names(), ["yaw", "shoulder", "elbow", "roll"]);
+    // The base's mesh (a 200 × 200 × 80 mm box in millimetres, scale 0.001) is read and
+    // becomes one convex piece centred on its box.
+    assert_eq!(t.meshes.len(), 1);
+    assert_eq!(
+        t.meshes[0].path,
+        dir.join("pkgs/toy_description/meshes/base.stl")
+    );
     let base = t.bodies.iter().find(|b| b.link == "base").unwrap();
     match &base.collisions[0].shape {
-        Shape::Mesh { path, scale, .. } => {
-            assert_eq!(
-                path.as_deref(),
-                Some(dir.join("pkgs/toy_description/meshes/base.stl").as_path())
+        Shape::Convex { points } => {
+            assert_eq!(points.len(), 8);
+            for p in points {
+                assert!(
+                    (p[0].abs() - 0.1).abs() < 1e-9 && (p[2].abs() - 0.04).abs() < 1e-9,
+                    "{p:?}"
+                );
+            }
+            let centre = base.collisions[0].body_from_shape.translation.vector;
+            assert!(
+                (centre - Vec3::new(0.0, 0.0, 0.04)).norm() < 1e-9,
+                "{centre}"
             );
-            assert_eq!(scale, &[0.001; 3]);
         }
-        other => panic!("expected a mesh, got {other:?}"),
+        other => panic!("expected a convex piece, got {other:?}"),
     }
     // The lamp hangs off the turret (frame 1) and moves with the yaw joint.
     let lamp = t
@@ -952,7 +966,9 @@ fn shape_distance(
                 (SharedShape::capsule_z(length / 2.0, *radius), false)
             }
             Shape::Sphere { radius } => (SharedShape::ball(*radius), false),
-            Shape::Mesh { .. } => panic!("the bundled robots have no meshes"),
+            Shape::Mesh { .. } | Shape::Convex { .. } => {
+                panic!("the bundled robots have no meshes")
+            }
         };
         let mut pose = s.base_from_shape;
         if turn {

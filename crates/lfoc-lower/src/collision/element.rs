@@ -184,6 +184,25 @@ impl Element {
                 let r = positive("sphere radius", *radius)?;
                 (Geometry::ball(r), r, Extent::Ball(r))
             }
+            robot::Shape::Convex { points } => {
+                let points: Vec<Vec3> = points.iter().map(|p| Vec3::from(*p)).collect();
+                if let Some(&p) = points.iter().find(|p| !is_finite3(p)) {
+                    return Err(ShapeProblem::NonFinite {
+                        what: "a convex piece's vertex",
+                        value: p.iter().copied().find(|c| !c.is_finite()).unwrap_or(p.x),
+                    });
+                }
+                let geometry = Geometry::convex(&points).ok_or(ShapeProblem::Degenerate {
+                    what: "the thickness of a convex piece",
+                    value: 0.0,
+                })?;
+                // The bounding box about the origin: conservative for the extent.
+                let half = points
+                    .iter()
+                    .fold(Vec3::zeros(), |h, p| h.zip_map(&p.abs(), f64::max));
+                let radius = points.iter().map(|p| p.norm()).fold(0.0, f64::max);
+                (geometry, radius, Extent::Box(half))
+            }
             robot::Shape::Mesh { uri, path, .. } => {
                 return Err(match path {
                     None => ShapeProblem::MissingMesh { uri: uri.clone() },

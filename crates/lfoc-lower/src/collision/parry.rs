@@ -55,6 +55,16 @@ impl Geometry {
         Geometry::plain(SharedShape::capsule_z(length / 2.0, radius))
     }
 
+    /// The convex hull of `points` (m, in the shape's frame), or `None` when they span no
+    /// volume.
+    pub fn convex(points: &[Vec3]) -> Option<Geometry> {
+        let points: Vec<na::Point3<f64>> = points
+            .iter()
+            .map(|p| na::Point3::new(p.x, p.y, p.z))
+            .collect();
+        SharedShape::convex_hull(&points).map(Geometry::plain)
+    }
+
     pub fn ball(radius: f64) -> Geometry {
         Geometry::plain(SharedShape::ball(radius))
     }

@@ -25,6 +25,7 @@ use lfoc_check::checked;
 use lfoc_core::diag::{self, Diagnostic};
 use lfoc_core::geometry::Pose;
 use lfoc_core::world::World;
+use lfoc_robot::meshes::LoadOptions;
 use lfoc_robot::target::Target;
 use lfoc_syntax::library::Library;
 
@@ -72,6 +73,8 @@ pub struct Request<'a> {
     /// Where the robot base stands in the world, replacing the manifest's placement.
     pub base: Option<Pose>,
     pub options: Options,
+    /// Package paths and the mesh cache for a user's target.
+    pub load: &'a LoadOptions<'a>,
 }
 
 /// The result of lowering one program.
@@ -89,11 +92,15 @@ pub struct Output {
     /// The grasp rolls and first configuration the target was lowered with (`Choice::default()`
     /// with `--emit hand-plan`).
     pub choice: Choice,
+    /// Warnings of a successful lowering (the target carries another hand than the program
+    /// names).
+    pub notes: Vec<Diagnostic>,
 }
 
 /// Load the request's target through `world`, then [`compile_with`].
 pub fn compile(world: &dyn World, request: &Request) -> Result<Output, Vec<Diagnostic>> {
-    let mut target = Target::load(world, request.target).map_err(|e| vec![e.to_diagnostic()])?;
+    let mut target = Target::load_with(world, request.target, request.load)
+        .map_err(|e| vec![e.to_diagnostic()])?;
     if let Some(base) = request.base {
         target.world_from_base = base;
     }
@@ -130,6 +137,8 @@ pub fn lower(
     retargeter: &mut Retargeter,
     options: &Options,
 ) -> Result<Output, Vec<Diagnostic>> {
+    let (substituted, notes) = with_target_hand(program, retargeter.target());
+    let program = substituted.as_ref().unwrap_or(program);
     let plan = expand_stage(program, retargeter.target())?;
     if options.emit == EmitKind::HandPlan {
         let text = plan.to_text() + &allowed_contacts_text(program, &plan)?;
@@ -141,6 +150,7 @@ pub fn lower(
             deviation: (0.0, 0.0),
             clearance: None,
             choice: Choice::default(),
+            notes,
         });
     }
     let lowered = choose(program, retargeter, &plan)?;
@@ -161,5 +171,39 @@ pub fn lower(
         deviation: lowered.deviation,
         clearance: Some(lowered.clearance),
         choice: lowered.choice,
+        notes,
     })
+}
+
+/// The hand is the target's: a program's `hand right MODEL;` names the side and a preferred
+/// model. When the target carries another hand, the program is lowered with the target's hand
+/// (the skills name postures by role, not by hand) and a warning says so; `None` and no warning
+/// when they agree.
+pub fn with_target_hand(
+    program: &checked::Program,
+    target: &Target,
+) -> (Option<checked::Program>, Vec<Diagnostic>) {
+    let carried = &target.hand.name;
+    if &program.hand.model == carried {
+        return (None, Vec::new());
+    }
+    let note = Diagnostic::warning(
+        "lfoc::lower::hand-substituted",
+        format!(
+            "the program names hand model `{}`, but target `{}` carries `{carried}`: the skills \
+             lower with `{carried}`",
+            program.hand.model, target.name
+        ),
+    )
+    .with_help(format!(
+        "nothing to do if `{carried}` is meant; write `hand {} {carried};` to silence this, or \
+         change the target manifest's `hand` line for the other hand",
+        match program.hand.laterality {
+            checked::Laterality::Left => "left",
+            checked::Laterality::Right => "right",
+        }
+    ));
+    let mut p = program.clone();
+    p.hand.model = carried.clone();
+    (Some(p), vec![note])
 }

@@ -61,7 +61,8 @@ pub fn hand_spec(target: &Target) -> HandSpec {
 
 /// The hand's collision shapes in the tool frame as points swept by a radius (`HandSpec::envelope`):
 /// the 8 corners of a box, the two ends of a capsule, 16 points on each rim of a cylinder, the
-/// centre of a sphere. A mesh shape contributes nothing here (the collision check still sees it).
+/// centre of a sphere, the vertices of a convex piece. A mesh shape contributes nothing here (the
+/// collision check still sees it).
 fn hand_envelope(hand: &robot::hand::Hand) -> Vec<(Vec3, f64)> {
     use robot::Shape;
     let tool_from_mount = hand.mount_from_tool.inverse();
@@ -99,6 +100,11 @@ fn hand_envelope(hand: &robot::hand::Hand) -> Vec<(Vec3, f64)> {
                 }
             }
             Shape::Sphere { radius } => put(Vec3::zeros(), radius),
+            Shape::Convex { ref points } => {
+                for p in points {
+                    put(Vec3::new(p[0], p[1], p[2]), 0.0);
+                }
+            }
             Shape::Mesh { .. } => {}
         }
     }

@@ -18,6 +18,7 @@ use crate::chain::Chain;
 use crate::hand::{Hand, HandError};
 use crate::laban::{self, ArmModel, LabanError, LabanRanges, LabanRule};
 use crate::manifest::{Manifest, PoseSpec};
+use crate::meshes::{self, LoadOptions, MeshError, MeshReport};
 use crate::urdf::{self, Body, SearchPath, UrdfError};
 use lfoc_core::diag::Diagnostic;
 use lfoc_core::geometry::Pose;
@@ -81,6 +82,8 @@ pub struct Target {
     pub bodies: Vec<Body>,
     /// Link pairs excluded from self-collision checks, each sorted.
     pub ignored_pairs: BTreeSet<(String, String)>,
+    /// What became of each collision mesh of the URDF (empty for primitives only).
+    pub meshes: Vec<MeshReport>,
 }
 
 /// Why a target could not be loaded.
@@ -96,6 +99,8 @@ pub enum TargetError {
     Urdf(#[from] UrdfError),
     #[error(transparent)]
     Hand(#[from] HandError),
+    #[error(transparent)]
+    Mesh(#[from] Box<MeshError>),
     #[error("{file}: {error}")]
     Laban { file: PathBuf, error: LabanError },
 }
@@ -114,6 +119,10 @@ impl TargetError {
                 Some("docs/targets.md documents every manifest field"),
             ),
             TargetError::Urdf(_) => ("lfoc::target::urdf", None),
+            TargetError::Mesh(_) => (
+                "lfoc::target::mesh",
+                Some("docs/targets.md, \"Collision meshes\", says how meshes are found and read"),
+            ),
             TargetError::Hand(_) => (
                 "lfoc::target::hand",
                 Some("docs/targets.md documents the hand file format"),
@@ -139,12 +148,21 @@ impl Target {
 
     /// A bundled robot by name, or a user's robot from a directory holding `manifest.toml`.
     pub fn load(world: &dyn World, name_or_dir: &str) -> Result<Target, TargetError> {
+        Target::load_with(world, name_or_dir, &LoadOptions::default())
+    }
+
+    /// [`Target::load`] with package paths and a hull cache for a user's collision meshes.
+    pub fn load_with(
+        world: &dyn World,
+        name_or_dir: &str,
+        options: &LoadOptions,
+    ) -> Result<Target, TargetError> {
         if let Some(target) = Target::bundled(name_or_dir) {
             return target;
         }
         let dir = Path::new(name_or_dir);
         match world.read(&dir.join("manifest.toml")) {
-            Ok(_) => Target::from_dir(world, dir),
+            Ok(_) => Target::from_dir_with(world, dir, options),
             Err(FileError::NotFound { .. }) if !name_or_dir.contains(['/', '\\', '.']) => {
                 Err(TargetError::Unknown {
                     name: name_or_dir.to_owned(),
@@ -160,13 +178,27 @@ impl Target {
         let (n, manifest, urdf_text) = BUNDLED.iter().find(|(n, _, _)| *n == name)?;
         let dir = PathBuf::from(format!("robots/{n}"));
         let none = MemoryWorld::default();
-        Some(Target::build(&none, &dir, manifest, Some(urdf_text)))
+        Some(Target::build(
+            &none,
+            &dir,
+            manifest,
+            Some(urdf_text),
+            &LoadOptions::default(),
+        ))
     }
 
     /// A user's robot: `dir/manifest.toml` and the URDF it names, read through `world`.
     pub fn from_dir(world: &dyn World, dir: &Path) -> Result<Target, TargetError> {
+        Target::from_dir_with(world, dir, &LoadOptions::default())
+    }
+
+    pub fn from_dir_with(
+        world: &dyn World,
+        dir: &Path,
+        options: &LoadOptions,
+    ) -> Result<Target, TargetError> {
         let text = world.read(&dir.join("manifest.toml"))?;
-        Target::build(world, dir, &text, None)
+        Target::build(world, dir, &text, None, options)
     }
 
     fn build(
@@ -174,6 +206,7 @@ impl Target {
         dir: &Path,
         manifest_text: &str,
         urdf_text: Option<&str>,
+        options: &LoadOptions,
     ) -> Result<Target, TargetError> {
         let file = dir.join("manifest.toml");
         let bad = |reason: String| TargetError::Manifest {
@@ -182,13 +215,28 @@ impl Target {
         };
         let m = Manifest::parse(manifest_text).map_err(&bad)?;
         let search = SearchPath {
-            roots: m.search_path.iter().map(|p| dir.join(p)).collect(),
+            roots: m
+                .search_path
+                .iter()
+                .map(|p| dir.join(p))
+                .chain(options.roots.iter().cloned())
+                .collect(),
+            packages: options.packages.clone(),
         };
         let urdf_path = dir.join(&m.urdf);
-        let robot = match urdf_text {
+        let mut robot = match urdf_text {
             Some(text) => urdf::parse(text, &urdf_path, world, &search)?,
             None => urdf::load(world, &urdf_path, &search)?,
         };
+        for name in &m.hand_links {
+            let Some(link) = robot.links.iter_mut().find(|l| &l.name == name) else {
+                return Err(bad(format!(
+                    "hand_links names \"{name}\", not a link of the URDF"
+                )));
+            };
+            link.collisions.clear(); // The hand file's shapes stand for it.
+        }
+        let meshes = meshes::convert(world, &mut robot, &search, options)?;
         let chain = robot.chain(&m.chain.base, &m.chain.tip)?;
         if chain.dof() == 0 {
             return Err(bad(format!(
@@ -290,6 +338,7 @@ impl Target {
             arm,
             bodies,
             ignored_pairs,
+            meshes,
         })
     }
 

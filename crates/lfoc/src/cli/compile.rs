@@ -192,11 +192,19 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         target: &args.target,
         base,
         options,
+        load: &super::packages::options(),
     };
     let output = match lower::compile(&DiskWorld, &request) {
         Ok(o) => o,
         Err(d) => return report(&d),
     };
+    // Warnings go to stderr whatever the format, so the output on stdout stays one document.
+    if !output.notes.is_empty() {
+        match format {
+            DiagFormat::Human => eprint!("{}", render::human(&args.file, &source, &output.notes)),
+            DiagFormat::Json => eprintln!("{}", render::json(&args.file, &source, &output.notes)),
+        }
+    }
     match &args.output {
         None => {
             use std::io::Write as _;

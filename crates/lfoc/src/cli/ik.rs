@@ -5,12 +5,11 @@ use super::{Format, Outcome};
 use crate::geometry::{pose, Pose, Quat, Vec3};
 use crate::robot::chain::Chain;
 use crate::robot::ik::{poses_csv, IkError, IkRequest, IkSolution, IkSolver};
-use crate::robot::target::Target;
 use crate::world::{DiskWorld, World};
 
 #[derive(clap::Args, Debug)]
 pub struct IkArgs {
-    /// Target robot name.
+    /// Target robot: a bundled name (see `lfoc targets`) or a directory holding manifest.toml.
     #[arg(long)]
     pub target: String,
     /// Pose of the tool frame (or of --tip) in the robot's base frame: x,y,z (m) and a unit
@@ -57,7 +56,7 @@ pub fn run(args: &IkArgs, format: Format) -> Outcome {
 
 /// The chain of a target, to `tip` (a link name) when given, else to the hand's tool frame.
 fn target_chain(target: &str, tip: Option<&str>) -> Result<Chain, String> {
-    let target = Target::load(&DiskWorld, target).map_err(|e| e.to_diagnostic().message)?;
+    let target = super::packages::load(target).map_err(|e| e.to_diagnostic().message)?;
     match tip {
         None => {
             let mut chain = target.chain.clone();

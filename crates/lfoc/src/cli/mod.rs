@@ -13,8 +13,10 @@ mod fmt;
 mod ik;
 mod import;
 mod observe;
+mod packages;
 pub mod render;
 mod robot;
+mod robot_check;
 
 const EXAMPLES: &str = "\
 Examples:
@@ -33,6 +35,8 @@ pub struct Cli {
     /// (json, ros, ros-yaml, csv) and `--message-format` chooses how diagnostics are printed.
     #[arg(long, global = true, value_enum, value_name = "FORMAT")]
     pub format: Option<FormatArg>,
+    #[command(flatten)]
+    pub packages: packages::PackageArgs,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -81,6 +85,8 @@ pub enum Command {
     Compile(compile::Args),
     /// List the robot targets lfoc knows.
     Targets(robot::TargetsArgs),
+    /// Check a user's robot target: chain, limits, hand mount, meshes, self-collision survey.
+    Robot(robot_check::RobotArgs),
     /// Forward kinematics of a target at a joint configuration.
     Fk(robot::FkArgs),
     /// Inverse kinematics of a target for a tool pose (or a CSV of poses).
@@ -121,6 +127,9 @@ pub fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    if let Err(message) = packages::configure(&cli.packages) {
+        return usage_error(message).into();
+    }
     if let Command::Compile(args) = &cli.command {
         return compile::run_with(args, cli.format).into();
     }
@@ -134,6 +143,7 @@ pub fn main() -> ExitCode {
         Command::Compile(args) => compile::run(args, format),
         Command::Targets(args) => robot::targets(args, format),
         Command::Fk(args) => robot::fk(args, format),
+        Command::Robot(args) => robot_check::run(args),
         Command::Ik(args) => ik::run(args, format),
         Command::Observe(args) => observe::run(args, format),
         Command::Import(args) => import::run(args, format),

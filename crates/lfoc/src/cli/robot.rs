@@ -63,13 +63,18 @@ pub fn targets(_args: &TargetsArgs, format: Format) -> Outcome {
                     t.description
                 );
             }
+            println!(
+                "\na user's robot: pass its directory (holding manifest.toml) wherever a target \
+                 is asked, e.g. `--target ./myrobot`; `lfoc robot check ./myrobot` reports it. A \
+                 bundled name wins over a directory of that name: write `./fetch` for the directory."
+            );
         }
     }
     Outcome::Ok
 }
 
 pub fn fk(args: &FkArgs, format: Format) -> Outcome {
-    let target = match Target::load(&DiskWorld, &args.target) {
+    let target = match super::packages::load(&args.target) {
         Ok(t) => t,
         Err(e) => return report(&[e.to_diagnostic()], format),
     };

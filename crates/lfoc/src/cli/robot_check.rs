@@ -1,0 +1,168 @@
+//! `lfoc robot check DIR`: what a user's target loads as, before any program runs on it: the
+//! chain with its joints and limits, the hand and its mount, what each collision mesh became,
+//! and a self-collision survey (overlaps at the middle of the joint ranges, which must be none,
+//! and the checked pairs that never overlapped in a sample of configurations, the candidates
+//! for `[self_collision] ignore` once their distances are confirmed).
+
+use std::collections::BTreeMap;
+
+use super::Outcome;
+use crate::collision::RobotModel;
+use crate::rng::SplitMix64;
+
+#[derive(clap::Args, Debug)]
+pub struct RobotArgs {
+    #[command(subcommand)]
+    pub command: RobotCommand,
+}
+
+#[derive(clap::Subcommand, Debug)]
+pub enum RobotCommand {
+    /// Load a target (a bundled name or a directory holding manifest.toml) and report it.
+    Check(CheckArgs),
+}
+
+#[derive(clap::Args, Debug)]
+pub struct CheckArgs {
+    /// A bundled robot name or a directory holding manifest.toml.
+    pub target: String,
+    /// Random in-limit configurations of the self-collision survey.
+    #[arg(long, default_value_t = 2000)]
+    pub samples: usize,
+}
+
+pub fn run(args: &RobotArgs) -> Outcome {
+    let RobotCommand::Check(args) = &args.command;
+    let target = match super::packages::load(&args.target) {
+        Ok(t) => t,
+        Err(e) => {
+            let d = e.to_diagnostic();
+            eprintln!("error[{}]: {}", d.code, d.message);
+            if let Some(h) = &d.help {
+                eprintln!("  help: {h}");
+            }
+            return Outcome::Diagnostics;
+        }
+    };
+    let model = match RobotModel::new(&target) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error[lfoc::collision::robot-shape]: {e}");
+            return Outcome::Diagnostics;
+        }
+    };
+    println!("target {}: {}", target.name, target.description);
+    println!(
+        "chain {} → {}, {} joints",
+        target.chain.base_link,
+        target.chain.tip_link,
+        target.dof()
+    );
+    for (k, j) in target.chain.joints.iter().enumerate() {
+        println!(
+            "  {:<24} {:<10?} [{:>9.4}, {:>9.4}]  velocity {:.3} (URDF {:.3})  acceleration {:.3}",
+            j.name,
+            j.kind,
+            j.lower,
+            j.upper,
+            target.velocity[k],
+            j.velocity,
+            target.acceleration[k]
+        );
+    }
+    let t = target.tip_from_mount.translation.vector;
+    println!(
+        "hand {} on {}: mount at ({:.4}, {:.4}, {:.4}) m in the tip link",
+        target.hand.name, target.chain.tip_link, t.x, t.y, t.z
+    );
+    if target.meshes.is_empty() {
+        println!("collision meshes: none (primitives only)");
+    } else {
+        println!("collision meshes: {}", target.meshes.len());
+        for m in &target.meshes {
+            println!(
+                "  {:<24} {:>6} triangles → {:>2} piece(s), {:>4} points; outside by {:.4} m \
+                 (hull {:.4} m); open edges {}, non-manifold {}{}",
+                m.link,
+                m.triangles,
+                m.pieces,
+                m.points,
+                m.excess,
+                m.hull_excess,
+                m.open_edges,
+                m.non_manifold_edges,
+                if m.cached { " (cached)" } else { "" }
+            );
+        }
+    }
+    let middle: Vec<f64> = target
+        .chain
+        .joints
+        .iter()
+        .map(|j| {
+            if j.lower.is_finite() {
+                (j.lower + j.upper) / 2.0
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let at_middle = model.overlapping_pairs(&middle);
+    println!(
+        "self-overlap at the middle of the joint ranges: {}",
+        at_middle.len()
+    );
+    for (a, b, depth) in &at_middle {
+        println!("  {a} – {b}: {depth:.4} m deep (a model defect, or a pair to ignore)");
+    }
+    let mut overlaps: BTreeMap<(String, String), usize> = BTreeMap::new();
+    let mut rng = SplitMix64::new(0x5eed_1f0c);
+    for _ in 0..args.samples {
+        let q: Vec<f64> = target
+            .chain
+            .joints
+            .iter()
+            .map(|j| {
+                let (lo, hi) = if j.lower.is_finite() {
+                    (j.lower, j.upper)
+                } else {
+                    (-std::f64::consts::PI, std::f64::consts::PI)
+                };
+                rng.uniform(lo, hi)
+            })
+            .collect();
+        for (a, b, _) in model.overlapping_pairs(&q) {
+            *overlaps.entry((a, b)).or_default() += 1;
+        }
+    }
+    println!(
+        "self-collision survey, {} configurations: pairs that overlapped",
+        args.samples
+    );
+    for ((a, b), n) in &overlaps {
+        println!("  {a} – {b}: in {n}");
+    }
+    let mut never = Vec::new();
+    for a in 0..model.bodies.len() {
+        for b in (a + 1)..model.bodies.len() {
+            let key = (model.bodies[a].clone(), model.bodies[b].clone());
+            if model.checks_pair(a, b) && !overlaps.contains_key(&key) {
+                never.push(key);
+            }
+        }
+    }
+    println!(
+        "proposed [self_collision] ignore (checked pairs that never overlapped; confirm each \
+         stays 0.01 m apart before adding it, docs/targets.md \"Self-collision pairs\"):"
+    );
+    println!("ignore = [");
+    for (a, b) in &never {
+        println!("  [\"{a}\", \"{b}\"],");
+    }
+    println!("]");
+    if at_middle.is_empty() {
+        Outcome::Ok
+    } else {
+        Outcome::Diagnostics
+    }
+}
