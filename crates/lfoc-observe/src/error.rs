@@ -33,7 +33,7 @@ pub(crate) fn missing_file(dir: &Path, name: &str, error: &FileError) -> FileDia
             "lfoc::observe::unreadable-file",
             format!("`{name}` exists but cannot be read; check that it is a file you may read"),
         ),
-        FileError::TooLarge { .. } => (
+        FileError::TooLarge { .. } | FileError::BinaryTooLarge { .. } => (
             "lfoc::io::too-large",
             format!("`{name}` is larger than the input limit; if it is meant, raise the limit with --max-input-size"),
         ),

@@ -239,6 +239,7 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         target: &args.target,
         base,
         options,
+        load: &super::packages::options(),
     };
     let output = match lower::compile(&DiskWorld, &request) {
         Ok(o) => o,
@@ -246,6 +247,13 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     };
     if output.plan.segments.is_empty() {
         return report(&[no_tasks(Severity::Error)]);
+    }
+    // Warnings go to stderr whatever the format, so the output on stdout stays one document.
+    if !output.notes.is_empty() {
+        match format {
+            DiagFormat::Human => err!("{}", render::human(&args.file, &source, &output.notes)),
+            DiagFormat::Json => errln!("{}", render::document(&args.file, &source, &output.notes)),
+        }
     }
     if args.verify {
         let verdict = verify_output(args, &source, &request.options, &output.text, format);

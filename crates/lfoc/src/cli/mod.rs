@@ -16,11 +16,13 @@ pub(crate) mod input;
 mod observe;
 pub(crate) mod out;
 pub mod preview;
+mod packages;
 pub mod render;
 
 use out::errln;
 mod robot;
 pub mod verify;
+mod robot_check;
 
 const EXAMPLES: &str = "\
 Examples:
@@ -44,6 +46,8 @@ pub struct Cli {
     /// Refuse input files larger than this many bytes (suffixes k, M, G; default 8M).
     #[arg(long, global = true, value_name = "BYTES", value_parser = input::parse_size)]
     pub max_input_size: Option<u64>,
+    #[command(flatten)]
+    pub packages: packages::PackageArgs,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -96,6 +100,8 @@ pub enum Command {
     Verify(verify::Args),
     /// List the robot targets lfoc knows.
     Targets(robot::TargetsArgs),
+    /// Check a user's robot target: chain, limits, hand mount, meshes, self-collision survey.
+    Robot(robot_check::RobotArgs),
     /// Forward kinematics of a target at a joint configuration.
     Fk(robot::FkArgs),
     /// Inverse kinematics of a target for a tool pose (or a CSV of poses).
@@ -139,6 +145,9 @@ pub fn main() -> ExitCode {
     if let Some(limit) = cli.max_input_size {
         input::set_limit(limit);
     }
+    if let Err(message) = packages::configure(&cli.packages) {
+        return usage_error(message).into();
+    }
     out::finish(run(&cli)).into()
 }
 
@@ -159,6 +168,7 @@ fn run(cli: &Cli) -> Outcome {
         Command::Verify(args) => verify::run(args, format),
         Command::Targets(args) => robot::targets(args, format),
         Command::Fk(args) => robot::fk(args, format),
+        Command::Robot(args) => robot_check::run(args),
         Command::Ik(args) => ik::run(args, format),
         Command::Observe(args) => observe::run(args, format),
         Command::Import(args) => import::run(args, format),
