@@ -46,6 +46,9 @@ pub struct HandPlan {
     pub initial_pose: Pose,
     /// Demonstrated arm pose of the first task, for the first IK solve.
     pub initial_hint: InitialHint,
+    /// Every task's demonstrated Labanotation, in program order: the arm posture retargeting
+    /// steers toward and measures (`retarget`, `JointPath::laban`).
+    pub demonstrated: Vec<TaskLaban>,
     pub segments: Vec<Segment>,
     /// The grasps in program order, each with the rolls a robot may use.
     pub grasps: Vec<GraspRolls>,
@@ -94,6 +97,34 @@ pub struct InitialHint {
     pub laban: Option<Laban>,
     /// Demonstrated hand position at the start of the first task (world, m).
     pub start: Option<Vec3>,
+}
+
+/// The Labanotation a task carries: the demonstrator's arm at the end of the task (as
+/// observation writes it, lfo_theory.md §2.3 `end_laban`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskLaban {
+    pub origin: TaskOrigin,
+    pub laban: Laban,
+}
+
+impl HandPlan {
+    /// The demonstrated posture segment `i` steers toward: that of the latest task up to and
+    /// including the segment's own that carries a Labanotation (so the posture of a grasp holds
+    /// until the release, unless a later task demonstrates another), or, before the first such
+    /// task, the first one's.
+    pub fn posture_of_segment(&self, i: usize) -> Option<&TaskLaban> {
+        let task = self.segments.get(i)?.origin.index;
+        self.demonstrated
+            .iter()
+            .rev()
+            .find(|d| d.origin.index <= task)
+            .or(self.demonstrated.first())
+    }
+
+    /// The last segment of task `index` (where its demonstrated Labanotation is measured).
+    pub fn last_segment_of_task(&self, index: usize) -> Option<usize> {
+        self.segments.iter().rposition(|s| s.origin.index == index)
+    }
 }
 
 /// One piece of the plan: a motion of the tool frame, a change of finger posture, or a guarded
@@ -650,9 +681,28 @@ pub struct JointPath {
     pub guarded: Vec<GuardedJoints>,
     /// Largest deviation (m, rad) of joint-space interpolation from the Cartesian path.
     pub max_deviation: (f64, f64),
-    /// True when the first configuration's upper arm and forearm classify into the
-    /// demonstration's Labanotation cells (false when there was no hint).
+    /// True when at every task that carries a Labanotation both limbs lie in the demonstrated
+    /// cells (`laban`); false when no task carries one.
     pub laban_respected: bool,
+    /// The achieved against the demonstrated Labanotation, one entry per task that carries one,
+    /// measured at the task's last point.
+    pub laban: Vec<LabanAgreement>,
+}
+
+/// The arm at the end of a task against the task's demonstrated Labanotation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LabanAgreement {
+    pub origin: TaskOrigin,
+    /// The path point measured (the task's last).
+    pub point: usize,
+    pub upper_arm: lfoc_robot::laban::LimbReading,
+    pub forearm: lfoc_robot::laban::LimbReading,
+}
+
+impl LabanAgreement {
+    pub fn in_cells(&self) -> bool {
+        self.upper_arm.in_cell() && self.forearm.in_cell()
+    }
 }
 
 /// One configuration of the joint path.

@@ -37,12 +37,17 @@
 //! 1e-4 rad of the benchmark (`../shared/bench/ik/README.md`), which a Gauss–Newton step near the
 //! solution reaches at the cost of one more iteration.
 //!
-//! Per-joint `ranges` (the Labanotation ranges that the first point of a task sequence is solved
-//! under, DESIGN.md §6) intersect the limits; the solver treats the intersection as the box.
-//! Later points of a path are solved from the previous solution as seed, without ranges.
+//! Per-joint `ranges` (retargeting's limits shrunk by a margin; DESIGN.md §6's Labanotation
+//! ranges were one use, now replaced by the posture objective below) intersect the limits; the
+//! solver treats the intersection as the box.
+//!
+//! A secondary objective on redundant chains (the demonstrated arm posture) is
+//! [`IkSolver::improve_posture`] (`ik/posture.rs`): descent along the self-motion that keeps the
+//! pose.
 
 mod kernel;
 pub mod poses_csv;
+pub mod posture;
 
 use std::time::{Duration, Instant};
 

@@ -23,6 +23,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 use crate::chain::{Chain, JointKind};
+use crate::ik::posture::Posture;
 use lfoc_core::geometry::{Pose, Vec3};
 use lfoc_core::laban::{classify, margin, LabanDirection};
 
@@ -191,6 +192,141 @@ impl ArmModel {
     /// Indices of the joints that turn the upper arm, and the forearm, in the body frame.
     pub fn turning_joints(&self) -> (&[usize], &[usize]) {
         (&self.upper.turning, &self.fore.turning)
+    }
+}
+
+/// One limb measured against its demonstrated symbol.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LimbReading {
+    pub demonstrated: LabanDirection,
+    /// The symbol the limb classifies into (`None` only for a zero-length limb).
+    pub achieved: Option<LabanDirection>,
+    /// Angle (rad) between the limb and the demonstrated symbol's vector
+    /// ([`LabanDirection::vector`]).
+    pub angle: f64,
+}
+
+impl LimbReading {
+    /// Whether the limb lies in the demonstrated symbol's cell.
+    pub fn in_cell(&self) -> bool {
+        self.achieved == Some(self.demonstrated)
+    }
+}
+
+/// Angle (rad) between two non-zero vectors.
+fn angle_between(a: &Vec3, b: &Vec3) -> f64 {
+    let (na, nb) = (a.norm(), b.norm());
+    if !(na > 0.0 && nb > 0.0) {
+        return std::f64::consts::PI;
+    }
+    (a.dot(b) / (na * nb)).clamp(-1.0, 1.0).acos()
+}
+
+impl ArmModel {
+    /// Upper arm and forearm at `q` against the demonstrated `pair`.
+    pub fn read(&self, chain: &Chain, q: &[f64], pair: Pair) -> (LimbReading, LimbReading) {
+        let (u, f) = self.limb_vectors(chain, q);
+        let reading = |v: &Vec3, d: LabanDirection| LimbReading {
+            demonstrated: d,
+            achieved: classify(v),
+            angle: angle_between(v, &d.vector()),
+        };
+        (reading(&u, pair.0), reading(&f, pair.1))
+    }
+}
+
+/// The demonstrated directions of both limbs as a cost on the configuration, for
+/// [`crate::ik::IkSolver::improve_posture`]: `(1 − cos α_u) + (1 − cos α_f)`, where `α` is the
+/// angle between a limb and its symbol's canonical vector (lfo_theory.md §3.3). Its minimum is
+/// the demonstrated posture; it is smooth everywhere (unlike the angles or the cells).
+pub struct PostureGoal<'a> {
+    chain: &'a Chain,
+    model: &'a ArmModel,
+    pub pair: Pair,
+    upper: Vec3,
+    fore: Vec3,
+}
+
+/// Step of the forward differences of [`PostureGoal`]'s gradient (rad or m).
+const GRADIENT_STEP: f64 = 1e-7;
+
+impl<'a> PostureGoal<'a> {
+    pub fn new(chain: &'a Chain, model: &'a ArmModel, pair: Pair) -> Self {
+        PostureGoal {
+            chain,
+            model,
+            pair,
+            upper: pair.0.vector(),
+            fore: pair.1.vector(),
+        }
+    }
+
+    /// A configuration that puts the limbs as close to the demonstrated directions as the
+    /// joint `bounds` allow, whatever the tool does: projected gradient descent from `from`.
+    /// A seed for the pose solve, which then moves every joint as little as it must.
+    pub fn posture_only(&self, from: &[f64], bounds: &[(f64, f64)]) -> Vec<f64> {
+        let n = from.len();
+        let clip = |i: usize, v: f64| {
+            let (lo, hi) = bounds[i];
+            if lo.is_finite() && hi.is_finite() {
+                v.clamp(lo, hi)
+            } else {
+                v
+            }
+        };
+        let mut q: Vec<f64> = (0..n).map(|i| clip(i, from[i])).collect();
+        let mut cost = self.cost(&q);
+        let mut g = vec![0.0; n];
+        let mut step = 0.5;
+        for _ in 0..60 {
+            self.gradient(&q, &mut g);
+            let largest = g.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            if largest < 1e-9 {
+                break;
+            }
+            let mut accepted = false;
+            while step > 1e-4 {
+                let trial: Vec<f64> = (0..n)
+                    .map(|i| clip(i, q[i] - step * g[i] / largest))
+                    .collect();
+                let c = self.cost(&trial);
+                if c < cost {
+                    (q, cost, accepted) = (trial, c, true);
+                    break;
+                }
+                step *= 0.5;
+            }
+            if !accepted {
+                break;
+            }
+            step = (step * 2.0).min(0.5);
+        }
+        q
+    }
+}
+
+impl Posture for PostureGoal<'_> {
+    fn cost(&self, q: &[f64]) -> f64 {
+        let (u, f) = self.model.limb_vectors(self.chain, q);
+        let term = |v: &Vec3, t: &Vec3| {
+            let n = v.norm();
+            if n > 0.0 {
+                1.0 - v.dot(t) / n
+            } else {
+                2.0
+            }
+        };
+        term(&u, &self.upper) + term(&f, &self.fore)
+    }
+
+    fn gradient(&self, q: &[f64], out: &mut [f64]) {
+        let c0 = self.cost(q);
+        let mut x = q.to_vec();
+        for i in 0..q.len() {
+            x[i] = q[i] + GRADIENT_STEP;
+            out[i] = (self.cost(&x) - c0) / GRADIENT_STEP;
+            x[i] = q[i];
+        }
     }
 }
 

@@ -370,7 +370,8 @@ impl Target {
         self.ignored_pairs.contains(&key)
     }
 
-    /// Derive the Labanotation joint ranges (see `laban`). Tens of milliseconds: call once per
+    /// Derive the Labanotation joint ranges (see `laban`; `lfoc compile` no longer uses them, it
+    /// steers toward the symbols with `laban::PostureGoal`). Tens of milliseconds: call once per
     /// target and keep the result.
     pub fn laban_ranges(&self) -> LabanRanges {
         laban::derive_ranges(&self.chain, &self.arm)

@@ -10,8 +10,9 @@
 //! and checking the trajectory against the scene and the robot itself), and emit (JSON), all
 //! for the candidate `lfoc compile` chooses; `search` is the whole choice (`lfoc_lower::pipeline::choose`:
 //! every candidate tried, the chosen one included), and `total` is parse + check + expand +
-//! search + emit, what one compile costs. Loading a target and deriving its Labanotation
-//! ranges happen once per target, outside the runs, and are reported separately.
+//! search + emit, what one compile costs. Loading a target and preparing its retargeter happen
+//! once per target, outside the runs, and are reported separately. Each demonstration also
+//! runs without its `laban(...)` clauses, which is what the clause costs.
 //!
 
 use std::time::{Duration, Instant};
@@ -63,6 +64,19 @@ fn generated(cycles: usize) -> String {
         ));
     }
     s
+}
+
+/// `source` with every ` laban(...)` clause removed.
+fn without_laban(source: &str) -> String {
+    let mut out = String::with_capacity(source.len());
+    let mut rest = source;
+    while let Some(k) = rest.find(" laban(") {
+        out.push_str(&rest[..k]);
+        let close = rest[k..].find(')').map_or(rest.len(), |c| k + c + 1);
+        rest = &rest[close..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// One compile with per-stage times; returns them and the output length.
@@ -151,9 +165,12 @@ fn main() {
     };
     let plate = read("place_on_plate.lfo");
     let shelf = read("shelf.lfo");
+    // The same programs without their Labanotation clauses: what the clause costs.
+    let plate_plain = without_laban(&plate);
+    let shelf_plain = without_laban(&shelf);
     let big = generated(40);
     println!("{runs} runs per case, median ms per stage, one core\n");
-    print!("{:<22}", "case");
+    print!("{:<28}", "case");
     for s in STAGES {
         print!("{s:>10}");
     }
@@ -164,16 +181,17 @@ fn main() {
         let load = clock.elapsed();
         let clock = Instant::now();
         let mut r = Retargeter::new(target).expect("chain");
-        r.prepare_laban();
         let prepare = clock.elapsed();
         println!(
-            "{target_name}: load target {:.2} ms, Labanotation ranges {:.2} ms (once per target)",
+            "{target_name}: load target {:.2} ms, prepare the retargeter {:.2} ms (once per target)",
             ms(load),
             ms(prepare)
         );
         let mut cases = vec![
             ("place_on_plate", plate.as_str()),
+            ("place_on_plate, no laban", plate_plain.as_str()),
             ("shelf", shelf.as_str()),
+            ("shelf, no laban", shelf_plain.as_str()),
         ];
         if target_name == "fetch" {
             cases.push(("generated 200 tasks", big.as_str()));
@@ -204,10 +222,10 @@ fn main() {
                 }
             }
             if let Some(message) = failed {
-                println!("  {name:<20} does not lower: {message}");
+                println!("  {name:<26} does not lower: {message}");
                 continue;
             }
-            print!("  {name:<20}");
+            print!("  {name:<26}");
             for s in per_stage {
                 print!("{:>10.3}", ms(median(s)));
             }

@@ -54,7 +54,59 @@ pub struct Document {
     pub guarded: Vec<GuardedOut>,
     pub clearance: ClearanceOut,
     pub choice: ChoiceOut,
+    /// The arm against each task's demonstrated Labanotation (tasks without one are absent).
+    pub laban: Vec<LabanOut>,
     pub summary: Summary,
+}
+
+/// One task's demonstrated Labanotation against the arm at the task's end.
+#[derive(Serialize)]
+pub struct LabanOut {
+    pub task: usize,
+    pub line: usize,
+    /// The instant measured (s): the task's last waypoint.
+    pub time: f64,
+    pub upper_arm: LimbOut,
+    pub forearm: LimbOut,
+    /// Set when a limb is outside its cell: its angle and the symbol it reaches instead.
+    pub note: Option<String>,
+}
+
+#[derive(Serialize)]
+pub struct LimbOut {
+    /// The symbol's name (`right_forward_low`).
+    pub demonstrated: String,
+    /// The symbol the limb classifies into.
+    pub achieved: Option<String>,
+    /// Angle (degrees) between the limb and the demonstrated symbol's direction.
+    pub angle: f64,
+    pub in_cell: bool,
+}
+
+fn limb_out(r: &lfoc_robot::laban::LimbReading) -> LimbOut {
+    LimbOut {
+        demonstrated: r.demonstrated.name(),
+        achieved: r.achieved.map(|a| a.name()),
+        angle: round(r.angle.to_degrees(), 3),
+        in_cell: r.in_cell(),
+    }
+}
+
+/// `the forearm is 41.2° from forward_normal; the nearest symbol lfoc reached is forward_low`.
+fn laban_note(a: &crate::plan::LabanAgreement) -> Option<String> {
+    let parts: Vec<String> = [("upper arm", &a.upper_arm), ("forearm", &a.forearm)]
+        .into_iter()
+        .filter(|(_, r)| !r.in_cell())
+        .map(|(limb, r)| {
+            format!(
+                "the {limb} is {:.1}° from {}; the nearest symbol reached is {}",
+                r.angle.to_degrees(),
+                r.demonstrated.name(),
+                r.achieved.map_or("none".to_string(), |d| d.name())
+            )
+        })
+        .collect();
+    (!parts.is_empty()).then(|| parts.join("; "))
 }
 
 /// What the hand plan left to this robot and what was chosen (`pipeline::choose`).
@@ -385,6 +437,23 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
                 })
                 .collect(),
         },
+        laban: path
+            .laban
+            .iter()
+            .map(|a| LabanOut {
+                task: a.origin.index,
+                line: a.origin.line,
+                time: r9(lowered
+                    .trajectory
+                    .waypoint_times()
+                    .get(a.point)
+                    .copied()
+                    .unwrap_or(0.0)),
+                upper_arm: limb_out(&a.upper_arm),
+                forearm: limb_out(&a.forearm),
+                note: laban_note(a),
+            })
+            .collect(),
         summary: Summary {
             duration: r9(lowered.trajectory.duration()),
             points: knots.len(),

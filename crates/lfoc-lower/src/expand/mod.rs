@@ -46,7 +46,7 @@ pub use error::{ExpandError, ExpandErrorKind};
 pub use hand::HandSpec;
 pub use skills::{SkillError, SkillLibrary};
 
-use crate::plan::{HandPlan, InitialHint, Motion, Segment};
+use crate::plan::{HandPlan, InitialHint, Motion, Segment, TaskLaban};
 use lfoc_check::checked::{Grasped, Program, WorldState};
 use lfoc_core::geometry::Pose;
 
@@ -113,6 +113,16 @@ pub fn expand(
             laban: first.and_then(|t| t.laban),
             start: first.and_then(|t| t.start),
         },
+        demonstrated: program
+            .tasks
+            .iter()
+            .filter_map(|t| {
+                t.laban.map(|laban| TaskLaban {
+                    origin: t.origin,
+                    laban,
+                })
+            })
+            .collect(),
         segments,
         grasps: state.grasps,
         applied_rolls: Vec::new(),

@@ -5,17 +5,21 @@
 //! # Algorithm
 //!
 //! 1. **First configuration.** The plan's initial tool pose is solved by IK on the chain from
-//!    the robot base to the hand's tool frame. When the plan's start hint carries the
-//!    demonstration's Labanotation (upper arm, forearm), the solve runs inside that symbol
-//!    pair's joint box (`robot::laban`), applied to the manifest's *configurational* joints only,
-//!    from the box's centre: the body-role division (lfo_theory.md §4) in its simplest form —
-//!    the shoulder and elbow imitate the demonstration, the positional joints (Fetch's torso)
-//!    and the orientational ones (the wrist) are left free to meet the task's position and hand
-//!    orientation. The boxes are narrow (a tenth of a radian or two per joint), so with four of
-//!    Fetch's eight joints held in one the remaining four rarely meet a 6-D pose; then the solve
-//!    is repeated without the box from its centre, which keeps the arm near the demonstrated
-//!    posture, and `JointPath::laban_respected` says whether the solution's limb directions
-//!    still classify into the demonstrated cells. Without a hint the solve starts mid-range.
+//!    the robot base to the hand's tool frame. When the plan carries a demonstrated
+//!    Labanotation (`HandPlan::demonstrated`; the first segment steers toward the first task's
+//!    that has one, `HandPlan::posture_of_segment`), the arm posture is a secondary objective,
+//!    not a box: the tool reaches the pose exactly and the limb directions come as close as they
+//!    can to the symbols' directions (`robot::laban::PostureGoal`, the body-role division of
+//!    lfo_theory.md §4: the joints that turn the upper arm and forearm follow the demonstration,
+//!    the others meet the pose). The pose is solved from several seeds: the configuration that
+//!    best matches the posture regardless of the tool (`PostureGoal::posture_only`), mid-range,
+//!    and the first `POSTURE_SEEDS` points of [`start_seed`]'s sequence; the distinct solutions
+//!    are ranked by the posture cost, and the best `POSTURE_DESCENTS` descend it along the
+//!    chain's self-motion (`IkSolver::improve_posture`, null-space projected gradient). On a
+//!    6-DOF arm there is no self-motion, and the ranking chooses the branch (elbow up or down,
+//!    wrist flip, shoulder front or back). Start variant `k` is the `k`-th best distinct
+//!    solution (further variants: the `k`-th seed alone). Without a Labanotation the solve
+//!    starts mid-range (variant `k`: the `k`-th seed).
 //! 2. **Cartesian segments** are cut into `n = max(⌈L / 5 cm⌉, ⌈θ / 10°⌉, 1)` equal pieces of
 //!    path parameter (`L` the tool-origin path length, `θ` the turn). Each piece end is solved
 //!    seeded from the previous solution. The piece is accepted when (a) no joint moves by more
@@ -26,7 +30,10 @@
 //!    same parameter. Otherwise the piece is halved and both halves are solved afresh, the
 //!    second seeded from the first's end (so a point that landed on another IK branch is
 //!    re-solved from its neighbour), down to `MAX_DEPTH` halvings; a piece still failing there
-//!    is a `JointFlip` or `Deviation` error.
+//!    is a `JointFlip` or `Deviation` error. On a redundant arm each solved point then takes
+//!    one step of at most `PULL_STEP` (0.05 rad, halved with each halving of the piece) along
+//!    the self-motion toward the segment's demonstrated posture, so the configurational joints
+//!    do not drift between a grasp and its release.
 //! 3. **Guarded descents** are the straight line from their start to the nominal landing, with a
 //!    point at each precomputed 5 mm goal (pieces checked as above); the configurations at the
 //!    goals are kept in `JointPath::guarded` for the emitter.
@@ -34,6 +41,10 @@
 //!    posture (values from the target's hand file).
 //! 5. **Continuous joints** are unwrapped after every solve: `q = q_prev + wrap(q − q_prev)`.
 //! 6. **Stops** are set at both ends of the path and wherever the plan's segments rest.
+//! 7. **Measured.** For every task with a Labanotation, the arm at the task's last point is
+//!    read against it (`JointPath::laban`: per limb the symbol reached, the angle from the
+//!    demonstrated direction, whether it is in the cell); `JointPath::laban_respected` is true
+//!    when every limb is in its cell at every such task.
 //!
 //! An unreachable point reports the best residual of the solver; when following the path from
 //! the previous point ends with a joint pinned at a limit, that joint is named (the program asks
@@ -43,12 +54,16 @@ mod error;
 
 pub use error::{RetargetError, RetargetErrorKind};
 
-use crate::plan::{GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment};
+use crate::plan::{
+    GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, LabanAgreement, Motion, Segment,
+};
 use lfoc_check::checked::TaskOrigin;
 use lfoc_core::geometry::{Pose, Translation3};
+use lfoc_core::laban::LabanDirection;
 use lfoc_robot::chain::{Chain, JointKind};
+use lfoc_robot::ik::posture::{Posture, PostureBudget};
 use lfoc_robot::ik::{self, IkBudget, IkError, IkRequest, IkSolver};
-use lfoc_robot::laban::LabanRanges;
+use lfoc_robot::laban::PostureGoal;
 use lfoc_robot::target::Target;
 
 /// Longest piece of a Cartesian path between two IK points (m).
@@ -71,9 +86,18 @@ pub const MAX_PRISMATIC_STEP: f64 = 0.05;
 pub const LIMIT_MARGIN: f64 = 1e-3;
 /// Halvings of a piece before it is declared a flip or a deviation (5 cm / 2¹⁰ ≈ 0.05 mm).
 pub const MAX_DEPTH: u32 = 10;
-/// Budget of the first solve inside the Labanotation box (iterations, restarts).
-const LABAN_BOX_ITERATIONS: usize = 400;
-const LABAN_BOX_RESTARTS: usize = 8;
+/// Seeds of the first configuration besides the demonstrated posture and mid-range: the first
+/// points of [`start_seed`]'s sequence.
+const POSTURE_SEEDS: usize = 6;
+/// Restarts of each of those solves (a seed that does not lead to the pose is one of many).
+const POSTURE_SEED_RESTARTS: usize = 2;
+/// How many of the distinct first configurations, best first, are descended toward the posture.
+const POSTURE_DESCENTS: usize = 2;
+/// Largest joint change (rad) of the pull toward the demonstrated posture at one path point
+/// (halved with each halving of the piece, so that a piece's pull shrinks with its length).
+const PULL_STEP: f64 = 0.05;
+/// Two first configurations closer than this in every joint (rad or m) are the same.
+const DISTINCT: f64 = 1e-2;
 /// Restarts allowed when solving a path point from its neighbour: a restart lands on a random
 /// branch, which the step bound rejects, so many are useless.
 const PATH_RESTARTS: usize = 20;
@@ -112,7 +136,6 @@ pub struct Retargeter {
     chain: Chain,
     solver: IkSolver,
     base_from_world: Pose,
-    laban: Option<LabanRanges>,
     /// The joint limits shrunk by `LIMIT_MARGIN` (continuous joints unbounded).
     inner: Vec<(f64, f64)>,
 }
@@ -120,6 +143,8 @@ pub struct Retargeter {
 /// The state of one retargeting run.
 struct Run<'p> {
     points: Vec<JointPoint>,
+    /// The demonstrated posture this segment steers toward (`HandPlan::posture_of_segment`).
+    posture: Option<(LabanDirection, LabanDirection)>,
     max_deviation: (f64, f64),
     seg_index: usize,
     seg: &'p Segment,
@@ -149,16 +174,7 @@ impl Retargeter {
             target,
             chain,
             solver,
-            laban: None,
         })
-    }
-
-    /// Derive the Labanotation ranges now (tens of milliseconds) rather than at the first plan
-    /// with a Labanotation hint.
-    pub fn prepare_laban(&mut self) {
-        if self.laban.is_none() {
-            self.laban = Some(self.target.laban_ranges());
-        }
     }
 
     pub fn target(&self) -> &Target {
@@ -200,7 +216,7 @@ impl Retargeter {
         }
         let dof = self.chain.dof();
         let fingers = self.posture(plan, &plan.initial_posture, 0)?;
-        let (q0, laban_respected) = self.first_configuration(plan, variant)?;
+        let q0 = self.first_configuration(plan, variant)?;
         let mut joint_names: Vec<String> = self
             .chain
             .joint_names()
@@ -224,6 +240,9 @@ impl Retargeter {
             points[first].stop |= seg.rest_at_start;
             let mut run = Run {
                 points,
+                posture: plan
+                    .posture_of_segment(i)
+                    .map(|d| (d.laban.upper_arm, d.laban.forearm)),
                 max_deviation,
                 seg_index: i,
                 seg,
@@ -292,6 +311,7 @@ impl Retargeter {
         }
         let last = points.len() - 1;
         points[last].stop = true;
+        let laban = self.agreement(plan, &points, &segments);
         Ok(JointPath {
             target: self.target.name.clone(),
             start: variant,
@@ -301,8 +321,35 @@ impl Retargeter {
             segments,
             guarded,
             max_deviation,
-            laban_respected,
+            laban_respected: !laban.is_empty() && laban.iter().all(|a| a.in_cells()),
+            laban,
         })
+    }
+
+    /// The arm against every task's demonstrated Labanotation, at the task's last point.
+    fn agreement(
+        &self,
+        plan: &HandPlan,
+        points: &[JointPoint],
+        segments: &[JointSegment],
+    ) -> Vec<LabanAgreement> {
+        let dof = self.chain.dof();
+        plan.demonstrated
+            .iter()
+            .filter_map(|d| {
+                let seg = plan.last_segment_of_task(d.origin.index)?;
+                let point = segments.get(seg)?.last;
+                let q = &points.get(point)?.q[..dof];
+                let pair = (d.laban.upper_arm, d.laban.forearm);
+                let (upper_arm, forearm) = self.target.arm.read(&self.target.chain, q, pair);
+                Some(LabanAgreement {
+                    origin: d.origin,
+                    point,
+                    upper_arm,
+                    forearm,
+                })
+            })
+            .collect()
     }
 
     fn posture(
@@ -330,13 +377,12 @@ impl Retargeter {
         })
     }
 
-    /// The first arm configuration (step 1 of the module doc) and whether it honours the
-    /// demonstration's Labanotation.
+    /// The first arm configuration (step 1 of the module doc).
     fn first_configuration(
         &mut self,
         plan: &HandPlan,
         start: usize,
-    ) -> Result<(Vec<f64>, bool), RetargetError> {
+    ) -> Result<Vec<f64>, RetargetError> {
         let base_from_tool = self.base_from_world * plan.initial_pose;
         let mid = self.chain.mid_range();
         let fail = |e: IkError, plan: &HandPlan| -> RetargetError {
@@ -349,77 +395,75 @@ impl Retargeter {
                 kind: Box::new(unreachable_kind(e, &plan.initial_pose, 0.0, None)),
             }
         };
-        if start > 0 {
-            let seed = start_seed(&self.inner, start);
-            let mut request = IkRequest::new(base_from_tool, &seed);
-            request.ranges = Some(&self.inner);
-            return match self.solver.solve(&request) {
-                Ok(solution) => {
-                    let kept = plan.initial_hint.laban.is_some_and(|hint| {
-                        let cell = (hint.upper_arm, hint.forearm);
-                        self.target.arm.classify(&self.target.chain, &solution.q) == Some(cell)
-                    });
-                    Ok((solution.q, kept))
-                }
-                Err(e) => Err(fail(e, plan)),
+        let plain = |this: &mut Self, seed: &[f64]| {
+            let mut request = IkRequest::new(base_from_tool, seed);
+            request.ranges = Some(&this.inner);
+            this.solver.solve(&request).map(|s| s.q)
+        };
+        let Some(pair) = plan
+            .posture_of_segment(0)
+            .map(|d| (d.laban.upper_arm, d.laban.forearm))
+        else {
+            let seed = if start > 0 {
+                start_seed(&self.inner, start)
+            } else {
+                mid
             };
+            return plain(self, &seed).map_err(|e| fail(e, plan));
+        };
+        let candidates = self.posture_candidates(base_from_tool, pair);
+        if let Some((_, q)) = candidates.get(start) {
+            return Ok(q.clone());
         }
-        if let Some(hint) = plan.initial_hint.laban {
-            self.prepare_laban();
-            let cell = (hint.upper_arm, hint.forearm);
-            let ranges = self.laban.as_ref().and_then(|r| r.get(cell.0, cell.1));
-            if let Some(joint_box) = ranges {
-                let mut bounds: Vec<(f64, f64)> = self
-                    .chain
-                    .joints
-                    .iter()
-                    .zip(&joint_box.centre)
-                    .map(|(j, &c)| {
-                        if j.is_limited() {
-                            (j.lower, j.upper)
-                        } else {
-                            (c - std::f64::consts::PI, c + std::f64::consts::PI)
-                        }
-                    })
-                    .collect();
-                for &(j, lo, hi) in &joint_box.ranges {
-                    if self.target.roles.configurational.contains(&j) {
-                        bounds[j] = (lo, hi);
-                    }
-                }
-                for (b, inner) in bounds.iter_mut().zip(&self.inner) {
-                    *b = (b.0.max(inner.0), b.1.min(inner.1));
-                }
-                let centre = joint_box.centre.clone();
-                let mut request = IkRequest::new(base_from_tool, &centre);
-                request.ranges = Some(&bounds);
-                // The box is small: if a few attempts inside it fail, more rarely succeed.
-                request.budget = IkBudget {
-                    max_iterations: LABAN_BOX_ITERATIONS,
-                    max_restarts: LABAN_BOX_RESTARTS,
-                    ..IkBudget::default()
-                };
-                if let Ok(solution) = self.solver.solve(&request) {
-                    return Ok((solution.q, true));
-                }
-                let mut request = IkRequest::new(base_from_tool, &centre);
-                request.ranges = Some(&self.inner);
-                return match self.solver.solve(&request) {
-                    Ok(solution) => {
-                        let kept =
-                            self.target.arm.classify(&self.target.chain, &solution.q) == Some(cell);
-                        Ok((solution.q, kept))
-                    }
-                    Err(e) => Err(fail(e, plan)),
-                };
+        // Fewer distinct solutions than the variant asks for: the plain seed sequence, which
+        // lands elsewhere when there is an elsewhere.
+        let seed = if start > 0 {
+            start_seed(&self.inner, start)
+        } else {
+            let goal = PostureGoal::new(&self.target.chain, &self.target.arm, pair);
+            goal.posture_only(&mid, &self.inner)
+        };
+        plain(self, &seed).map_err(|e| fail(e, plan))
+    }
+
+    /// The distinct configurations reaching `base_from_tool` found from the demonstrated
+    /// posture's seeds (step 1 of the module doc), each descended toward the posture, best
+    /// first: `(cost, q)`.
+    fn posture_candidates(
+        &mut self,
+        base_from_tool: Pose,
+        pair: (LabanDirection, LabanDirection),
+    ) -> Vec<(f64, Vec<f64>)> {
+        let goal = PostureGoal::new(&self.target.chain, &self.target.arm, pair);
+        let mid = self.chain.mid_range();
+        let mut seeds = vec![goal.posture_only(&mid, &self.inner), mid];
+        seeds.extend((1..=POSTURE_SEEDS).map(|k| start_seed(&self.inner, k)));
+        let mut found: Vec<(f64, Vec<f64>)> = Vec::new();
+        for seed in &seeds {
+            let mut request = IkRequest::new(base_from_tool, seed);
+            request.ranges = Some(&self.inner);
+            request.budget = IkBudget {
+                max_restarts: POSTURE_SEED_RESTARTS,
+                ..IkBudget::default()
+            };
+            if let Ok(solution) = self.solver.solve(&request) {
+                found.push((goal.cost(&solution.q), solution.q));
             }
         }
-        let mut request = IkRequest::new(base_from_tool, &mid);
-        request.ranges = Some(&self.inner);
-        match self.solver.solve(&request) {
-            Ok(solution) => Ok((solution.q, false)),
-            Err(e) => Err(fail(e, plan)),
+        sort_distinct(&mut found);
+        // Descend from the most promising few; the rest keep their cost.
+        for entry in found.iter_mut().take(POSTURE_DESCENTS) {
+            let mut request = IkRequest::new(base_from_tool, &entry.1);
+            request.ranges = Some(&self.inner);
+            if let Ok(better) =
+                self.solver
+                    .improve_posture(&request, &entry.1, &goal, PostureBudget::default())
+            {
+                *entry = (better.1, better.0);
+            }
         }
+        sort_distinct(&mut found);
+        found
     }
 
     /// Extend the run from its last point (at `sa`) to `sb`, halving the piece as step 2 of the
@@ -440,6 +484,10 @@ impl Retargeter {
             let at_limit = self.limit_pinning(qa, &want);
             self.error(run, unreachable_kind(e, &want, sb, at_limit))
         })?;
+        let qb = match run.posture {
+            Some(pair) => self.pull_toward(pair, &want, qb, PULL_STEP * 0.5f64.powi(depth as i32)),
+            None => qb,
+        };
         let (joint, step, bound) = self.largest_step(qa, &qb);
         let (position, orientation) = if step <= bound {
             self.deviation(qa, &qb, pose_at, sa, sb)
@@ -548,6 +596,34 @@ impl Retargeter {
         })
     }
 
+    /// One step (at most `max_step` per joint) of `q`, which reaches `world_from_tool`, along the
+    /// self-motion toward the demonstrated `pair` (step 2 of the module doc); `q` itself when no
+    /// step helps or the chain has no self-motion.
+    fn pull_toward(
+        &mut self,
+        pair: (LabanDirection, LabanDirection),
+        world_from_tool: &Pose,
+        q: Vec<f64>,
+        max_step: f64,
+    ) -> Vec<f64> {
+        if self.chain.dof() <= 6 {
+            return q;
+        }
+        let goal = PostureGoal::new(&self.target.chain, &self.target.arm, pair);
+        let mut request = IkRequest::new(self.base_from_world * world_from_tool, &q);
+        request.ranges = Some(&self.inner);
+        let budget = PostureBudget { steps: 1, max_step };
+        let Ok((mut pulled, _)) = self.solver.improve_posture(&request, &q, &goal, budget) else {
+            return q;
+        };
+        for (j, joint) in self.chain.joints.iter().enumerate() {
+            if joint.kind == JointKind::Continuous {
+                pulled[j] = q[j] + ik::wrap_angle(pulled[j] - q[j]);
+            }
+        }
+        pulled
+    }
+
     /// IK for a world tool pose seeded from `seed`, with continuous joints unwrapped against it.
     fn solve_from(&mut self, seed: &[f64], world_from_tool: &Pose) -> Result<Vec<f64>, IkError> {
         let mut request = IkRequest::new(self.base_from_world * world_from_tool, seed);
@@ -648,6 +724,32 @@ impl Retargeter {
             kind: Box::new(kind),
         }
     }
+}
+
+/// Sort `(cost, q)` by cost (ties by `q`, so the order is deterministic) and drop every entry
+/// within [`DISTINCT`] of a better one.
+fn sort_distinct(found: &mut Vec<(f64, Vec<f64>)>) {
+    found.sort_by(|a, b| {
+        a.0.total_cmp(&b.0).then_with(|| {
+            a.1.iter()
+                .zip(&b.1)
+                .map(|(x, y)| x.total_cmp(y))
+                .find(|o| o.is_ne())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+    });
+    let mut kept: Vec<(f64, Vec<f64>)> = Vec::with_capacity(found.len());
+    for entry in found.drain(..) {
+        let same = kept.iter().any(|k| {
+            k.1.iter()
+                .zip(&entry.1)
+                .all(|(x, y)| (x - y).abs() < DISTINCT)
+        });
+        if !same {
+            kept.push(entry);
+        }
+    }
+    *found = kept;
 }
 
 /// The tool pose at parameter `s` of a Cartesian segment or a guarded descent (the straight line

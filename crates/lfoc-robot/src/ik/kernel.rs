@@ -159,6 +159,11 @@ impl Step {
             dq: vec![0.0; dof],
         }
     }
+
+    /// The Jacobian's columns as [`jacobian`] last filled them.
+    pub(super) fn columns(&self) -> &[Vector6<f64>] {
+        &self.columns
+    }
 }
 
 /// Fill the geometric Jacobian of `frames`: a revolute column is `[a; a × (p_tip − p)]`, a

@@ -1,0 +1,223 @@
+//! Labanotation shapes the arm (issue 16): two programs that differ only in their
+//! Labanotation compile to different arm configurations, each with its limbs in the
+//! demonstrated cells, where the robot has the freedom; where it has none (Nextage's one
+//! in-limit branch at these grasps) the compile still succeeds and its report says how far the
+//! arm is from the demonstration and which symbol it reaches instead.
+//!
+//! The threshold is the issue's target, "every limb in its demonstrated cell": a limb in its
+//! cell is at most [`CELL_RADIUS_DEG`] from the symbol's direction (the farthest point of a
+//! Normal cell, its corner at zenith 67.5°/112.5° and azimuth ±22.5°; High and Low cells are
+//! smaller), and the report must say `in_cell`.
+#![allow(clippy::disallowed_methods)]
+
+use lfoc::laban::LabanDirection;
+use lfoc::lower::pipeline::{compile_with, Options, Output};
+use lfoc::retarget::Retargeter;
+use lfoc::robot::target::Target;
+use lfoc::world::DiskWorld;
+use std::path::PathBuf;
+
+/// Largest angle (degrees) between a limb in a cell and the cell's symbol direction.
+const CELL_RADIUS_DEG: f64 = 31.4;
+
+fn example(name: &str) -> String {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../../examples/{name}"));
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// `source` with its first `laban(...)` clause replaced by `upper`/`fore` (symbol names).
+fn with_laban(source: &str, upper: &str, fore: &str) -> String {
+    let k = source.find("laban(").expect("a laban clause");
+    let close = k + source[k..].find(')').expect("closed") + 1;
+    let (u, f) = (
+        LabanDirection::parse(upper).expect("symbol").text(),
+        LabanDirection::parse(fore).expect("symbol").text(),
+    );
+    format!(
+        "{}laban(upper: {u}, fore: {f}){}",
+        &source[..k],
+        &source[close..]
+    )
+}
+
+fn compile(retargeter: &mut Retargeter, source: &str) -> Output {
+    compile_with(source, retargeter, &Options::default()).unwrap_or_else(|d| {
+        panic!(
+            "{}: {:?}",
+            retargeter.target().name,
+            d.iter().map(|d| &d.message).collect::<Vec<_>>()
+        )
+    })
+}
+
+/// The arm's (upper arm, forearm) unit vectors at the first task's measured point.
+fn limbs(retargeter: &Retargeter, out: &Output) -> (lfoc::geometry::Vec3, lfoc::geometry::Vec3) {
+    let path = out.path.as_ref().expect("a joint path");
+    let a = &path.laban[0];
+    let t = retargeter.target();
+    let q = &path.points[a.point].q[..path.arm_dof];
+    let (u, f) = t.arm.limb_vectors(&t.chain, q);
+    (u.normalize(), f.normalize())
+}
+
+fn angle_deg(a: &lfoc::geometry::Vec3, b: &lfoc::geometry::Vec3) -> f64 {
+    a.dot(b).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+/// The grasp of `out` has both limbs in the demonstrated cells, within the cell radius, and
+/// the JSON says so.
+fn assert_in_cells(out: &Output, what: &str) {
+    let path = out.path.as_ref().expect("a joint path");
+    assert!(!path.laban.is_empty(), "{what}: no Labanotation measured");
+    for a in &path.laban {
+        for (limb, r) in [("upper arm", &a.upper_arm), ("forearm", &a.forearm)] {
+            assert!(
+                r.in_cell() && r.angle.to_degrees() <= CELL_RADIUS_DEG,
+                "{what}: task {} {limb} reaches {:?}, {:.1}° from {} (at most {CELL_RADIUS_DEG}° in the cell)",
+                a.origin.index,
+                r.achieved.map(|d| d.name()),
+                r.angle.to_degrees(),
+                r.demonstrated.name()
+            );
+        }
+    }
+    assert!(path.laban_respected, "{what}");
+    let json: serde_json::Value = serde_json::from_str(&out.text).expect("JSON output");
+    assert_eq!(json["summary"]["laban_respected"], true, "{what}");
+    assert_eq!(json["laban"][0]["upper_arm"]["in_cell"], true, "{what}");
+    assert!(json["laban"][0]["note"].is_null(), "{what}");
+}
+
+/// Two Labanotations for the same top-down grasp (place_on_plate) on `retargeter`'s robot:
+/// each compiles with its limbs in its cells, and the arms differ by at least `apart` degrees
+/// in their upper arms.
+fn two_postures(retargeter: &mut Retargeter, a: (&str, &str), b: (&str, &str), apart: f64) {
+    let plate = example("place_on_plate.lfo");
+    let name = retargeter.target().name.clone();
+    let out_a = compile(retargeter, &with_laban(&plate, a.0, a.1));
+    let out_b = compile(retargeter, &with_laban(&plate, b.0, b.1));
+    assert_in_cells(&out_a, &format!("{name} {a:?}"));
+    assert_in_cells(&out_b, &format!("{name} {b:?}"));
+    let (ua, _) = limbs(retargeter, &out_a);
+    let (ub, _) = limbs(retargeter, &out_b);
+    let between = angle_deg(&ua, &ub);
+    assert!(
+        between >= apart,
+        "{name}: the upper arms of {a:?} and {b:?} are only {between:.1}° apart"
+    );
+}
+
+#[test]
+fn fetch_follows_elbow_down_and_elbow_up_for_one_grasp() {
+    let target = Target::load(&DiskWorld, "fetch").expect("fetch");
+    let mut r = Retargeter::new(target).expect("chain");
+    // Upper arm low (elbow down) against high (elbow up): two levels, 90° between the symbols;
+    // two limbs in their cells are at least 90° − 2 × 22.5° = 45° apart.
+    two_postures(
+        &mut r,
+        ("right_forward_low", "forward_normal"),
+        ("right_forward_high", "right_forward_normal"),
+        45.0,
+    );
+}
+
+#[test]
+fn fetch_from_a_directory_follows_the_labanotation_too() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots/fetch");
+    let target = Target::load(&DiskWorld, dir.to_str().expect("utf-8")).expect("fetch dir");
+    let mut r = Retargeter::new(target).expect("chain");
+    // Upper arm high and forearm low against the reverse: two levels apart again.
+    two_postures(
+        &mut r,
+        ("right_forward_high", "forward_low"),
+        ("right_forward_low", "forward_high"),
+        45.0,
+    );
+}
+
+/// Nextage's right arm (6 DOF) has one configuration within its limits at place_on_plate's
+/// grasp: the elbow bends one way only (RARM_JOINT2 ∈ [−2.76, 0]), the shoulder yaw cannot
+/// turn it back (±1.54), and its wrist flip turns the hand, not the limbs. So a Labanotation
+/// cannot change the arm there: it is reported. The demonstrated-like pair lands in its cells;
+/// an elbow-up pair compiles to the same arm, not in its cells, with a note giving the angles
+/// and the symbols reached. When lfoc learns to change the arm here (another roll of an
+/// equivalent grasp, say), this test fails and must be rewritten to ask for the difference.
+#[test]
+fn nextage_has_one_arm_at_the_grasp_and_says_how_far_it_is() {
+    let target = Target::load(&DiskWorld, "nextage").expect("nextage");
+    let mut r = Retargeter::new(target).expect("chain");
+    let plate = example("place_on_plate.lfo");
+    let reachable = compile(
+        &mut r,
+        &with_laban(&plate, "right_forward_low", "right_forward_normal"),
+    );
+    assert_in_cells(&reachable, "nextage reachable pair");
+    let up = compile(
+        &mut r,
+        &with_laban(&plate, "right_forward_high", "forward_low"),
+    );
+    let (ua, fa) = limbs(&r, &reachable);
+    let (ub, fb) = limbs(&r, &up);
+    assert!(
+        angle_deg(&ua, &ub) < 1.0 && angle_deg(&fa, &fb) < 1.0,
+        "nextage now moves its arm with the Labanotation: upper arms {:.1}°, forearms {:.1}° apart",
+        angle_deg(&ua, &ub),
+        angle_deg(&fa, &fb)
+    );
+    let path = up.path.as_ref().expect("path");
+    assert!(!path.laban_respected);
+    let json: serde_json::Value = serde_json::from_str(&up.text).expect("JSON");
+    let note = json["laban"][0]["note"].as_str().expect("a note");
+    assert!(
+        note.contains("upper arm is") && note.contains("right_forward_high") && note.contains('°'),
+        "{note}"
+    );
+    assert_eq!(json["laban"][0]["upper_arm"]["in_cell"], false);
+    let angle = json["laban"][0]["upper_arm"]["angle"]
+        .as_f64()
+        .expect("angle");
+    assert!(angle > CELL_RADIUS_DEG, "{angle}");
+}
+
+/// Both seed demonstrations on both robots compile and report every task that carries a
+/// Labanotation, with the angles; which of them are in their cells is listed here (and the
+/// test fails when that changes, so the list stays true). Why the others are not: the grasp
+/// pose leaves Nextage one arm (see above) whose forearm points right forward, 35–37° from
+/// forward; on shelf, Fetch's hand must come from the side of the cup with the hand rolled
+/// −45° and tilted 20° to clear the table (the first candidates collide), which turns its
+/// wrist and upper arm away from the demonstration; shelf's second clause (both limbs forward
+/// at the bring's end, over the board) asks for an arm straight ahead at shoulder height while
+/// the hand is 0.30 m above the table, which neither arm reaches with the hand oriented as
+/// the grasp holds the cup.
+#[test]
+fn the_seed_demonstrations_report_their_labanotation() {
+    // (target, example, in cells per Labanotation task)
+    let expected: &[(&str, &str, &[bool])] = &[
+        ("fetch", "place_on_plate", &[true]),
+        ("fetch", "shelf", &[false, false]),
+        ("nextage", "place_on_plate", &[false]),
+        ("nextage", "shelf", &[false, false]),
+    ];
+    for &(name, file, cells) in expected {
+        let target = Target::load(&DiskWorld, name).expect("target");
+        let mut r = Retargeter::new(target).expect("chain");
+        let out = compile(&mut r, &example(&format!("{file}.lfo")));
+        let path = out.path.as_ref().expect("path");
+        let got: Vec<bool> = path.laban.iter().map(|a| a.in_cells()).collect();
+        for a in &path.laban {
+            eprintln!(
+                "{name} {file} task {}: upper arm {:?} {:.1}°, forearm {:?} {:.1}°",
+                a.origin.index,
+                a.upper_arm.achieved.map(|d| d.name()),
+                a.upper_arm.angle.to_degrees(),
+                a.forearm.achieved.map(|d| d.name()),
+                a.forearm.angle.to_degrees()
+            );
+        }
+        assert_eq!(got, cells, "{name} {file}");
+        let json: serde_json::Value = serde_json::from_str(&out.text).expect("JSON");
+        for (k, entry) in json["laban"].as_array().expect("laban").iter().enumerate() {
+            assert_eq!(entry["note"].is_null(), cells[k], "{name} {file}: {entry}");
+        }
+    }
+}
