@@ -152,6 +152,16 @@ pub fn choose(
             }
         }
     }
+    // The pull toward the demonstrated posture along the path is a preference: when no candidate
+    // lowers with it, the same search runs without it (the first configuration still follows
+    // the posture, and the output's `laban` report says how close the arm came).
+    if !plan.demonstrated.is_empty() && retargeter.set_posture_pull(false) {
+        let without = choose(program, retargeter, plan);
+        retargeter.set_posture_pull(true);
+        if without.is_ok() {
+            return without;
+        }
+    }
     let mut diagnostics = furthest.map_or_else(Vec::new, |f| f.diagnostics);
     if attempts > 1 {
         if let Some(d) = diagnostics.first_mut() {

@@ -138,6 +138,9 @@ pub struct Retargeter {
     base_from_world: Pose,
     /// The joint limits shrunk by `LIMIT_MARGIN` (continuous joints unbounded).
     inner: Vec<(f64, f64)>,
+    /// Whether path points are pulled toward the demonstrated posture (on by default; the
+    /// lowering search turns it off as its fallback, see `pipeline::choose`).
+    pull_posture: bool,
 }
 
 /// The state of one retargeting run.
@@ -151,6 +154,12 @@ struct Run<'p> {
 }
 
 impl Retargeter {
+    /// Turn the pull of path points toward the demonstrated posture on or off; returns the
+    /// previous setting. The first configuration follows the posture either way.
+    pub fn set_posture_pull(&mut self, on: bool) -> bool {
+        std::mem::replace(&mut self.pull_posture, on)
+    }
+
     pub fn new(target: Target) -> Result<Self, RetargetError> {
         let mut chain = target.chain.clone();
         chain.last_from_tip *= target.tip_from_tool();
@@ -169,6 +178,7 @@ impl Retargeter {
             })
             .collect();
         Ok(Retargeter {
+            pull_posture: true,
             inner,
             base_from_world: target.world_from_base.inverse(),
             target,
@@ -485,8 +495,10 @@ impl Retargeter {
             self.error(run, unreachable_kind(e, &want, sb, at_limit))
         })?;
         let qb = match run.posture {
-            Some(pair) => self.pull_toward(pair, &want, qb, PULL_STEP * 0.5f64.powi(depth as i32)),
-            None => qb,
+            Some(pair) if self.pull_posture => {
+                self.pull_toward(pair, &want, qb, PULL_STEP * 0.5f64.powi(depth as i32))
+            }
+            _ => qb,
         };
         let (joint, step, bound) = self.largest_step(qa, &qb);
         let (position, orientation) = if step <= bound {
