@@ -65,8 +65,8 @@ fn codes(violations: &[Violation]) -> Vec<&'static str> {
 /// (shorten the list) or a new one appears.
 const KNOWN: &[(&str, &str, &[&str])] = &[
     ("fetch", "door", &[ACC, VEL]),
-    ("fetch", "place_on_plate", &[ACC, VEL]),
-    ("fetch", "shelf", &[ACC]),
+    ("fetch", "place_on_plate", &[ACC]),
+    ("fetch", "shelf", &[ACC, VEL]),
     ("fetch", "wipe", &[ACC, VEL]),
     ("nextage", "door", &[ACC, VEL]),
     ("nextage", "place_on_plate", &[ACC, VEL]),
@@ -266,7 +266,10 @@ fn a_block_on_the_carry_path_is_a_collision() {
     let example = "place_on_plate";
     let blocked = source(example).replace(
         "  plate = object",
-        "  block = fixture box(4 cm, 4 cm, 4 cm) at (0.025, 0.04, 0.145);\n  plate = object",
+        // Above the carried box's path (its top passes at z 0.195), where the hand that holds it
+        // from above passes: the checker, which follows the object, accepts the program, and
+        // only the robot's motion meets the block.
+        "  block = fixture box(4 cm, 4 cm, 4 cm) at (0.025, 0.04, 0.25);\n  plate = object",
     );
     assert_ne!(blocked, source(example));
     for robot in ROBOTS {

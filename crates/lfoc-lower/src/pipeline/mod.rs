@@ -16,8 +16,7 @@ pub use choose::{choose, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHO
 pub use estimates::SceneEstimates;
 pub use stages::{
     allowed_contacts_text, arm_stage, arm_trajectory, collision_stage, emit_stage, expand_stage,
-    hand_spec,
-    interval_deviations, joint_limits, retarget_stage, time_stage,
+    hand_spec, interval_deviations, joint_limits, retarget_stage, time_stage,
     FINGER_ACCELERATION_PER_VELOCITY, MAX_REFINEMENTS,
 };
 

@@ -165,12 +165,12 @@ impl Target {
         let dir = Path::new(name_or_dir);
         match world.read(&dir.join("manifest.toml")) {
             Ok(_) => Target::from_dir_with(world, dir, options),
-            Err(FileError::NotFound { .. }) if !name_or_dir.contains(['/', '\\', '.']) => {
-                Err(TargetError::Unknown {
-                    name: name_or_dir.to_owned(),
-                    known: Target::bundled_names().join(", "),
-                })
-            }
+            // Neither a bundled name nor a directory with a manifest: the name is wrong (a usage
+            // error, whether it looks like a name or a path).
+            Err(FileError::NotFound { .. }) => Err(TargetError::Unknown {
+                name: name_or_dir.to_owned(),
+                known: Target::bundled_names().join(", "),
+            }),
             Err(e) => Err(e.into()),
         }
     }

@@ -285,13 +285,11 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
             out!("{}", output.text);
             Outcome::Ok
         }
-        Some(path) => {
-            match out::write_file(path, &inputs, &output.text) {
-                Ok(()) => Outcome::Ok,
-                Err(message) => {
-                    errln!("error: {message}");
-                    Outcome::Diagnostics
-                }
+        Some(path) => match out::write_file(path, &inputs, &output.text) {
+            Ok(()) => Outcome::Ok,
+            Err(message) => {
+                errln!("error: {message}");
+                Outcome::Diagnostics
             }
         },
     };
@@ -331,6 +329,7 @@ fn verify_output(
                     format: Format::Json,
                     ..options.clone()
                 },
+                load: &super::packages::options(),
             };
             json = match lower::compile(&DiskWorld, &request) {
                 Ok(o) => o.text,

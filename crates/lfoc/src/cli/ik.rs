@@ -7,8 +7,6 @@ use super::{Format, Outcome};
 use crate::geometry::{pose, Pose, Quat, Vec3};
 use crate::robot::chain::Chain;
 use crate::robot::ik::{poses_csv, IkError, IkRequest, IkSolution, IkSolver};
-use crate::robot::target::Target;
-use crate::world::{DiskWorld, World};
 
 #[derive(clap::Args, Debug)]
 pub struct IkArgs {

@@ -15,14 +15,14 @@ mod import;
 pub(crate) mod input;
 mod observe;
 pub(crate) mod out;
-pub mod preview;
 mod packages;
+pub mod preview;
 pub mod render;
 
 use out::errln;
 mod robot;
-pub mod verify;
 mod robot_check;
+pub mod verify;
 
 const EXAMPLES: &str = "\
 Examples:

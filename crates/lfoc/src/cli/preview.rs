@@ -10,7 +10,7 @@ use super::out::{self, err, errln, outln};
 use super::{render, Format as DiagFormat, Outcome};
 use crate::diag::Diagnostic;
 use crate::robot::target::Target;
-use crate::world::{DiskWorld, World};
+use crate::world::DiskWorld;
 use lfoc_lower::pipeline::{compile_with, Options, Output, SceneEstimates};
 use lfoc_lower::retarget::Retargeter;
 
@@ -96,14 +96,16 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
 /// `--base`), `Ok(Err)` a diagnostic (the target does not load).
 pub fn load_target(name: &str, base: Option<&str>) -> Result<Result<Target, Diagnostic>, String> {
     let base = base.map(parse_base).transpose()?;
-    Ok(Target::load(&DiskWorld, name)
-        .map(|mut t| {
-            if let Some(b) = base {
-                t.world_from_base = b;
-            }
-            t
-        })
-        .map_err(|e| e.to_diagnostic()))
+    Ok(
+        Target::load_with(&DiskWorld, name, &super::packages::options())
+            .map(|mut t| {
+                if let Some(b) = base {
+                    t.world_from_base = b;
+                }
+                t
+            })
+            .map_err(|e| e.to_diagnostic()),
+    )
 }
 
 /// The page of a compile's `output` (`lfoc_preview::page_of`), naming the program as the

@@ -70,7 +70,7 @@ pub fn targets(_args: &TargetsArgs, format: Format) -> Outcome {
                     t.description
                 );
             }
-            println!(
+            outln!(
                 "\na user's robot: pass its directory (holding manifest.toml) wherever a target \
                  is asked, e.g. `--target ./myrobot`; `lfoc robot check ./myrobot` reports it. A \
                  bundled name wins over a directory of that name: write `./fetch` for the directory."

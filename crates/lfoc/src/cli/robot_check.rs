@@ -6,6 +6,7 @@
 
 use std::collections::BTreeMap;
 
+use super::out::{errln, outln};
 use super::Outcome;
 use crate::collision::RobotModel;
 use crate::rng::SplitMix64;
@@ -37,9 +38,9 @@ pub fn run(args: &RobotArgs) -> Outcome {
         Ok(t) => t,
         Err(e) => {
             let d = e.to_diagnostic();
-            eprintln!("error[{}]: {}", d.code, d.message);
+            errln!("error[{}]: {}", d.code, d.message);
             if let Some(h) = &d.help {
-                eprintln!("  help: {h}");
+                errln!("  help: {h}");
             }
             return Outcome::Diagnostics;
         }
@@ -47,19 +48,19 @@ pub fn run(args: &RobotArgs) -> Outcome {
     let model = match RobotModel::new(&target) {
         Ok(m) => m,
         Err(e) => {
-            eprintln!("error[lfoc::collision::robot-shape]: {e}");
+            errln!("error[lfoc::collision::robot-shape]: {e}");
             return Outcome::Diagnostics;
         }
     };
-    println!("target {}: {}", target.name, target.description);
-    println!(
+    outln!("target {}: {}", target.name, target.description);
+    outln!(
         "chain {} → {}, {} joints",
         target.chain.base_link,
         target.chain.tip_link,
         target.dof()
     );
     for (k, j) in target.chain.joints.iter().enumerate() {
-        println!(
+        outln!(
             "  {:<24} {:<10?} [{:>9.4}, {:>9.4}]  velocity {:.3} (URDF {:.3})  acceleration {:.3}",
             j.name,
             j.kind,
@@ -71,16 +72,20 @@ pub fn run(args: &RobotArgs) -> Outcome {
         );
     }
     let t = target.tip_from_mount.translation.vector;
-    println!(
+    outln!(
         "hand {} on {}: mount at ({:.4}, {:.4}, {:.4}) m in the tip link",
-        target.hand.name, target.chain.tip_link, t.x, t.y, t.z
+        target.hand.name,
+        target.chain.tip_link,
+        t.x,
+        t.y,
+        t.z
     );
     if target.meshes.is_empty() {
-        println!("collision meshes: none (primitives only)");
+        outln!("collision meshes: none (primitives only)");
     } else {
-        println!("collision meshes: {}", target.meshes.len());
+        outln!("collision meshes: {}", target.meshes.len());
         for m in &target.meshes {
-            println!(
+            outln!(
                 "  {:<24} {:>6} triangles → {:>2} piece(s), {:>4} points; outside by {:.4} m \
                  (hull {:.4} m); open edges {}, non-manifold {}{}",
                 m.link,
@@ -108,12 +113,12 @@ pub fn run(args: &RobotArgs) -> Outcome {
         })
         .collect();
     let at_middle = model.overlapping_pairs(&middle);
-    println!(
+    outln!(
         "self-overlap at the middle of the joint ranges: {}",
         at_middle.len()
     );
     for (a, b, depth) in &at_middle {
-        println!("  {a} – {b}: {depth:.4} m deep (a model defect, or a pair to ignore)");
+        outln!("  {a} – {b}: {depth:.4} m deep (a model defect, or a pair to ignore)");
     }
     let mut overlaps: BTreeMap<(String, String), usize> = BTreeMap::new();
     let mut rng = SplitMix64::new(0x5eed_1f0c);
@@ -135,12 +140,12 @@ pub fn run(args: &RobotArgs) -> Outcome {
             *overlaps.entry((a, b)).or_default() += 1;
         }
     }
-    println!(
+    outln!(
         "self-collision survey, {} configurations: pairs that overlapped",
         args.samples
     );
     for ((a, b), n) in &overlaps {
-        println!("  {a} – {b}: in {n}");
+        outln!("  {a} – {b}: in {n}");
     }
     let mut never = Vec::new();
     for a in 0..model.bodies.len() {
@@ -151,15 +156,15 @@ pub fn run(args: &RobotArgs) -> Outcome {
             }
         }
     }
-    println!(
+    outln!(
         "proposed [self_collision] ignore (checked pairs that never overlapped; confirm each \
          stays 0.01 m apart before adding it, docs/targets.md \"Self-collision pairs\"):"
     );
-    println!("ignore = [");
+    outln!("ignore = [");
     for (a, b) in &never {
-        println!("  [\"{a}\", \"{b}\"],");
+        outln!("  [\"{a}\", \"{b}\"],");
     }
-    println!("]");
+    outln!("]");
     if at_middle.is_empty() {
         Outcome::Ok
     } else {

@@ -11,7 +11,6 @@ use crate::checked::Program;
 use crate::diag::{self, Diagnostic};
 use crate::library::Library;
 use crate::robot::target::Target;
-use crate::world::{DiskWorld, World};
 use lfoc_lower::pipeline::SceneEstimates;
 
 #[derive(clap::Args, Clone, Debug)]
