@@ -301,6 +301,23 @@ pub fn clearance_at(
     Ok(samples)
 }
 
+/// Per scene body, its collision elements, each unbounded surface cut at the robot's stand
+/// ([`cut_at_stand`]): what the check and [`super::Probe`] measure the robot against.
+pub(super) fn scene_elements(world: &CollisionWorld, robot: &RobotModel) -> Vec<Vec<Element>> {
+    world
+        .bodies
+        .iter()
+        .map(|b| match &b.named.body {
+            Body::Surface(id) => b
+                .elements
+                .iter()
+                .map(|e| cut_at_stand(&world.scene().surfaces[id.0], robot).unwrap_or(e.clone()))
+                .collect(),
+            _ => b.elements.clone(),
+        })
+        .collect()
+}
+
 /// A support surface of the scene has no edges, but the robot stands beside it, not in it: the
 /// surface is cut by the plane (normal to it) through the front of the robot's stationary body
 /// (the elements on the chain's base frame: Fetch's base and fixed torso, Nextage's stand), facing
@@ -345,20 +362,7 @@ impl<'a> Checker<'a> {
             .iter()
             .map(|e| Mover::new(e.levers.clone(), robot))
             .collect();
-        let scene_elements = world
-            .bodies
-            .iter()
-            .map(|b| match &b.named.body {
-                Body::Surface(id) => b
-                    .elements
-                    .iter()
-                    .map(|e| {
-                        cut_at_stand(&world.scene().surfaces[id.0], robot).unwrap_or(e.clone())
-                    })
-                    .collect(),
-                _ => b.elements.clone(),
-            })
-            .collect();
+        let scene_elements = scene_elements(world, robot);
         Checker {
             world,
             robot,

@@ -7,7 +7,6 @@
 use lfoc_check::checked::WorldState;
 use lfoc_core::geometry::Pose;
 
-use super::check::cut_at_stand;
 use super::element::{Body, Element, Named};
 use super::parry::signed_distance;
 use super::robot::RobotModel;
@@ -32,20 +31,7 @@ pub struct Probe<'a> {
 
 impl<'a> Probe<'a> {
     pub fn new(world: &'a CollisionWorld, robot: &'a RobotModel) -> Probe<'a> {
-        let scene_elements = world
-            .bodies
-            .iter()
-            .map(|b| match &b.named.body {
-                Body::Surface(id) => b
-                    .elements
-                    .iter()
-                    .map(|e| {
-                        cut_at_stand(&world.scene().surfaces[id.0], robot).unwrap_or(e.clone())
-                    })
-                    .collect(),
-                _ => b.elements.clone(),
-            })
-            .collect();
+        let scene_elements = super::check::scene_elements(world, robot);
         Probe {
             world,
             robot,
