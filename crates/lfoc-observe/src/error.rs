@@ -18,16 +18,35 @@ pub struct FileDiagnostic {
 }
 
 pub(crate) fn missing_file(dir: &Path, name: &str, error: &FileError) -> FileDiagnostic {
+    // The code says which: a file that is absent, one that is not UTF-8 text, one that cannot
+    // be read (a directory, no permission); only the first is "missing".
+    let (code, fix) = match error {
+        FileError::NotFound { .. } => (
+            "lfoc::observe::missing-file",
+            format!("`{name}` is missing in {}", dir.display()),
+        ),
+        FileError::NotUtf8 { .. } => (
+            "lfoc::observe::not-utf8",
+            format!("`{name}` exists but is not UTF-8 text; save it as UTF-8"),
+        ),
+        FileError::Io { .. } => (
+            "lfoc::observe::unreadable-file",
+            format!("`{name}` exists but cannot be read; check that it is a file you may read"),
+        ),
+        FileError::TooLarge { .. } | FileError::BinaryTooLarge { .. } => (
+            "lfoc::io::too-large",
+            format!("`{name}` is larger than the input limit; if it is meant, raise the limit with --max-input-size"),
+        ),
+    };
     FileDiagnostic {
         path: dir.join(name),
         diagnostic: Diagnostic::error(
-            "lfoc::observe::missing-file",
+            code,
             format!("cannot read the demonstration file `{name}`: {error}"),
         )
         .with_help(format!(
             "a demonstration folder holds body.json, transcript.json, camera.json and scene.lfo \
-             (docs/observe.md); `{name}` is missing or unreadable in {}",
-            dir.display()
+             (docs/observe.md); {fix}"
         )),
     }
 }
@@ -51,13 +70,21 @@ pub(crate) fn json(what: &str, source: &str, error: &serde_json::Error) -> Diagn
         "lfoc::observe::json",
         format!("{kind} in the {what} at line {line}, column {column}: {reason}"),
     )
-    .with_label(
-        Span::new(offset, (offset + 1).min(source.len().max(offset))),
-        reason,
-    )
+    .with_label(char_at(source, offset), reason)
     .with_help(format!(
         "the {what} must be the JSON documented in docs/observe.md"
     ))
+}
+
+/// The span of the whole character at byte `offset` (moved back to its first byte), so a label
+/// never ends inside a multi-byte character; empty at the end of the text.
+fn char_at(source: &str, offset: usize) -> Span {
+    let mut start = offset.min(source.len());
+    while !source.is_char_boundary(start) {
+        start -= 1;
+    }
+    let len = source[start..].chars().next().map_or(0, char::len_utf8);
+    Span::new(start, start + len)
 }
 
 /// The byte offset of a 1-based line and column (serde_json counts columns in bytes).
@@ -75,6 +102,41 @@ fn offset_of(source: &str, line: usize, column: usize) -> usize {
 /// A problem in a value that parsed as JSON but is out of range (a joint count, a quaternion).
 pub(crate) fn bad_value(code: &'static str, message: String, help: String) -> Diagnostic {
     Diagnostic::error(code, message).with_help(help)
+}
+
+pub(crate) fn camera_not_unit([x, y, z, w]: [f64; 4], norm: f64) -> Diagnostic {
+    Diagnostic::error(
+        "lfoc::observe::camera",
+        format!(
+            "the camera rotation [{x}, {y}, {z}, {w}] (x, y, z, w) is not a unit quaternion \
+             (norm {norm:.6})"
+        ),
+    )
+    .with_help("write `rotation_xyzw` as a unit quaternion, w last".to_string())
+}
+
+/// `rotation_wxyz`, the key before lfoc's one quaternion order: refused, with the rewrite.
+pub(crate) fn camera_wxyz([w, x, y, z]: [f64; 4]) -> Diagnostic {
+    Diagnostic::error(
+        "lfoc::observe::camera",
+        "`rotation_wxyz` (w first) is no longer read: lfoc writes every quaternion w last",
+    )
+    .with_help(format!(
+        "write the same rotation as `\"rotation_xyzw\": [{x}, {y}, {z}, {w}]` \
+         (docs/cli.md, \"Quaternions\")"
+    ))
+}
+
+pub(crate) fn camera_no_rotation() -> Diagnostic {
+    Diagnostic::error(
+        "lfoc::observe::camera",
+        "the camera transform has no rotation: `world_from_camera` needs `rotation_xyzw`",
+    )
+    .with_help(
+        "add `\"rotation_xyzw\": [x, y, z, w]`, the camera's orientation in the world as a unit \
+         quaternion, w last"
+            .to_string(),
+    )
 }
 
 pub(crate) fn no_frames() -> Diagnostic {
@@ -110,20 +172,35 @@ pub(crate) fn gap(from: f64, to: f64, max: f64, body_id: u32) -> Diagnostic {
     .with_help("record this part of the demonstration again, keeping the demonstrator in view")
 }
 
+pub(crate) const TOO_SHORT: &str = "lfoc::observe::too-short";
+
 pub(crate) fn too_short(frames: usize, seconds: f64) -> Diagnostic {
     Diagnostic::error(
-        "lfoc::observe::too-short",
+        TOO_SHORT,
         format!("the recording is too short to segment: {frames} frames, {seconds:.2} s"),
     )
     .with_help("a demonstration needs at least one motion between two stops of 0.3 s or more")
 }
 
-pub(crate) fn no_motion(seconds: f64) -> Diagnostic {
+/// `hands`: (side, speed peak, noise floor, threshold), m/s, for each hand examined.
+pub(crate) fn no_motion(seconds: f64, hands: &[(&str, f64, f64, f64)]) -> Diagnostic {
+    let examined: Vec<String> = hands
+        .iter()
+        .map(|(side, peak, floor, threshold)| {
+            format!(
+                "the {side} hand's speed peaks at {peak:.3} m/s (noise floor {floor:.3} m/s, a \
+                 motion must peak above {threshold:.3} m/s)"
+            )
+        })
+        .collect();
     Diagnostic::error(
         "lfoc::observe::no-motion",
-        format!("the demonstrator's hand never moves in the {seconds:.2} s of the recording"),
+        format!(
+            "neither of the demonstrator's hands moves in the {seconds:.2} s of the recording: {}",
+            examined.join("; ")
+        ),
     )
-    .with_help("each task is one motion of the hand between two stops; none was found")
+    .with_help("each task is one motion of a hand between two stops; none was found")
 }
 
 pub(crate) fn segment_without_utterance(index: usize, time: TimeRange) -> Diagnostic {
@@ -181,6 +258,27 @@ pub(crate) fn no_object(kind: &str, text: &str, time: TimeRange, names: &[String
     .with_help("name the object in the utterance, or add it to scene.lfo")
 }
 
+pub(crate) fn other_hand_holds(
+    task: &str,
+    text: &str,
+    time: TimeRange,
+    side: &str,
+    held: &str,
+) -> Diagnostic {
+    Diagnostic::error(
+        "lfoc::observe::nothing-held",
+        format!(
+            "the `{task}` (\"{text}\") at t = {:.2}–{:.2} s is made by the {side} hand, which \
+             holds nothing: the other hand holds `{held}`",
+            time.start, time.end
+        ),
+    )
+    .with_help(
+        "a program acts with one hand at a time: release the object before the other hand \
+         works, or check that the motion is not the other hand's",
+    )
+}
+
 pub(crate) fn nothing_held(kind: &str, text: &str, time: TimeRange) -> Diagnostic {
     Diagnostic::error(
         "lfoc::observe::nothing-held",
@@ -215,6 +313,30 @@ pub(crate) fn warning_nearest_object(object: &str, distance: f64, time: TimeRang
             distance * 100.0
         ),
     )
+}
+
+pub(crate) const WORDS_AND_GEOMETRY: &str = "lfoc::observe::words-and-geometry";
+
+/// The words named `said`, the geometry shows `seen`: geometry wins.
+pub(crate) fn warning_words_and_geometry(
+    task: &str,
+    said: &str,
+    seen: &str,
+    why: &str,
+    time: TimeRange,
+) -> Diagnostic {
+    Diagnostic::warning(
+        WORDS_AND_GEOMETRY,
+        format!(
+            "the {task} at t = {:.2}–{:.2} s is said to be of `{said}`, but the recording shows \
+             `{seen}`: `{seen}` is written",
+            time.start, time.end
+        ),
+    )
+    .with_note(why.to_owned())
+    .with_help(format!(
+        "if `{said}` is right, check the scene's positions (scene.lfo) and the camera pose"
+    ))
 }
 
 /// Byte span of a 1-based line/column, for tests and callers that know a place.

@@ -435,7 +435,7 @@ fn every_limit_holds_sampled_every_millisecond() {
 fn ros_output_obeys_the_controller_rules() {
     for (name, program, target) in cases() {
         let t = Target::load(&DiskWorld, target).unwrap();
-        for joints in [Joints::All, Joints::Arm] {
+        for joints in [Joints::All, Joints::Arm, Joints::Hand] {
             let options = Options {
                 format: Format::Ros,
                 joints,
@@ -449,8 +449,11 @@ fn ros_output_obeys_the_controller_rules() {
                 .iter()
                 .map(|n| n.as_str().unwrap())
                 .collect();
-            let mut known: Vec<&str> = t.joint_names();
-            if joints == Joints::All {
+            let mut known: Vec<&str> = match joints {
+                Joints::Hand => Vec::new(),
+                _ => t.joint_names(),
+            };
+            if joints != Joints::Arm {
                 known.extend(t.hand.joint_names());
             }
             assert_eq!(names, known, "{name}/{target}");
@@ -763,11 +766,17 @@ fn format_chooses_the_output_form_and_to_is_its_alias() {
         "--format", "ros-yaml", "compile", "--target", "fetch", example,
     ]);
     assert_eq!(code, Some(0));
+    // One message per controller group (issue 15): the arm's, then the hand's.
     assert!(
-        yaml.starts_with("header:"),
+        yaml.starts_with("arm:\n  header:") && yaml.contains("\nhand:\n  header:"),
         "{}",
         &yaml[..80.min(yaml.len())]
     );
+    let (code, arm) = run(&[
+        "--format", "ros-yaml", "compile", "--target", "fetch", "--group", "arm", example,
+    ]);
+    assert_eq!(code, Some(0));
+    assert!(arm.starts_with("header:"), "{}", &arm[..80.min(arm.len())]);
     // Disagreeing forms, `human` as an output, and output forms elsewhere are usage errors.
     let (code, _) = run(&[
         "compile", "--target", "fetch", "--format", "ros", "--to", "csv", example,
@@ -786,7 +795,11 @@ fn format_chooses_the_output_form_and_to_is_its_alias() {
         "json",
         example,
     ]);
-    assert_eq!(code, Some(1));
+    assert_eq!(
+        code,
+        Some(2),
+        "a --target that names no robot is a bad flag value"
+    );
     let value: serde_json::Value = serde_json::from_str(&json).expect("JSON diagnostics");
     assert!(json.contains("lfoc::target::unknown"), "{value}");
 }
@@ -798,13 +811,102 @@ fn a_straight_carry_through_the_shelf_board_names_the_shelf() {
         "/../../tests/data/compile/shelf_without_via.lfo"
     ))
     .unwrap();
+    // The checker judges the carry's straight path (issue 17), so the program is refused before
+    // lowering, at the same task and naming the same board.
     let errors = lfoc::lower::compile_with(&source, &mut retargeter("fetch"), &Options::default())
-        .expect_err("collision");
+        .expect_err("interference");
     let carry = source.find("stg12").unwrap();
     assert!(
-        errors.iter().any(|d| d.code == "lfoc::collision::contact"
-            && d.message.contains("fixture \"shelf\"")
+        errors.iter().any(|d| d.code == "lfoc::check::interference"
+            && d.message.contains("through `shelf`")
             && d.primary_span().map(|s| s.start) == Some(carry)),
         "{errors:#?}"
     );
+}
+
+#[test]
+fn ros_groups_are_one_message_per_controller_on_one_time_base() {
+    for (name, program, target) in cases() {
+        let t = Target::load(&DiskWorld, target).unwrap();
+        let text = |joints| {
+            let options = Options {
+                format: Format::Ros,
+                joints,
+                ..Options::default()
+            };
+            lower(&program, &mut retargeter(target), &options)
+                .unwrap()
+                .text
+        };
+        let groups: serde_json::Value = serde_json::from_str(&text(Joints::Groups)).unwrap();
+        let keys: Vec<&String> = groups.as_object().unwrap().keys().collect();
+        assert_eq!(keys, ["arm", "hand"], "{name}/{target}");
+        for (group, joints) in [("arm", Joints::Arm), ("hand", Joints::Hand)] {
+            let alone: serde_json::Value = serde_json::from_str(&text(joints)).unwrap();
+            assert_eq!(groups[group], alone, "{name}/{target} {group}");
+        }
+        let names = |g: &str| -> Vec<String> {
+            groups[g]["joint_names"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|n| n.as_str().unwrap().to_string())
+                .collect()
+        };
+        assert_eq!(names("arm"), t.joint_names());
+        assert_eq!(names("hand"), t.hand.joint_names());
+        let times = |g: &str| {
+            groups[g]["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| p["time_from_start"].clone())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            times("arm"),
+            times("hand"),
+            "{name}/{target}: one time base"
+        );
+    }
+}
+
+#[test]
+fn a_hand_the_target_has_no_arm_for_is_an_error_naming_its_arm() {
+    let source = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/place_on_plate.lfo"
+    ))
+    .unwrap();
+    let left = source.replace("hand right shadow_lite;", "hand left shadow_lite;");
+    assert_ne!(
+        left, source,
+        "the example declares `hand right shadow_lite;`"
+    );
+    // Nextage's chain is its right arm: the left hand is an error at the word `left`.
+    let errors = lfoc::lower::compile_with(&left, &mut retargeter("nextage"), &Options::default())
+        .expect_err("no left arm on nextage");
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    let d = &errors[0];
+    assert_eq!(d.code, "lfoc::target::no-arm-for-hand");
+    assert!(
+        d.message.contains("no left arm") && d.message.contains("the right arm"),
+        "{}",
+        d.message
+    );
+    assert!(d.message.contains("RARM_JOINT5_Link"), "{}", d.message);
+    let at = left.find("hand left").unwrap() + "hand ".len();
+    assert_eq!((d.labels[0].span.start, d.labels[0].span.end), (at, at + 4));
+    assert!(d.help.as_deref().unwrap_or("").contains("`hand right`"));
+    // A task's own `hand left` clause is caught the same way, at its word.
+    let clause = source.replace("ptg11 up 10 cm;", "ptg11 up 10 cm hand left;");
+    let errors =
+        lfoc::lower::compile_with(&clause, &mut retargeter("nextage"), &Options::default())
+            .expect_err("a task's left hand on nextage");
+    assert_eq!(errors[0].code, "lfoc::target::no-arm-for-hand");
+    let at = clause.find("hand left").unwrap() + "hand ".len();
+    assert_eq!(errors[0].labels[0].span.start, at);
+    // Fetch's one arm is on its centre line: it performs either hand.
+    lfoc::lower::compile_with(&left, &mut retargeter("fetch"), &Options::default())
+        .expect("fetch performs a left hand");
 }

@@ -81,34 +81,83 @@ fn describe(output: &Output) -> String {
     )
 }
 
+/// One program compiled on one robot.
+struct Case {
+    robot: &'static str,
+    program: String,
+    result: Result<Output, Vec<lfoc::diag::Diagnostic>>,
+}
+
+/// Every program on every bundled robot, compiled once for both tests (one thread per robot),
+/// in robot then file order.
+fn cases() -> &'static [Case] {
+    static CASES: std::sync::OnceLock<Vec<Case>> = std::sync::OnceLock::new();
+    CASES.get_or_init(|| {
+        let files = programs();
+        let per_robot: Vec<Vec<Case>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = Target::bundled_names()
+                .iter()
+                .map(|&robot| {
+                    let files = &files;
+                    scope.spawn(move || {
+                        let target = Target::load(&DiskWorld, robot).expect("bundled target loads");
+                        let mut retargeter = Retargeter::new(target).expect("bundled chain");
+                        files
+                            .iter()
+                            .map(|file| {
+                                let source =
+                                    std::fs::read_to_string(file).expect("program readable");
+                                let clock = std::time::Instant::now();
+                                let result =
+                                    compile_with(&source, &mut retargeter, &Options::default());
+                                eprintln!(
+                                    "{robot} {}: {:.1} s",
+                                    stem(file),
+                                    clock.elapsed().as_secs_f64()
+                                );
+                                Case {
+                                    robot,
+                                    program: stem(file),
+                                    result,
+                                }
+                            })
+                            .collect()
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("compiles without a panic"))
+                .collect()
+        });
+        per_robot.into_iter().flatten().collect()
+    })
+}
+
 #[test]
 fn everyday_programs_compile_on_both_robots() {
     let files = programs();
     assert!(
-        files.len() >= 15,
+        files.len() >= 20,
         "expected the everyday programs: {files:?}"
     );
     let mut report = String::new();
     let mut failed = Vec::new();
     for name in Target::bundled_names() {
-        let target = Target::load(&DiskWorld, name).expect("bundled target loads");
-        let mut retargeter = Retargeter::new(target).expect("bundled chain");
         let mut compiled = 0;
-        for file in &files {
-            let source = std::fs::read_to_string(file).expect("program readable");
-            let program = stem(file);
-            let line = match compile_with(&source, &mut retargeter, &Options::default()) {
+        for case in cases().iter().filter(|c| c.robot == name) {
+            let line = match &case.result {
                 Ok(output) => {
                     compiled += 1;
-                    describe(&output)
+                    describe(output)
                 }
                 Err(diagnostics) => {
-                    failed.push((name.to_string(), program.clone()));
+                    failed.push((name.to_string(), case.program.clone()));
                     let d = diagnostics.first().expect("a diagnostic");
                     format!("error {}: {}", d.code, d.message)
                 }
             };
-            writeln!(report, "{name} {program}: {line}").unwrap();
+            writeln!(report, "{name} {}: {line}", case.program).unwrap();
         }
         writeln!(report, "{name}: {compiled} of {} compile", files.len()).unwrap();
     }
@@ -133,14 +182,15 @@ fn everyday_programs_compile_on_both_robots() {
     );
 }
 
-/// The arm configurations of the points of cycle `c` (tasks `5c..5c + 5`), in order.
+/// The arm configurations of the points of cycle `c` (tasks `5c..5c + 5`), in order, without
+/// the start and end transits (from and back to the home configuration).
 fn cycle_points(output: &Output, c: usize) -> Vec<Vec<f64>> {
     let path = output.path.as_ref().expect("a joint path");
     let tasks = 5 * c..5 * c + 5;
     let mut out = Vec::new();
     for (i, span) in path.segments.iter().enumerate() {
         let seg = &output.plan.segments[i];
-        if tasks.contains(&seg.origin.index) && seg.step != "start" {
+        if tasks.contains(&seg.origin.index) && seg.step != "start" && seg.step != "end" {
             for p in &path.points[span.first + 1..=span.last] {
                 out.push(p.q[..path.arm_dof].to_vec());
             }
@@ -151,15 +201,12 @@ fn cycle_points(output: &Output, c: usize) -> Vec<Vec<f64>> {
 
 #[test]
 fn fifty_cycles_repeat_the_first_cycles_configurations() {
-    let file = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/compile/0011_fifty_cycles.lfo"
-    ));
-    let source = std::fs::read_to_string(&file).expect("program readable");
     for name in Target::bundled_names() {
-        let target = Target::load(&DiskWorld, name).expect("bundled target loads");
-        let mut retargeter = Retargeter::new(target).expect("bundled chain");
-        let output = match compile_with(&source, &mut retargeter, &Options::default()) {
+        let case = cases()
+            .iter()
+            .find(|c| c.robot == name && c.program == "0011_fifty_cycles")
+            .expect("the fifty-cycle program");
+        let output = match &case.result {
             Ok(output) => output,
             Err(d) if KNOWN_FAILING.contains(&(name, "0011_fifty_cycles")) => {
                 println!("{name}: known failing: {}", d[0].message);
@@ -169,8 +216,8 @@ fn fifty_cycles_repeat_the_first_cycles_configurations() {
         };
         // Cycles 0 and 48 go from the first spot to the second, 1 and 49 back.
         for (first, last) in [(0, 48), (1, 49)] {
-            let a = cycle_points(&output, first);
-            let b = cycle_points(&output, last);
+            let a = cycle_points(output, first);
+            let b = cycle_points(output, last);
             assert_eq!(a.len(), b.len(), "{name}: cycles {first} and {last}");
             let worst = a
                 .iter()

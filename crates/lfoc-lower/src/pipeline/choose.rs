@@ -4,9 +4,11 @@
 use lfoc_check::checked;
 use lfoc_core::diag::Diagnostic;
 
-use super::stages::{collision_stage, refine_and_time, Failure};
+use super::stages::{collision_stage, refine_and_time, start_shift, Failure};
+use super::start::Ends;
+use super::transits::Corners;
 use crate::collision::ClearanceReport;
-use crate::plan::{HandPlan, JointPath};
+use crate::plan::{HandPlan, JointPath, TransitKind};
 use crate::retarget::Retargeter;
 use crate::trajectory::Trajectory;
 
@@ -103,6 +105,17 @@ pub fn choose(
     retargeter: &mut Retargeter,
     plan: &HandPlan,
 ) -> Result<Chosen, Vec<Diagnostic>> {
+    let ends = Ends::home(retargeter.target());
+    choose_with(program, retargeter, plan, &ends)
+}
+
+/// [`choose`] from and to the given ends (`Ends::resolve`: `--start`, `--end`).
+pub fn choose_with(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    ends: &Ends,
+) -> Result<Chosen, Vec<Diagnostic>> {
     let counts: Vec<usize> = plan.grasps.iter().map(|g| g.angles.len().max(1)).collect();
     let mut choice = Choice {
         rolls: vec![0; counts.len()],
@@ -119,7 +132,7 @@ pub fn choose(
             &choice.lifts(plan),
             &choice.tilts(plan),
         );
-        match attempt(program, retargeter, &rolled, choice.start) {
+        match attempt(program, retargeter, &rolled, choice.start, ends) {
             Ok((executed, path, trajectory, deviation, clearance)) => {
                 return Ok(Chosen {
                     plan: executed,
@@ -150,6 +163,16 @@ pub fn choose(
                     break;
                 }
             }
+        }
+    }
+    // The pull toward the demonstrated posture along the path is a preference: when no candidate
+    // lowers with it, the same search runs without it (the first configuration still follows
+    // the posture, and the output's `laban` report says how close the arm came).
+    if !plan.demonstrated.is_empty() && retargeter.set_posture_pull(false) {
+        let without = choose_with(program, retargeter, plan, ends);
+        retargeter.set_posture_pull(true);
+        if without.is_ok() {
+            return without;
         }
     }
     let mut diagnostics = furthest.map_or_else(Vec::new, |f| f.diagnostics);
@@ -216,23 +239,41 @@ fn advance(choice: &mut Choice, counts: &[usize], blamed: Option<usize>) -> bool
 type Attempt = (HandPlan, JointPath, Trajectory, (f64, f64), ClearanceReport);
 
 /// Lower one candidate: retarget from start variant `start`, lower the transits, time, refine,
-/// check collisions. A failure's segment is one of `plan`.
+/// check collisions. When the collision check finds the first collision in a planned transit
+/// timed as one smooth motion, the candidate is lowered again resting at the planned
+/// waypoints, so that it executes the planner's polyline (`transits` module doc, step 3). A
+/// failure's segment is one of `plan`.
 fn attempt(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
     start: usize,
+    ends: &Ends,
 ) -> Result<Attempt, Failure> {
-    let (executed, path, trajectory, deviation) =
-        refine_and_time(program, retargeter, plan, start)?;
-    let shift = executed.segments.len() - plan.segments.len();
-    let clearance = collision_stage(program, retargeter.target(), &executed, &path, &trajectory)
-        .map_err(|(diagnostics, segment)| Failure {
-            diagnostics,
-            segment: segment.saturating_sub(shift),
-            timed: true,
-        })?;
-    Ok((executed, path, trajectory, deviation, clearance))
+    let mut corners = Corners::Pass;
+    loop {
+        let (executed, path, trajectory, deviation) =
+            refine_and_time(program, retargeter, plan, start, (ends, corners))?;
+        let shift = start_shift(&executed);
+        match collision_stage(program, retargeter.target(), &executed, &path, &trajectory) {
+            Ok(clearance) => return Ok((executed, path, trajectory, deviation, clearance)),
+            Err((_, segment))
+                if corners == Corners::Pass
+                    && path
+                        .transit(segment)
+                        .is_some_and(|t| t.how == TransitKind::Planned) =>
+            {
+                corners = Corners::Stop;
+            }
+            Err((diagnostics, segment)) => {
+                return Err(Failure {
+                    diagnostics,
+                    segment: segment.saturating_sub(shift),
+                    timed: true,
+                })
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -11,21 +11,24 @@
 mod choose;
 mod estimates;
 mod stages;
+mod start;
 mod transits;
 
-pub use choose::{choose, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHOWN};
+pub use choose::{choose, choose_with, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHOWN};
 pub use estimates::SceneEstimates;
 pub use stages::{
-    allowed_contacts_text, collision_stage, emit_stage, expand_stage, hand_spec,
-    interval_deviations, joint_limits, retarget_stage, time_stage,
+    allowed_contacts_text, arm_stage, arm_trajectory, collision_stage, emit_stage, expand_stage,
+    hand_spec, interval_deviations, joint_limits, retarget_stage, time_stage,
     FINGER_ACCELERATION_PER_VELOCITY, MAX_REFINEMENTS,
 };
+pub use start::{start_configuration, EndState, Ends, StartState};
 
 use lfoc_check as check;
 use lfoc_check::checked;
 use lfoc_core::diag::{self, Diagnostic};
 use lfoc_core::geometry::Pose;
 use lfoc_core::world::World;
+use lfoc_robot::meshes::LoadOptions;
 use lfoc_robot::target::Target;
 use lfoc_syntax::library::Library;
 
@@ -50,6 +53,11 @@ pub struct Options {
     pub joints: Joints,
     /// Execution-time object poses (already parsed).
     pub scene: Option<SceneEstimates>,
+    /// The robot's start configuration (`--start`, `--start-from`); `None`: the target's
+    /// `[home]`.
+    pub start: Option<StartState>,
+    /// Where the trajectory ends (`--end`).
+    pub end: EndState,
 }
 
 impl Default for Options {
@@ -59,6 +67,8 @@ impl Default for Options {
             emit: EmitKind::Trajectory,
             joints: Joints::All,
             scene: None,
+            start: None,
+            end: EndState::Home,
         }
     }
 }
@@ -73,6 +83,8 @@ pub struct Request<'a> {
     /// Where the robot base stands in the world, replacing the manifest's placement.
     pub base: Option<Pose>,
     pub options: Options,
+    /// Package paths and the mesh cache for a user's target.
+    pub load: &'a LoadOptions<'a>,
 }
 
 /// The result of lowering one program.
@@ -90,11 +102,15 @@ pub struct Output {
     /// The grasp rolls and first configuration the target was lowered with (`Choice::default()`
     /// with `--emit hand-plan`).
     pub choice: Choice,
+    /// Warnings of a successful lowering (the target carries another hand than the program
+    /// names).
+    pub notes: Vec<Diagnostic>,
 }
 
 /// Load the request's target through `world`, then [`compile_with`].
 pub fn compile(world: &dyn World, request: &Request) -> Result<Output, Vec<Diagnostic>> {
-    let mut target = Target::load(world, request.target).map_err(|e| vec![e.to_diagnostic()])?;
+    let mut target = Target::load_with(world, request.target, request.load)
+        .map_err(|e| vec![e.to_diagnostic()])?;
     if let Some(base) = request.base {
         target.world_from_base = base;
     }
@@ -119,9 +135,30 @@ pub fn compile_with(
     }
     let checked = check::check(source, &program, &library, check::Options::default());
     match checked.program {
-        Some(p) if !diag::has_errors(&checked.diagnostics) => lower(&p, retargeter, options),
+        Some(p) if !diag::has_errors(&checked.diagnostics) => {
+            arm_stage(retargeter.target(), &named_hands(&program))?;
+            lower(&p, retargeter, options)
+        }
         _ => Err(checked.diagnostics),
     }
+}
+
+/// Every hand the program names, `true` for left, with the span of its word: the `hand`
+/// declaration and each task's `hand` clause.
+fn named_hands(program: &lfoc_syntax::ast::Program) -> Vec<(bool, Option<lfoc_core::span::Span>)> {
+    use lfoc_syntax::ast::{Laterality, Value};
+    let declared = program
+        .hand
+        .iter()
+        .map(|h| (h.laterality == Laterality::Left, Some(h.laterality_span)));
+    let clauses = program
+        .tasks
+        .iter()
+        .filter_map(|t| match &t.param("hand")?.value {
+            Value::Word(word) => Some((word.name == "left", Some(word.span))),
+            _ => None,
+        });
+    declared.chain(clauses).collect()
 }
 
 /// A checked program to the output text: expand → choose (retarget → time → collision check,
@@ -131,6 +168,10 @@ pub fn lower(
     retargeter: &mut Retargeter,
     options: &Options,
 ) -> Result<Output, Vec<Diagnostic>> {
+    let left = program.hand.laterality == checked::Laterality::Left;
+    arm_stage(retargeter.target(), &[(left, None)])?;
+    let (substituted, notes) = with_target_hand(program, retargeter.target());
+    let program = substituted.as_ref().unwrap_or(program);
     let plan = expand_stage(program, retargeter.target())?;
     if options.emit == EmitKind::HandPlan {
         let text = plan.to_text() + &allowed_contacts_text(program, &plan)?;
@@ -142,9 +183,13 @@ pub fn lower(
             deviation: (0.0, 0.0),
             clearance: None,
             choice: Choice::default(),
+            notes,
         });
     }
-    let lowered = choose(program, retargeter, &plan)?;
+    let ends = Ends::resolve(retargeter.target(), options.start.as_ref(), options.end)
+        .map_err(|d| vec![d])?;
+    transits::check_start(program, retargeter.target(), &plan, &ends)?;
+    let lowered = choose_with(program, retargeter, &plan, &ends)?;
     let text = emit_stage(
         retargeter.target(),
         &lowered.plan,
@@ -162,5 +207,39 @@ pub fn lower(
         deviation: lowered.deviation,
         clearance: Some(lowered.clearance),
         choice: lowered.choice,
+        notes,
     })
+}
+
+/// The hand is the target's: a program's `hand right MODEL;` names the side and a preferred
+/// model. When the target carries another hand, the program is lowered with the target's hand
+/// (the skills name postures by role, not by hand) and a warning says so; `None` and no warning
+/// when they agree.
+pub fn with_target_hand(
+    program: &checked::Program,
+    target: &Target,
+) -> (Option<checked::Program>, Vec<Diagnostic>) {
+    let carried = &target.hand.name;
+    if &program.hand.model == carried {
+        return (None, Vec::new());
+    }
+    let note = Diagnostic::warning(
+        "lfoc::lower::hand-substituted",
+        format!(
+            "the program names hand model `{}`, but target `{}` carries `{carried}`: the skills \
+             lower with `{carried}`",
+            program.hand.model, target.name
+        ),
+    )
+    .with_help(format!(
+        "nothing to do if `{carried}` is meant; write `hand {} {carried};` to silence this, or \
+         change the target manifest's `hand` line for the other hand",
+        match program.hand.laterality {
+            checked::Laterality::Left => "left",
+            checked::Laterality::Right => "right",
+        }
+    ));
+    let mut p = program.clone();
+    p.hand.model = carried.clone();
+    (Some(p), vec![note])
 }

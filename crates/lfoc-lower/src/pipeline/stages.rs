@@ -7,7 +7,8 @@ use lfoc_core::geometry::{Pose, Vec3};
 use lfoc_robot as robot;
 use lfoc_robot::target::Target;
 
-use super::transits::transit_stage;
+use super::start::Ends;
+use super::transits::{transit_stage, Corners};
 use super::Options;
 use crate::collision::{
     self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline,
@@ -62,7 +63,8 @@ pub fn hand_spec(target: &Target) -> HandSpec {
 
 /// The hand's collision shapes in the tool frame as points swept by a radius (`HandSpec::envelope`):
 /// the 8 corners of a box, the two ends of a capsule, 16 points on each rim of a cylinder, the
-/// centre of a sphere. A mesh shape contributes nothing here (the collision check still sees it).
+/// centre of a sphere, the vertices of a convex piece. A mesh shape contributes nothing here (the
+/// collision check still sees it).
 fn hand_envelope(hand: &robot::hand::Hand) -> Vec<(Vec3, f64)> {
     use robot::Shape;
     let tool_from_mount = hand.mount_from_tool.inverse();
@@ -100,6 +102,11 @@ fn hand_envelope(hand: &robot::hand::Hand) -> Vec<(Vec3, f64)> {
                 }
             }
             Shape::Sphere { radius } => put(Vec3::zeros(), radius),
+            Shape::Convex { ref points } => {
+                for p in points {
+                    put(Vec3::new(p[0], p[1], p[2]), 0.0);
+                }
+            }
             Shape::Mesh { .. } => {}
         }
     }
@@ -235,15 +242,17 @@ pub fn time_stage(
 pub const MAX_REFINEMENTS: usize = 4;
 
 /// Retarget from start variant `start`, lower the transits (`transits::transit_stage`: the
-/// start from the home configuration, planned motions where the straight ones collide), time,
-/// and refine until the timed tool motion stays within the deviation bounds: the plan the robot
-/// executes (with its start segment), the joint path, its trajectory and the largest deviation
-/// (m, rad) measured on it. A failure's segment is one of `plan` (without the start segment).
+/// start and end `ends` asks for, planned motions where the straight ones collide, resting at
+/// their corners as `corners` says), time, and refine until the timed tool motion stays within
+/// the deviation bounds: the plan the robot executes (with its start and end segments), the
+/// joint path, its trajectory and the largest deviation (m, rad) measured on it. A failure's
+/// segment is one of `plan` (without the start segment).
 pub(super) fn refine_and_time(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
     start: usize,
+    (ends, corners): (&Ends, Corners),
 ) -> Result<(HandPlan, JointPath, Trajectory, (f64, f64)), Failure> {
     let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
         segment: e.segment,
@@ -253,17 +262,28 @@ pub(super) fn refine_and_time(
     let path = retargeter
         .retarget_from(plan, start)
         .map_err(|e| retarget_failure(e, retargeter))?;
-    // The transit stage adds the start segment when the target has a home.
-    let shift = usize::from(retargeter.target().home.is_some() && !plan.segments.is_empty());
+    // The transit stage adds the start segment when there is a start state.
+    let shift = usize::from(ends.start.is_some() && !plan.segments.is_empty());
     let unshift = |mut f: Failure| {
         f.segment = f.segment.saturating_sub(shift);
         f
     };
     let (executed, path) =
-        transit_stage(program, retargeter.target(), plan, path).map_err(unshift)?;
+        transit_stage(program, retargeter.target(), plan, path, ends, corners).map_err(unshift)?;
     let (path, trajectory, deviation) =
         refine_timed(program, retargeter, &executed, path).map_err(unshift)?;
     Ok((executed, path, trajectory, deviation))
+}
+
+/// 1 when `executed` begins with a start segment (`HandPlan::with_start`), else 0: how far its
+/// segment indices are from the plan's.
+pub(super) fn start_shift(executed: &HandPlan) -> usize {
+    usize::from(
+        executed
+            .segments
+            .first()
+            .is_some_and(|s| s.step == crate::plan::START_STEP),
+    )
 }
 
 /// Time `path` and refine it until the timed tool motion stays within the deviation bounds.
@@ -468,7 +488,7 @@ pub fn allowed_contacts_text(
 
 /// The trajectory of the first `dof` joints (the arm chain): the collision model places the
 /// hand as one rigid body on the tip, so the finger joints do not move any collision element.
-fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
+pub fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
     let pieces = trajectory
         .pieces()
         .iter()
@@ -513,4 +533,48 @@ pub fn emit_stage(
         base_frame: &target.chain.base_link,
     };
     emit::emit(&lowered, options.format, options.joints)
+}
+
+/// The first robot-aware check: every hand the program names has an arm on the target. The
+/// checker knows no robot, so `hand left` on a target whose chain is its right arm is caught
+/// here, before expansion, naming the arm the target has. `hands` are the program's hands,
+/// `true` for left, each with the span of its word when the source is at hand.
+pub fn arm_stage(
+    target: &Target,
+    hands: &[(bool, Option<lfoc_core::span::Span>)],
+) -> Result<(), Vec<Diagnostic>> {
+    let side = target.arm_side;
+    let problems: Vec<Diagnostic> = hands
+        .iter()
+        .filter(|(left, _)| !side.performs(*left))
+        .map(|&(left, span)| {
+            let wanted = if left { "left" } else { "right" };
+            let mut d = Diagnostic::error(
+                "lfoc::target::no-arm-for-hand",
+                format!(
+                    "`hand {wanted}`: the target `{}` has no {wanted} arm; its one planned arm \
+                     is the {} arm (chain {} → {})",
+                    target.name,
+                    side.name(),
+                    target.chain.base_link,
+                    target.chain.tip_link
+                ),
+            )
+            .with_help(format!(
+                "write `hand {}` if that hand can do the task, or compile for a target whose \
+                 arm performs a {wanted} hand (`lfoc targets` lists each target's arm; the \
+                 manifest's `[chain] arm` says which it is)",
+                side.name()
+            ));
+            if let Some(span) = span {
+                d = d.with_label(span, format!("the {wanted} hand"));
+            }
+            d
+        })
+        .collect();
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(problems)
+    }
 }

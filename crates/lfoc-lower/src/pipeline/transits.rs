@@ -4,49 +4,120 @@
 //!
 //! # Algorithm
 //!
-//! 1. **Start.** When the target has a home configuration (`[home]` in its manifest), the robot
-//!    stands there before the program starts: the plan gets a first segment, step `start` of the
-//!    first task (`HandPlan::with_start`), and the joint path a first point, the home
-//!    configuration with the fingers in the plan's initial posture; the start transit is the
-//!    joint-space line from there to the first configuration retargeting chose. A home that
-//!    collides with the scene or the robot itself is an error naming the two bodies. Without a
-//!    `[home]` the trajectory starts at the first pre-grasp, as if the robot were already there.
-//! 2. **Straight first.** Every transit (the start, and the one into each grasp after a
-//!    release) is checked as it is, in the collision world of its own segment
+//! 1. **Start and end.** The robot starts in the start state (`Ends::start`: `--start`, or the
+//!    target's `[home]`): the plan gets a first segment, step `start` of the first task
+//!    (`HandPlan::with_start`), and the joint path a first point, that configuration with the
+//!    fingers in the plan's initial posture; the start transit is the joint-space line from
+//!    there to the first configuration retargeting chose. With an end configuration
+//!    (`--end home`, the default) the plan gets a last segment, step `end` of the last task
+//!    (`HandPlan::with_end`), the joint-space line back to it. A start or end that collides
+//!    with the scene or the robot itself is an error naming the two bodies and the depth.
+//!    Without either the trajectory starts at the first pre-grasp, as if the robot were already
+//!    there, and ends where the last task leaves the arm.
+//! 2. **Straight first.** Every transit (the start, the one into each grasp after a release,
+//!    the end) is checked as it is, in the collision world of its own segment
 //!    (`collision::ConfigurationSpace` at that segment's timeline interval: the scene as the
-//!    task finds it, nothing held, no contact allowed): each joint-space line between
-//!    neighbouring points must be collision-free (`ConfigSpace::motion_valid`, conservative).
-//!    Most transits pass, and keep retargeting's points (the plan's Cartesian line, or the
-//!    joint-space line `Retargeter` left where it could not follow the line).
+//!    task finds it, what the segment holds attached to the hand): each joint-space line
+//!    between neighbouring points must be collision-free (`ConfigSpace::motion_valid`,
+//!    conservative). Most transits pass, and keep retargeting's points (the plan's Cartesian
+//!    line, or the joint-space line `Retargeter` left where it could not follow the line).
 //! 3. **Planned otherwise.** A transit that fails is planned between its two ends with
-//!    `planner::plan` (RRT-Connect, shortcutting, corner cutting; seeded, so the output is
-//!    the same on every run). Its points become the planned waypoints, each a stop, so that the
-//!    timed motion is exactly the collision-free polyline; timing then times it like any other
-//!    segment and the collision check over time checks it again.
+//!    `planner::plan` (RRT-Connect and shortcutting, no corner cutting; seeded, so the output
+//!    is the same on every run): a handful of waypoints. The robot is at rest only at the
+//!    transit's two ends; timing draws one smooth motion through the waypoints (a spline, not
+//!    the polyline the planner proved), and the collision check over time checks what is
+//!    executed. When that check finds a collision in a planned transit, the candidate is
+//!    lowered again with the robot at rest at every waypoint of its planned transits
+//!    (`Corners::Stop`), so that the executed motion is the planner's collision-free polyline.
 //!
 //! Accepted: on Nextage, a transit whose straight line sweeps the forearm through the waist is
-//! replaced by a planned path around it (tests/planner.rs). Rejected: a home configuration with
-//! the hand inside the table is `lfoc::transit::home` naming the hand and the table.
+//! replaced by a planned path around it (tests/planner.rs). Rejected: a start state with the
+//! hand inside the table is `lfoc::start::collision` naming the hand and the table.
 
 use lfoc_check::checked;
 use lfoc_core::diag::Diagnostic;
 use lfoc_robot::target::Target;
 
 use super::stages::Failure;
+use super::start::Ends;
 use crate::collision::{CollisionWorld, ConfigurationSpace, RobotModel, Timeline};
-use crate::plan::{HandPlan, JointPath, JointPoint, JointSegment, TransitKind};
+use crate::plan::{HandPlan, JointPath, JointPoint, JointSegment, TransitKind, TransitPath};
 use crate::planner::{self, ConfigSpace, Conflict, Options};
 
 /// Samples along a straight transit at which the deepest overlap is looked for, for the error.
 const CONFLICT_SAMPLES: usize = 64;
 
-/// Add the start transit when the target has a home configuration, and plan every transit
-/// whose straight motion collides (module doc).
+/// Where the robot rests in a planned transit (step 3 of the module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Corners {
+    /// Only at its two ends: one smooth motion through the waypoints.
+    Pass,
+    /// At every waypoint: the executed motion is the planned polyline.
+    Stop,
+}
+
+/// The extension step (joint-space norm) of the second search when the first finds no path.
+const NARROW_STEP: f64 = 0.2;
+
+/// The planner's budgets in the pipeline: its defaults without corner cutting, which would
+/// multiply the waypoints the smooth timing passes through (step 3 of the module doc).
+fn planner_options() -> Options {
+    Options {
+        smoothing: 0,
+        ..Options::default()
+    }
+}
+
+/// The start state against the scene as the first task finds it and the robot itself, before
+/// any candidate is lowered (it is the same for every candidate): `lfoc::start::collision`
+/// naming the two bodies and the depth when they overlap.
+pub(super) fn check_start(
+    program: &checked::Program,
+    target: &Target,
+    plan: &HandPlan,
+    ends: &Ends,
+) -> Result<(), Vec<Diagnostic>> {
+    let (Some(start), Some(first)) = (&ends.start, plan.segments.first()) else {
+        return Ok(());
+    };
+    let world = CollisionWorld::new(&program.scene)
+        .map_err(|e| crate::collision::CollisionError::Scene(e).to_diagnostics())?;
+    let model = RobotModel::new(target)
+        .map_err(|e| crate::collision::CollisionError::Robot(e).to_diagnostics())?;
+    let started = plan.with_start(target.world_from_tool(start));
+    let times: Vec<f64> = (1..=started.segments.len()).map(|k| k as f64).collect();
+    let timeline = Timeline::from_plan(program, &started, &times, &world).map_err(|e| {
+        vec![Diagnostic::error(
+            "lfoc::collision::timeline",
+            format!("cannot build the collision timeline: {e}"),
+        )]
+    })?;
+    let space = ConfigurationSpace::new(&world, target, &model, &timeline.intervals[0])
+        .map_err(|e| vec![Diagnostic::error("lfoc::transit::space", e.to_string())])?;
+    match space.conflict(start) {
+        None => Ok(()),
+        Some(c) => {
+            let e = planner::PlanError::StartInvalid(planner::Invalid::Collides(c));
+            Err(vec![plan_error(
+                &e,
+                target,
+                first,
+                (true, false),
+                ends.start_given,
+            )])
+        }
+    }
+}
+
+/// Add the start and end transits `ends` asks for, and plan every transit whose straight
+/// motion collides (module doc).
 pub(super) fn transit_stage(
     program: &checked::Program,
     target: &Target,
     plan: &HandPlan,
     path: JointPath,
+    ends: &Ends,
+    corners: Corners,
 ) -> Result<(HandPlan, JointPath), Failure> {
     let failure = |diagnostics: Vec<Diagnostic>, segment: usize| Failure {
         diagnostics,
@@ -65,12 +136,16 @@ pub(super) fn transit_stage(
             0,
         )
     })?;
-    let (plan, mut path) = match &target.home {
-        Some(home) if !plan.segments.is_empty() => with_start(plan, path, target, home),
+    let (plan, path) = match &ends.start {
+        Some(start) if !plan.segments.is_empty() => with_start(plan, path, target, start),
         _ => (plan.clone(), path),
     };
-    let ends: Vec<f64> = (1..=plan.segments.len()).map(|k| k as f64).collect();
-    let timeline = Timeline::from_plan(program, &plan, &ends, &world).map_err(|e| {
+    let (plan, mut path) = match &ends.end {
+        Some(end) if !plan.segments.is_empty() => with_end(&plan, path, target, end),
+        _ => (plan, path),
+    };
+    let times: Vec<f64> = (1..=plan.segments.len()).map(|k| k as f64).collect();
+    let timeline = Timeline::from_plan(program, &plan, &times, &world).map_err(|e| {
         let d = Diagnostic::error(
             "lfoc::collision::timeline",
             format!("cannot build the collision timeline: {e}"),
@@ -95,41 +170,25 @@ pub(super) fn transit_stage(
         }
         let (start, goal) = (arm[0].to_vec(), arm[arm.len() - 1].to_vec());
         let seg = &plan.segments[segment];
-        let home = segment == 0 && target.home.is_some();
-        let planned = planner::plan(&space, &start, &goal, &Options::default()).map_err(|e| {
-            let mut d = match (&e, home) {
-                (planner::PlanError::StartInvalid(why), true) => Diagnostic::error(
-                    "lfoc::transit::home",
-                    format!(
-                        "{}'s home configuration ([home] in its manifest) cannot start this \
-                         program: {why}",
-                        target.name
-                    ),
-                )
-                .with_label(seg.origin.span, "the robot starts here from its home")
-                .with_help(
-                    "move what is in the way, or give the target a [home] clear of the scene",
-                ),
-                _ => Diagnostic::error(
-                    "lfoc::transit::no-path",
-                    format!(
-                        "{} ({} step): no collision-free motion of {} to this task: {e}",
-                        seg.task_kind, seg.step, target.name
-                    ),
-                )
-                .with_label(seg.origin.span, "on the way to this task")
-                .with_help(
-                    "the robot cannot get there without touching the scene: leave more room \
-                     around the object, or change the approach direction",
-                ),
+        let first = segment == 0 && ends.start.is_some();
+        let last = segment + 1 == plan.segments.len() && ends.end.is_some();
+        let planned = plan_from_the_narrow_end(&space, &start, &goal, last).map_err(|e| {
+            let d = plan_error(&e, target, seg, (first, last), ends.start_given);
+            let d = match deepest_conflict(&space, &start, &goal) {
+                Some(c)
+                    if !matches!(
+                        e,
+                        planner::PlanError::StartInvalid(_) | planner::PlanError::GoalInvalid(_)
+                    ) =>
+                {
+                    d.with_note(format!("the straight motion collides: {c}"))
+                }
+                _ => d,
             };
-            if let Some(c) = deepest_conflict(&space, &start, &goal) {
-                d = d.with_note(format!("the straight motion collides: {c}"));
-            }
             failure(vec![d], segment)
         })?;
         let via = planned.waypoints.len() - 2;
-        replace_points(&mut path, segment, &planned.waypoints);
+        replace_points(&mut path, segment, &planned.waypoints, corners);
         let transit = &mut path.transits[k];
         transit.how = TransitKind::Planned;
         transit.via = via;
@@ -167,7 +226,7 @@ fn with_start(
     }
     path.transits.insert(
         0,
-        crate::plan::TransitPath {
+        TransitPath {
             segment: 0,
             how: TransitKind::Joint,
             via: 0,
@@ -177,9 +236,135 @@ fn with_start(
     (plan, path)
 }
 
+/// `planner::plan` from `start` to `goal`; for the end transit (`reverse`) planned from the end
+/// configuration back and reversed: the home configuration is the narrow end (Fetch's arm is
+/// tucked beside its torso), and RRT-Connect grows its first tree from the start of the query,
+/// as it does for the start transit from the same configuration. The error is in the order
+/// `start → goal` either way.
+fn plan_from_the_narrow_end(
+    space: &ConfigurationSpace,
+    start: &[f64],
+    goal: &[f64],
+    reverse: bool,
+) -> Result<planner::Path, planner::PlanError> {
+    use planner::PlanError::{GoalInvalid, NoPath, StartInvalid};
+    // A narrow end (Fetch's tucked home) rejects most 0.6 rad extensions: one more search with
+    // short steps before giving up.
+    let plan = |a: &[f64], b: &[f64]| match planner::plan(space, a, b, &planner_options()) {
+        Err(NoPath { .. }) => planner::plan(
+            space,
+            a,
+            b,
+            &Options {
+                step: NARROW_STEP,
+                ..planner_options()
+            },
+        ),
+        other => other,
+    };
+    if !reverse {
+        return plan(start, goal);
+    }
+    match plan(goal, start) {
+        Ok(mut path) => {
+            path.waypoints.reverse();
+            Ok(path)
+        }
+        Err(StartInvalid(why)) => Err(GoalInvalid(why)),
+        Err(GoalInvalid(why)) => Err(StartInvalid(why)),
+        Err(e) => Err(e),
+    }
+}
+
+/// The plan and path ending at `end` (step 1 of the module doc).
+fn with_end(
+    plan: &HandPlan,
+    mut path: JointPath,
+    target: &Target,
+    end: &[f64],
+) -> (HandPlan, JointPath) {
+    let plan = plan.with_end(target.world_from_tool(end));
+    let segment = plan.segments.len() - 1;
+    let k = path.points.len() - 1;
+    path.points[k].stop = true;
+    let mut last = path.points[k].clone();
+    last.q[..end.len()].copy_from_slice(end);
+    last.segment = segment;
+    last.s = 1.0;
+    path.points.push(last);
+    path.segments.push(JointSegment {
+        first: k,
+        last: k + 1,
+    });
+    path.transits.push(TransitPath {
+        segment,
+        how: TransitKind::Joint,
+        via: 0,
+        samples: 0,
+    });
+    (plan, path)
+}
+
+/// The error of a transit the planner found no path for: a start or end state in collision
+/// names the two bodies; otherwise no path.
+fn plan_error(
+    e: &planner::PlanError,
+    target: &Target,
+    seg: &crate::plan::Segment,
+    (first, last): (bool, bool),
+    start_given: bool,
+) -> Diagnostic {
+    let state = if start_given {
+        "the start state (--start)".to_string()
+    } else {
+        format!(
+            "{}'s home configuration ([home] in its manifest)",
+            target.name
+        )
+    };
+    match e {
+        planner::PlanError::StartInvalid(why) if first => Diagnostic::error(
+            "lfoc::start::collision",
+            format!("{state} cannot start this program: {why}"),
+        )
+        .with_label(
+            seg.origin.span,
+            "the robot starts here from its start state",
+        )
+        .with_help(
+            "start the robot clear of the scene and of itself (--start, --start-from), or move \
+             what is in the way",
+        ),
+        planner::PlanError::GoalInvalid(why) if last => Diagnostic::error(
+            "lfoc::end::collision",
+            format!(
+                "the program cannot end at {}'s home configuration: {why}",
+                target.name
+            ),
+        )
+        .with_label(seg.origin.span, "the robot goes home after this task")
+        .with_help(
+            "end where the last task leaves the arm (--end stay), or move what is in the way",
+        ),
+        _ => Diagnostic::error(
+            "lfoc::transit::no-path",
+            format!(
+                "{} ({} step): no collision-free motion of {} to this task: {e}",
+                seg.task_kind, seg.step, target.name
+            ),
+        )
+        .with_label(seg.origin.span, "on the way to this task")
+        .with_help(
+            "the robot cannot get there without touching the scene: leave more room around the \
+             object, or change the approach direction",
+        ),
+    }
+}
+
 /// Replace the points of `segment` by `waypoints` (arm configurations, both ends included; the
-/// fingers stay as they are), each a stop, and move the later segments' indices.
-fn replace_points(path: &mut JointPath, segment: usize, waypoints: &[Vec<f64>]) {
+/// fingers stay as they are), at rest at both ends and, with `Corners::Stop`, at every waypoint;
+/// and move the later segments' indices.
+fn replace_points(path: &mut JointPath, segment: usize, waypoints: &[Vec<f64>], corners: Corners) {
     let span = path.segments[segment];
     let template = path.points[span.first].clone();
     let n = waypoints.len();
@@ -191,7 +376,7 @@ fn replace_points(path: &mut JointPath, segment: usize, waypoints: &[Vec<f64>]) 
             q[..w.len()].copy_from_slice(w);
             JointPoint {
                 q,
-                stop: true,
+                stop: k == 0 || k + 1 == n || corners == Corners::Stop,
                 // The first point is the junction with the segment before (it keeps its own).
                 segment: if k == 0 { template.segment } else { segment },
                 s: if k == 0 {

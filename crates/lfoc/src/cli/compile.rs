@@ -8,13 +8,16 @@
 //! "orientation": [x, y, z, w]}}}`, applied to the parsed program before checking, so the
 //! checker and every later stage see the estimated scene.
 
+use super::input::{self, Source};
+use super::out::{self, err, errln, out, outln};
 use std::path::{Path, PathBuf};
 
+use super::check::no_tasks;
 use super::{render, Format as DiagFormat, FormatArg, Outcome};
-use crate::diag::Diagnostic;
+use crate::diag::{Diagnostic, Severity};
 use crate::emit::{Format, Joints};
 use crate::geometry::{pose, Pose, Quat, Vec3};
-use crate::world::{DiskWorld, World};
+use crate::world::DiskWorld;
 use lfoc_lower::pipeline::{self as lower, Options, Request, SceneEstimates};
 
 #[derive(clap::Args, Clone, Debug)]
@@ -39,12 +42,45 @@ pub struct Args {
     /// What to print: the timed trajectory, or the robot-agnostic hand plan.
     #[arg(long, value_enum, default_value_t = EmitKind::Trajectory)]
     pub emit: EmitKind,
-    /// Joints of the ROS and CSV forms (a ROS controller drives one group).
-    #[arg(long, value_enum, default_value_t = JointGroup::All)]
-    pub joints: JointGroup,
+    /// Joints of the ROS and CSV forms. The ROS forms default to one JointTrajectory per
+    /// controller group (`{"arm": ..., "hand": ...}`); `--joints all` puts every joint in one.
+    #[arg(long, value_enum)]
+    pub joints: Option<JointGroup>,
+    /// Write only this controller group's JointTrajectory (ROS forms): the same as `--joints`.
+    #[arg(long, value_enum, conflicts_with = "joints")]
+    pub group: Option<ControllerGroup>,
     /// Write the output here (atomically) instead of stdout.
     #[arg(short = 'o', long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Also write the result as one self-contained HTML page (docs/preview.md).
+    #[arg(long, value_name = "FILE")]
+    pub preview: Option<PathBuf>,
+    /// Re-check the output with `lfoc verify` (against the program) before writing it.
+    #[arg(long)]
+    pub verify: bool,
+    /// The robot's start configuration, one value per chain joint in chain order (rad or m);
+    /// default: the target's `[home]` (docs/targets.md).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "q0,q1,…",
+        conflicts_with = "start_from"
+    )]
+    pub start: Option<String>,
+    /// The robot's start configuration as a ROS sensor_msgs/JointState in JSON (`name`,
+    /// `position`; joints outside the chain are ignored).
+    #[arg(long, value_name = "FILE")]
+    pub start_from: Option<PathBuf>,
+    /// Where the trajectory ends: `home` (a planned motion back to the target's `[home]`) or
+    /// `stay` (where the last task leaves the arm).
+    #[arg(long, value_enum, default_value_t = EndArg::Home)]
+    pub end: EndArg,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum EndArg {
+    Home,
+    Stay,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -81,8 +117,35 @@ pub enum JointGroup {
     Hand,
 }
 
+/// A controller group of `--group`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum ControllerGroup {
+    Arm,
+    Hand,
+}
+
 // ---------------------------------------------------------------------------------------------
 // The command.
+
+/// `q0,q1,…` to the start state's positions (any count; the pipeline checks it against the
+/// chain).
+pub fn parse_start(text: &str) -> Result<Vec<f64>, String> {
+    let values: Result<Vec<f64>, _> = text.split(',').map(|v| v.trim().parse::<f64>()).collect();
+    match values {
+        Ok(v) if !v.is_empty() && v.iter().all(|x| x.is_finite()) => Ok(v),
+        _ => Err(format!(
+            "--start {text}: expected finite numbers q0,q1,… (rad or m), one per chain joint"
+        )),
+    }
+}
+
+/// True when the first diagnostic says the start state does not fit the chain (its count or a
+/// joint's limits), not that it collides.
+fn is_bad_start_value(diagnostics: &[Diagnostic]) -> bool {
+    diagnostics
+        .first()
+        .is_some_and(|d| matches!(d.code, "lfoc::start::count" | "lfoc::start::limits"))
+}
 
 /// `x,y,z,yaw` to `world_from_base`.
 pub fn parse_base(text: &str) -> Result<Pose, String> {
@@ -129,6 +192,9 @@ pub fn run_with(args: &Args, format: Option<FormatArg>) -> Outcome {
         }
         (a, b) => a.or(b).unwrap_or(OutputFormat::Json),
     };
+    if let Some(message) = inapplicable(args, to) {
+        return super::usage_error(message);
+    }
     run(
         &Args {
             to: Some(to),
@@ -138,23 +204,43 @@ pub fn run_with(args: &Args, format: Option<FormatArg>) -> Outcome {
     )
 }
 
+/// A flag that has no effect with the others given, as a usage message: the hand plan has one
+/// text form, and `--joints` selects the columns of the ROS and CSV forms only.
+fn inapplicable(args: &Args, to: OutputFormat) -> Option<String> {
+    let name = |f: OutputFormat| {
+        clap::ValueEnum::to_possible_value(&f).map_or(String::new(), |v| v.get_name().to_string())
+    };
+    if args.emit == EmitKind::HandPlan && to != OutputFormat::Json {
+        return Some(format!(
+            "--emit hand-plan --format {}: the hand plan has one text form; drop the \
+             output form or emit the trajectory",
+            name(to)
+        ));
+    }
+    if args.emit == EmitKind::HandPlan && args.joints.is_some() {
+        return Some("--joints: the hand plan has no joints; drop --joints".to_string());
+    }
+    if args.group.is_some() && !matches!(to, OutputFormat::Ros | OutputFormat::RosYaml) {
+        return Some(
+            "--group: controller groups are messages of --format ros and ros-yaml only".into(),
+        );
+    }
+    if args.joints.is_some() && to == OutputFormat::Json {
+        return Some(
+            "--joints: the JSON form always carries every joint; --joints selects the columns \
+             of --format ros, ros-yaml and csv"
+                .to_string(),
+        );
+    }
+    None
+}
+
 pub fn run(args: &Args, format: DiagFormat) -> Outcome {
-    let source = match DiskWorld.read(&args.file) {
+    let source = match read(&args.file, format) {
         Ok(text) => text,
-        Err(e) => return super::usage_error(e),
+        Err(outcome) => return outcome,
     };
-    let report = |diagnostics: &[Diagnostic]| -> Outcome {
-        match format {
-            DiagFormat::Human => eprint!("{}", render::human(&args.file, &source, diagnostics)),
-            DiagFormat::Json => {
-                use std::io::Write as _;
-                // A closed pipe (`| head`) is the reader's choice, not an error of ours.
-                let text = render::json(&args.file, &source, diagnostics);
-                let _ = writeln!(std::io::stdout().lock(), "{text}");
-            }
-        }
-        Outcome::Diagnostics
-    };
+    let report = |diagnostics: &[Diagnostic]| report(&args.file, &source, diagnostics, format);
     let base = match args.base.as_deref().map(parse_base).transpose() {
         Ok(b) => b,
         Err(m) => return super::usage_error(m),
@@ -162,15 +248,32 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     let scene = match &args.scene {
         None => None,
         Some(path) => {
-            let text = match DiskWorld.read(path) {
+            let text = match read(path, format) {
                 Ok(t) => t,
-                Err(e) => return super::usage_error(e),
+                Err(outcome) => return outcome,
             };
             match SceneEstimates::parse(&text, &path.display().to_string()) {
                 Ok(s) => Some(s),
                 Err(d) => return report(&[d]),
             }
         }
+    };
+    let start = match (&args.start, &args.start_from) {
+        (Some(text), _) => match parse_start(text) {
+            Ok(q) => Some(lower::StartState::Positions(q)),
+            Err(m) => return super::usage_error(m),
+        },
+        (None, Some(path)) => {
+            let text = match read(path, format) {
+                Ok(t) => t,
+                Err(outcome) => return outcome,
+            };
+            match lower::StartState::from_joint_state(&text, &path.display().to_string()) {
+                Ok(s) => Some(s),
+                Err(d) => return report(&[d]),
+            }
+        }
+        (None, None) => None,
     };
     let options = Options {
         format: match args.to.unwrap_or(OutputFormat::Json) {
@@ -180,59 +283,162 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
             OutputFormat::Csv => Format::Csv,
         },
         emit: args.emit.into(),
-        joints: match args.joints {
-            JointGroup::All => Joints::All,
-            JointGroup::Arm => Joints::Arm,
-            JointGroup::Hand => Joints::Hand,
+        joints: match (args.joints, args.group) {
+            (Some(JointGroup::All), _) => Joints::All,
+            (Some(JointGroup::Arm), _) | (_, Some(ControllerGroup::Arm)) => Joints::Arm,
+            (Some(JointGroup::Hand), _) | (_, Some(ControllerGroup::Hand)) => Joints::Hand,
+            (None, None) => match args.to {
+                Some(OutputFormat::Ros | OutputFormat::RosYaml) => Joints::Groups,
+                _ => Joints::All,
+            },
         },
         scene,
+        start,
+        end: match args.end {
+            EndArg::Home => lower::EndState::Home,
+            EndArg::Stay => lower::EndState::Stay,
+        },
     };
     let request = Request {
         source: &source,
         target: &args.target,
         base,
         options,
+        load: &super::packages::options(),
     };
     let output = match lower::compile(&DiskWorld, &request) {
         Ok(o) => o,
+        // `--start` values of the wrong count or outside the limits are a bad flag value, as
+        // `fk`'s joint values are (docs/cli.md, exit codes); a start in collision is the input's.
+        Err(d) if args.start.is_some() && is_bad_start_value(&d) => {
+            let d = &d[0];
+            let help = d
+                .help
+                .as_deref()
+                .map_or(String::new(), |h| format!("\n  help: {h}"));
+            return super::usage_error(format!("--start: {}{help}", d.message));
+        }
         Err(d) => return report(&d),
     };
-    match &args.output {
+    if output.plan.segments.is_empty() {
+        return report(&[no_tasks(Severity::Error)]);
+    }
+    // Warnings go to stderr whatever the format, so the output on stdout stays one document.
+    if !output.notes.is_empty() {
+        match format {
+            DiagFormat::Human => err!("{}", render::human(&args.file, &source, &output.notes)),
+            DiagFormat::Json => errln!("{}", render::document(&args.file, &source, &output.notes)),
+        }
+    }
+    if args.verify {
+        let verdict = verify_output(args, &source, &request.options, &output.text, format);
+        if verdict != super::Outcome::Ok {
+            return verdict;
+        }
+    }
+    let preview = match &args.preview {
+        None => None,
+        Some(path) => {
+            // The target loaded again (cheap: the compile's own copy is gone), with `--base`.
+            let target = match super::preview::load_target(&args.target, args.base.as_deref()) {
+                Ok(Ok(t)) => t,
+                Ok(Err(d)) => return report(&[d]),
+                Err(usage) => return super::usage_error(usage),
+            };
+            let page =
+                super::preview::page(&args.file, &source, &target, &output, &request.options);
+            match page {
+                Ok(page) => Some((path, page)),
+                Err(d) => return report(&d),
+            }
+        }
+    };
+    let mut inputs = vec![args.file.as_path()];
+    inputs.extend(args.scene.as_deref());
+    let written = match &args.output {
         None => {
-            use std::io::Write as _;
-            // A closed pipe (`| head`) is the reader's choice, not an error of ours.
-            let _ = std::io::stdout().lock().write_all(output.text.as_bytes());
+            out!("{}", output.text);
             Outcome::Ok
         }
-        Some(path) => match write_atomically(path, &output.text) {
+        Some(path) => match out::write_file(path, &inputs, &output.text) {
             Ok(()) => Outcome::Ok,
             Err(message) => {
-                eprintln!("error: {message}");
+                errln!("error: {message}");
                 Outcome::Diagnostics
             }
         },
+    };
+    match preview {
+        Some((path, page)) if written == Outcome::Ok => super::preview::write(path, &inputs, &page),
+        _ => written,
     }
 }
 
-/// Write `text` to `path` through a temporary file in the same directory and a rename, so the
-/// file is either the old one or the complete new one; the temporary is removed on failure.
-#[allow(clippy::disallowed_methods)]
-pub fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| format!("-o {}: not a file name", path.display()))?;
-    let temp = dir.join(format!(
-        ".{}.lfoc-{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = std::fs::write(&temp, text).and_then(|()| std::fs::rename(&temp, path));
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&temp);
-        format!("-o {}: cannot write: {e}", path.display())
-    })
+/// `lfoc compile --verify`: the output re-checked against the program, as `lfoc verify`
+/// would (the JSON and ROS JSON forms; the YAML and CSV forms are verified in JSON, emitted
+/// again from the same lowering, since they carry the same points).
+fn verify_output(
+    args: &Args,
+    source: &str,
+    options: &Options,
+    text: &str,
+    format: DiagFormat,
+) -> Outcome {
+    let target = match super::preview::load_target(&args.target, args.base.as_deref()) {
+        Ok(Ok(t)) => t,
+        Ok(Err(_)) | Err(_) => return Outcome::Diagnostics, // the compile loaded it already
+    };
+    let program = match super::verify::checked_program(source, options.scene.as_ref()) {
+        Ok(p) => p,
+        Err(_) => return Outcome::Diagnostics, // the compile checked it already
+    };
+    let json;
+    let text = match options.format {
+        Format::Json | Format::Ros => text,
+        _ => {
+            let request = Request {
+                source,
+                target: &args.target,
+                base: args.base.as_deref().and_then(|b| parse_base(b).ok()),
+                options: Options {
+                    format: Format::Json,
+                    ..options.clone()
+                },
+                load: &super::packages::options(),
+            };
+            json = match lower::compile(&DiskWorld, &request) {
+                Ok(o) => o.text,
+                Err(_) => return Outcome::Diagnostics,
+            };
+            &json
+        }
+    };
+    let name = Path::new("<compiled output>");
+    super::verify::report(name, text, &target, Some(&program), format)
+}
+
+/// A file named on the command line: its text, or the outcome once the problem is printed (a
+/// file that cannot be opened is a usage error; one that is not UTF-8 or too large, a diagnostic).
+pub(super) fn read(path: &std::path::Path, format: DiagFormat) -> Result<String, Outcome> {
+    match input::read_source(path) {
+        Ok(Source::Text(text)) => Ok(text),
+        Ok(Source::Unreadable { lossy, diagnostic }) => {
+            Err(report(path, &lossy, &[diagnostic], format))
+        }
+        Err(e) => Err(super::usage_error(e)),
+    }
+}
+
+/// Print the diagnostics of one file: human on stderr, the JSON document on stdout.
+fn report(
+    path: &std::path::Path,
+    source: &str,
+    diagnostics: &[Diagnostic],
+    format: DiagFormat,
+) -> Outcome {
+    match format {
+        DiagFormat::Human => err!("{}", render::human(path, source, diagnostics)),
+        DiagFormat::Json => outln!("{}", render::document(path, source, diagnostics)),
+    }
+    super::outcome_for(diagnostics)
 }

@@ -12,9 +12,17 @@ mod explain;
 mod fmt;
 mod ik;
 mod import;
+pub(crate) mod input;
 mod observe;
+pub(crate) mod out;
+mod packages;
+pub mod preview;
 pub mod render;
+
+use out::errln;
 mod robot;
+mod robot_check;
+pub mod verify;
 
 const EXAMPLES: &str = "\
 Examples:
@@ -22,6 +30,8 @@ Examples:
   lfoc check --explain examples/shelf.lfo
   lfoc fmt --check examples/*.lfo
   lfoc compile --target fetch examples/place_on_plate.lfo
+  lfoc preview --target fetch examples/place_on_plate.lfo -o place_on_plate.html
+  lfoc verify --target fetch place_on_plate.json --program examples/place_on_plate.lfo
   lfoc observe demos/place_on_plate -o place_on_plate.lfo
   lfoc targets
   lfoc fk --target nextage 0 -0.7 -1.4 -0.5 0 0";
@@ -33,6 +43,11 @@ pub struct Cli {
     /// (json, ros, ros-yaml, csv) and `--message-format` chooses how diagnostics are printed.
     #[arg(long, global = true, value_enum, value_name = "FORMAT")]
     pub format: Option<FormatArg>,
+    /// Refuse input files larger than this many bytes (suffixes k, M, G; default 8M).
+    #[arg(long, global = true, value_name = "BYTES", value_parser = input::parse_size)]
+    pub max_input_size: Option<u64>,
+    #[command(flatten)]
+    pub packages: packages::PackageArgs,
     #[command(subcommand)]
     pub command: Command,
 }
@@ -79,8 +94,14 @@ pub enum Command {
     Fmt(fmt::Args),
     /// Lower a task program to a timed joint trajectory for one robot.
     Compile(compile::Args),
+    /// Compile, then write the result as one self-contained HTML page to look at.
+    Preview(preview::Args),
+    /// Re-check a trajectory file against the robot and the program, independently of the compiler.
+    Verify(verify::Args),
     /// List the robot targets lfoc knows.
     Targets(robot::TargetsArgs),
+    /// Check a user's robot target: chain, limits, hand mount, meshes, self-collision survey.
+    Robot(robot_check::RobotArgs),
     /// Forward kinematics of a target at a joint configuration.
     Fk(robot::FkArgs),
     /// Inverse kinematics of a target for a tool pose (or a CSV of poses).
@@ -121,28 +142,62 @@ pub fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    if let Some(limit) = cli.max_input_size {
+        input::set_limit(limit);
+    }
+    if let Err(message) = packages::configure(&cli.packages) {
+        return usage_error(message).into();
+    }
+    out::finish(run(&cli)).into()
+}
+
+/// The subcommand, before standard output is flushed.
+fn run(cli: &Cli) -> Outcome {
     if let Command::Compile(args) = &cli.command {
-        return compile::run_with(args, cli.format).into();
+        return compile::run_with(args, cli.format);
     }
     let format = match FormatArg::diagnostics(cli.format) {
         Ok(f) => f,
-        Err(outcome) => return outcome.into(),
+        Err(outcome) => return outcome,
     };
-    let outcome = match &cli.command {
+    match &cli.command {
         Command::Check(args) => check::run(args, format),
         Command::Fmt(args) => fmt::run(args, format),
         Command::Compile(args) => compile::run(args, format),
+        Command::Preview(args) => preview::run(args, format),
+        Command::Verify(args) => verify::run(args, format),
         Command::Targets(args) => robot::targets(args, format),
         Command::Fk(args) => robot::fk(args, format),
+        Command::Robot(args) => robot_check::run(args),
         Command::Ik(args) => ik::run(args, format),
         Command::Observe(args) => observe::run(args, format),
         Command::Import(args) => import::run(args, format),
-    };
-    outcome.into()
+    }
+}
+
+/// The exit of a command that printed `diagnostics` with at least one error: 1, the input is
+/// wrong, unless an error is about the command line itself, like any bad flag value: a
+/// `--target` that names no robot, `fk` joint values of the wrong count or outside the limits.
+/// Then 2. docs/cli.md, "Exit codes".
+pub(crate) fn outcome_for(diagnostics: &[crate::diag::Diagnostic]) -> Outcome {
+    const ABOUT_THE_COMMAND_LINE: [&str; 4] = [
+        "lfoc::target::unknown",
+        "lfoc::fk::arity",
+        "lfoc::fk::not-finite",
+        "lfoc::fk::out-of-range",
+    ];
+    if diagnostics
+        .iter()
+        .any(|d| ABOUT_THE_COMMAND_LINE.contains(&d.code))
+    {
+        Outcome::Usage
+    } else {
+        Outcome::Diagnostics
+    }
 }
 
 /// Print a usage problem (a bad flag value, a missing file named on the command line).
 pub(crate) fn usage_error(message: impl std::fmt::Display) -> Outcome {
-    eprintln!("error: {message}");
+    errln!("error: {message}");
     Outcome::Usage
 }

@@ -11,30 +11,34 @@
 //! The bundled robots are embedded with `include_str!`, so the binary works anywhere; a user's
 //! robot is a directory with a `manifest.toml`, read through `World`.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use crate::chain::Chain;
-use crate::hand::{self, Hand, HandError};
+use crate::hand::{Hand, HandError};
 use crate::laban::{self, ArmModel, LabanError, LabanRanges, LabanRule};
-use crate::manifest::{Manifest, PoseSpec};
+use crate::manifest::{ArmSide, Manifest, PoseSpec};
+use crate::meshes::{self, LoadOptions, MeshError, MeshReport};
 use crate::urdf::{self, Body, SearchPath, UrdfError};
-use crate::Shape;
 use lfoc_core::diag::Diagnostic;
 use lfoc_core::geometry::Pose;
+
+mod assemble;
+use crate::Shape;
+use assemble::{home, limits, load_hand, pose, roles};
 use lfoc_core::world::{FileError, MemoryWorld, World};
 
 /// The robots shipped with lfoc: (name, manifest text, URDF text).
 pub const BUNDLED: &[(&str, &str, &str)] = &[
     (
         "fetch",
-        include_str!("../../../robots/fetch/manifest.toml"),
-        include_str!("../../../robots/fetch/fetch.urdf"),
+        include_str!("../../../../robots/fetch/manifest.toml"),
+        include_str!("../../../../robots/fetch/fetch.urdf"),
     ),
     (
         "nextage",
-        include_str!("../../../robots/nextage/manifest.toml"),
-        include_str!("../../../robots/nextage/nextage.urdf"),
+        include_str!("../../../../robots/nextage/manifest.toml"),
+        include_str!("../../../../robots/nextage/nextage.urdf"),
     ),
 ];
 
@@ -65,6 +69,8 @@ pub struct Target {
     /// Where the manifest came from (`robots/<name>/manifest.toml` for bundled robots).
     pub manifest_path: PathBuf,
     pub chain: Chain,
+    /// Which arm the chain is (`[chain] arm`): which hands of a program it performs.
+    pub arm_side: ArmSide,
     /// Planner limits per chain joint (rad/s, m/s; rad/s², m/s²).
     pub velocity: Vec<f64>,
     pub acceleration: Vec<f64>,
@@ -81,6 +87,8 @@ pub struct Target {
     /// The manifest's `[home]` configuration in chain joint order, if it has one: where the
     /// robot stands before a program starts.
     pub home: Option<Vec<f64>>,
+    /// What became of each collision mesh of the URDF (empty for primitives only).
+    pub meshes: Vec<MeshReport>,
 }
 
 /// Why a target could not be loaded.
@@ -96,6 +104,8 @@ pub enum TargetError {
     Urdf(#[from] UrdfError),
     #[error(transparent)]
     Hand(#[from] HandError),
+    #[error(transparent)]
+    Mesh(#[from] Box<MeshError>),
     #[error("{file}: {error}")]
     Laban { file: PathBuf, error: LabanError },
 }
@@ -114,6 +124,10 @@ impl TargetError {
                 Some("docs/targets.md documents every manifest field"),
             ),
             TargetError::Urdf(_) => ("lfoc::target::urdf", None),
+            TargetError::Mesh(_) => (
+                "lfoc::target::mesh",
+                Some("docs/targets.md, \"Collision meshes\", says how meshes are found and read"),
+            ),
             TargetError::Hand(_) => (
                 "lfoc::target::hand",
                 Some("docs/targets.md documents the hand file format"),
@@ -139,18 +153,27 @@ impl Target {
 
     /// A bundled robot by name, or a user's robot from a directory holding `manifest.toml`.
     pub fn load(world: &dyn World, name_or_dir: &str) -> Result<Target, TargetError> {
+        Target::load_with(world, name_or_dir, &LoadOptions::default())
+    }
+
+    /// [`Target::load`] with package paths and a hull cache for a user's collision meshes.
+    pub fn load_with(
+        world: &dyn World,
+        name_or_dir: &str,
+        options: &LoadOptions,
+    ) -> Result<Target, TargetError> {
         if let Some(target) = Target::bundled(name_or_dir) {
             return target;
         }
         let dir = Path::new(name_or_dir);
         match world.read(&dir.join("manifest.toml")) {
-            Ok(_) => Target::from_dir(world, dir),
-            Err(FileError::NotFound { .. }) if !name_or_dir.contains(['/', '\\', '.']) => {
-                Err(TargetError::Unknown {
-                    name: name_or_dir.to_owned(),
-                    known: Target::bundled_names().join(", "),
-                })
-            }
+            Ok(_) => Target::from_dir_with(world, dir, options),
+            // Neither a bundled name nor a directory with a manifest: the name is wrong (a usage
+            // error, whether it looks like a name or a path).
+            Err(FileError::NotFound { .. }) => Err(TargetError::Unknown {
+                name: name_or_dir.to_owned(),
+                known: Target::bundled_names().join(", "),
+            }),
             Err(e) => Err(e.into()),
         }
     }
@@ -160,13 +183,27 @@ impl Target {
         let (n, manifest, urdf_text) = BUNDLED.iter().find(|(n, _, _)| *n == name)?;
         let dir = PathBuf::from(format!("robots/{n}"));
         let none = MemoryWorld::default();
-        Some(Target::build(&none, &dir, manifest, Some(urdf_text)))
+        Some(Target::build(
+            &none,
+            &dir,
+            manifest,
+            Some(urdf_text),
+            &LoadOptions::default(),
+        ))
     }
 
     /// A user's robot: `dir/manifest.toml` and the URDF it names, read through `world`.
     pub fn from_dir(world: &dyn World, dir: &Path) -> Result<Target, TargetError> {
+        Target::from_dir_with(world, dir, &LoadOptions::default())
+    }
+
+    pub fn from_dir_with(
+        world: &dyn World,
+        dir: &Path,
+        options: &LoadOptions,
+    ) -> Result<Target, TargetError> {
         let text = world.read(&dir.join("manifest.toml"))?;
-        Target::build(world, dir, &text, None)
+        Target::build(world, dir, &text, None, options)
     }
 
     fn build(
@@ -174,6 +211,7 @@ impl Target {
         dir: &Path,
         manifest_text: &str,
         urdf_text: Option<&str>,
+        options: &LoadOptions,
     ) -> Result<Target, TargetError> {
         let file = dir.join("manifest.toml");
         let bad = |reason: String| TargetError::Manifest {
@@ -182,13 +220,28 @@ impl Target {
         };
         let m = Manifest::parse(manifest_text).map_err(&bad)?;
         let search = SearchPath {
-            roots: m.search_path.iter().map(|p| dir.join(p)).collect(),
+            roots: m
+                .search_path
+                .iter()
+                .map(|p| dir.join(p))
+                .chain(options.roots.iter().cloned())
+                .collect(),
+            packages: options.packages.clone(),
         };
         let urdf_path = dir.join(&m.urdf);
-        let robot = match urdf_text {
+        let mut robot = match urdf_text {
             Some(text) => urdf::parse(text, &urdf_path, world, &search)?,
             None => urdf::load(world, &urdf_path, &search)?,
         };
+        for name in &m.hand_links {
+            let Some(link) = robot.links.iter_mut().find(|l| &l.name == name) else {
+                return Err(bad(format!(
+                    "hand_links names \"{name}\", not a link of the URDF"
+                )));
+            };
+            link.collisions.clear(); // The hand file's shapes stand for it.
+        }
+        let meshes = meshes::convert(world, &mut robot, &search, options)?;
         let chain = robot.chain(&m.chain.base, &m.chain.tip)?;
         if chain.dof() == 0 {
             return Err(bad(format!(
@@ -281,6 +334,7 @@ impl Target {
             description: m.description,
             manifest_path: file,
             chain,
+            arm_side: m.chain.arm,
             velocity,
             acceleration,
             world_from_base,
@@ -292,6 +346,7 @@ impl Target {
             bodies,
             ignored_pairs,
             home,
+            meshes,
         })
     }
 
@@ -375,7 +430,8 @@ impl Target {
         self.ignored_pairs.contains(&key)
     }
 
-    /// Derive the Labanotation joint ranges (see `laban`). Tens of milliseconds: call once per
+    /// Derive the Labanotation joint ranges (see `laban`; `lfoc compile` no longer uses them, it
+    /// steers toward the symbols with `laban::PostureGoal`). Tens of milliseconds: call once per
     /// target and keep the result.
     pub fn laban_ranges(&self) -> LabanRanges {
         laban::derive_ranges(&self.chain, &self.arm)
@@ -389,139 +445,4 @@ impl Target {
         frames.extend(links);
         frames
     }
-}
-
-fn pose(spec: &PoseSpec, what: &str) -> Result<Pose, String> {
-    hand::pose_of(&spec.xyz, &spec.rpy, what)
-}
-
-/// The `[home]` table in chain order: `None` when it is empty; an error naming the joint when it
-/// names a joint outside the chain, misses a chain joint, or puts one outside its limits.
-fn home(m: &Manifest, chain: &Chain) -> Result<Option<Vec<f64>>, String> {
-    if m.home.is_empty() {
-        return Ok(None);
-    }
-    for joint in m.home.keys() {
-        if !chain.joints.iter().any(|j| &j.name == joint) {
-            return Err(format!(
-                "[home] {joint} is not a joint of the chain {} → {}",
-                chain.base_link, chain.tip_link
-            ));
-        }
-    }
-    let mut q = Vec::with_capacity(chain.dof());
-    for j in &chain.joints {
-        let v = *m.home.get(&j.name).ok_or_else(|| {
-            format!(
-                "[home] has no value for {}: give every chain joint, or no [home]",
-                j.name
-            )
-        })?;
-        if !v.is_finite() || (j.is_limited() && !(v >= j.lower && v <= j.upper)) {
-            return Err(format!(
-                "[home] {} = {v} is outside its limits [{}, {}]",
-                j.name, j.lower, j.upper
-            ));
-        }
-        q.push(v);
-    }
-    Ok(Some(q))
-}
-
-fn load_hand(world: &dyn World, dir: &Path, name: &str) -> Result<Hand, TargetError> {
-    if name.ends_with(".toml") {
-        let path = dir.join(name);
-        let text = world.read(&path)?;
-        return Ok(Hand::parse(&text, &path)?);
-    }
-    match Hand::bundled(name) {
-        Some(hand) => Ok(hand?),
-        None => Err(TargetError::Manifest {
-            file: dir.join("manifest.toml"),
-            reason: format!(
-                "hand = \"{name}\" is not a bundled hand ({}) nor a .toml path",
-                hand::BUNDLED
-                    .iter()
-                    .map(|(n, _)| *n)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        }),
-    }
-}
-
-fn limits(m: &Manifest, chain: &Chain) -> Result<(Vec<f64>, Vec<f64>), String> {
-    if let Some(extra) = m
-        .limits
-        .keys()
-        .find(|k| !chain.joints.iter().any(|j| &j.name == *k))
-    {
-        return Err(format!(
-            "[limits.{extra}]: {extra} is not a joint of the chain ({})",
-            chain.joint_names().join(", ")
-        ));
-    }
-    let mut velocity = Vec::with_capacity(chain.dof());
-    let mut acceleration = Vec::with_capacity(chain.dof());
-    for joint in &chain.joints {
-        let l = m.limits.get(&joint.name).ok_or_else(|| {
-            format!(
-                "[limits.{}] is missing: every chain joint needs velocity and acceleration limits",
-                joint.name
-            )
-        })?;
-        for (what, v) in [("velocity", l.velocity), ("acceleration", l.acceleration)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(format!(
-                    "[limits.{}] {what} = {v} must be a positive number",
-                    joint.name
-                ));
-            }
-        }
-        if l.velocity > joint.velocity {
-            return Err(format!(
-                "[limits.{}] velocity = {} exceeds the URDF's limit {}; the manifest may only tighten it",
-                joint.name, l.velocity, joint.velocity
-            ));
-        }
-        velocity.push(l.velocity);
-        acceleration.push(l.acceleration);
-    }
-    Ok((velocity, acceleration))
-}
-
-fn roles(m: &Manifest, chain: &Chain) -> Result<BodyRoles, String> {
-    let index = |role: &str, names: &[String]| -> Result<Vec<usize>, String> {
-        names
-            .iter()
-            .map(|n| {
-                chain
-                    .joints
-                    .iter()
-                    .position(|j| &j.name == n)
-                    .ok_or_else(|| format!("[roles] {role}: {n} is not a joint of the chain"))
-            })
-            .collect()
-    };
-    let roles = BodyRoles {
-        positional: index("positional", &m.roles.positional)?,
-        configurational: index("configurational", &m.roles.configurational)?,
-        orientational: index("orientational", &m.roles.orientational)?,
-    };
-    let mut assigned: BTreeMap<usize, ()> = BTreeMap::new();
-    for &j in roles
-        .positional
-        .iter()
-        .chain(&roles.configurational)
-        .chain(&roles.orientational)
-    {
-        assigned.insert(j, ());
-    }
-    if let Some(j) = (0..chain.dof()).find(|j| !assigned.contains_key(j)) {
-        return Err(format!(
-            "[roles]: {} has no role; every chain joint needs at least one",
-            chain.joints[j].name
-        ));
-    }
-    Ok(roles)
 }
