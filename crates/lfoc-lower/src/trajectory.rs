@@ -3,11 +3,12 @@
 //! so that sampling at any instant is exact and cheap and the emitter can choose its own density.
 
 /// Highest polynomial degree a piece may carry. Time parameterisation composes a cubic path
-/// `q(s)` with a quadratic time law `s(t)`, which gives degree 6.
-pub const MAX_DEGREE: usize = 6;
+/// `q(s)` with a quadratic time law `s(t)`, which gives degree 6, and then averages the motion
+/// over a moving window (`timing/smooth.rs`), which integrates it once: degree 7.
+pub const MAX_DEGREE: usize = 7;
 
 /// Coefficients of one joint's polynomial on one piece in the power basis of local time
-/// `τ = t - piece.start`: `q(τ) = c[0] + c[1] τ + … + c[6] τ⁶` (rad or m).
+/// `τ = t - piece.start`: `q(τ) = c[0] + c[1] τ + … + c[7] τ⁷` (rad or m).
 pub type Poly = [f64; MAX_DEGREE + 1];
 
 /// One time interval `[start, start + duration]` of the trajectory.
@@ -40,11 +41,15 @@ pub struct Knot {
 /// - pieces are contiguous and ordered: the first starts at 0, each starts where the previous
 ///   ends, and every duration is strictly positive, so piece times are strictly increasing;
 /// - the trajectory starts and ends at rest (zero velocity for every joint);
-/// - it is C¹: positions and velocities are continuous across pieces (accelerations may jump);
+/// - it is C²: positions, velocities and accelerations are continuous across pieces (a
+///   controller's quintic through sampled points can follow it without overshooting a limit),
+///   and at rest with zero acceleration at every stop;
 /// - every joint's velocity and acceleration limits hold everywhere, not only at piece ends;
-/// - `waypoint_times[k]` is the instant the trajectory passes exactly through input waypoint
-///   `k`; these times are non-decreasing (repeated identical waypoints share one instant), the
-///   first is 0 and the last is `duration()`.
+/// - `waypoint_times[k]` is the instant the trajectory passes through input waypoint `k`:
+///   exactly at a stop (and the ends), within `a w² / 24` per joint between stops (the moving
+///   average of `timing/smooth.rs`, window `w`, acceleration limit `a`); these times are
+///   non-decreasing (repeated identical waypoints share one instant), the first is 0 and the
+///   last is `duration()`.
 ///
 /// A trajectory with no pieces is a single configuration held for zero time.
 #[derive(Clone, Debug, PartialEq)]
@@ -201,7 +206,7 @@ mod tests {
     #[test]
     fn horner_derivatives_match_the_closed_form() {
         // q = 1 + 2τ + 3τ² + 4τ³
-        let poly = [1.0, 2.0, 3.0, 4.0, 0.0, 0.0, 0.0];
+        let poly = [1.0, 2.0, 3.0, 4.0, 0.0, 0.0, 0.0, 0.0];
         let (p, v, a) = eval(&poly, 0.5);
         assert!((p - (1.0 + 1.0 + 0.75 + 0.5)).abs() < 1e-12);
         assert!((v - (2.0 + 3.0 + 3.0)).abs() < 1e-12);
@@ -213,7 +218,7 @@ mod tests {
         let piece = |start: f64| Piece {
             start,
             duration: 1.0,
-            joints: vec![[start, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]],
+            joints: vec![[start, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]],
         };
         let traj = Trajectory::new(
             vec!["j".into()],

@@ -53,8 +53,8 @@ pub const ORIENTATION_BOUND: f64 = 2.0 * std::f64::consts::PI / 180.0;
 /// How far (m) a held object may sink into the scene: a resting contact (the compiler's 2 mm
 /// allowance) plus the contact tolerance.
 pub const REST_DEPTH: f64 = 3e-3;
-/// Limits hold up to this slack: the file's 1e-9 rounding and the quintic's difference from the
-/// compiler's degree-6 pieces (measured far below it on the examples; BENCHMARKS.md).
+/// Limits hold up to this slack: the file's 1e-9 rounding (the compiler keeps 3 % of every
+/// limit for the quintic's difference from its own pieces; docs/verify.md).
 pub const LIMIT_SLACK: f64 = 1e-6;
 /// The rest tolerance of the first and last velocities (the file's resolution).
 pub const REST_SLACK: f64 = 1e-9;

@@ -8,7 +8,7 @@
 // The checker compares several per-joint arrays at joint index `j`; an index reads clearest.
 #![allow(clippy::needless_range_loop)]
 
-use lfoc::timing::{parameterise, JointLimits, TimingError, Waypoint};
+use lfoc::timing::{parameterise, JointLimits, TimingError, Waypoint, HEADROOM, SMOOTHING};
 use lfoc::trajectory::Trajectory;
 
 const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared");
@@ -42,22 +42,28 @@ fn check(traj: &Trajectory, path: &[Waypoint], limits: &[JointLimits]) {
         "final velocity {final_velocity:?}"
     );
 
-    // Passes exactly through every waypoint; at rest at the ends and at stops, moving elsewhere.
+    // Passes exactly through every stop (and the ends), at rest; through every other waypoint
+    // within the moving average's bound `a w² / 24`, moving.
     for (k, (wp, &t)) in path.iter().zip(times).enumerate() {
         let (q, qd, _) = traj.sample(t);
+        let repeated =
+            (k > 0 && path[k - 1].q == wp.q) || (k + 1 < path.len() && path[k + 1].q == wp.q);
+        let must_stop =
+            k == 0 || k + 1 == path.len() || wp.stop || repeated && stop_in_run(path, k);
         for j in 0..dof {
+            let bound = if must_stop {
+                1e-9
+            } else {
+                limits[j].acceleration * SMOOTHING * SMOOTHING / 24.0 + 1e-9
+            };
             assert!(
-                (q[j] - wp.q[j]).abs() < 1e-9,
-                "waypoint {k} joint {j}: {} vs {}",
+                (q[j] - wp.q[j]).abs() < bound,
+                "waypoint {k} joint {j}: {} vs {} (bound {bound})",
                 q[j],
                 wp.q[j]
             );
         }
         let speed = qd.iter().map(|v| v.abs()).fold(0.0, f64::max);
-        let repeated =
-            (k > 0 && path[k - 1].q == wp.q) || (k + 1 < path.len() && path[k + 1].q == wp.q);
-        let must_stop =
-            k == 0 || k + 1 == path.len() || wp.stop || repeated && stop_in_run(path, k);
         if must_stop {
             assert!(
                 speed < 1e-9,
@@ -120,7 +126,8 @@ fn check(traj: &Trajectory, path: &[Waypoint], limits: &[JointLimits]) {
     }
 }
 
-/// Pieces tile `[0, duration]` and velocity is continuous across every boundary (C¹).
+/// Pieces tile `[0, duration]` and velocity and acceleration are continuous across every
+/// boundary (C²).
 fn check_pieces(traj: &Trajectory) {
     let pieces = traj.pieces();
     let mut end = 0.0;
@@ -138,8 +145,8 @@ fn check_pieces(traj: &Trajectory) {
         end = piece.start + piece.duration;
     }
     for piece in pieces.iter().skip(1) {
-        let (q0, v0, _) = traj.sample(piece.start - 1e-9);
-        let (q1, v1, _) = traj.sample(piece.start);
+        let (q0, v0, a0) = traj.sample(piece.start - 1e-9);
+        let (q1, v1, a1) = traj.sample(piece.start);
         for j in 0..traj.dof() {
             assert!(
                 (q0[j] - q1[j]).abs() < 1e-7,
@@ -150,6 +157,13 @@ fn check_pieces(traj: &Trajectory) {
                 (v0[j] - v1[j]).abs() < 1e-5,
                 "velocity jump at t={}",
                 piece.start
+            );
+            assert!(
+                (a0[j] - a1[j]).abs() < 1e-4,
+                "acceleration jump at t={}: {} to {}",
+                piece.start,
+                a0[j],
+                a1[j]
             );
         }
     }
@@ -313,14 +327,17 @@ fn random_paths_hold_every_limit() {
 
 #[test]
 fn straight_rest_to_rest_motion_matches_the_trapezoidal_profile() {
-    // d = 1, v = 1, a = 2: accelerate 0.5 s, cruise 0.5 s, decelerate 0.5 s.
+    // d = 1 at 97 % of v = 1, a = 2: accelerate 0.5 s, cruise 0.531 s, decelerate 0.5 s, and
+    // the moving average's 40 ms.
     let limits = limits(&[1.0], &[2.0]);
     let path = [via(&[0.0]), via(&[1.0])];
     let traj = parameterise(&path, &limits).unwrap();
     check(&traj, &path, &limits);
+    let (v, a) = (HEADROOM, 2.0 * HEADROOM);
+    let optimal = 2.0 * v / a + (1.0 - v * v / a) / v + SMOOTHING;
     assert!(
-        traj.duration() >= 1.5 - 1e-9 && traj.duration() < 1.5 * 1.02,
-        "{}",
+        traj.duration() >= optimal - 1e-9 && traj.duration() < optimal * 1.02,
+        "{} against {optimal}",
         traj.duration()
     );
 }

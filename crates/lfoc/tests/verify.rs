@@ -54,27 +54,11 @@ fn codes(violations: &[Violation]) -> Vec<&'static str> {
 }
 
 /// What verify finds in the compiled examples today, per (robot, example): the same in the
-/// lfoc and the ROS JSON forms, and nothing else may appear. Both are real findings, not the
-/// verifier's: the emitter samples the trajectory every 20 ms plus every waypoint, but the time
-/// law switches its acceleration between the samples (TOPP-RA is bang-bang: +1.49 to −1.49 rad/s²
-/// within one 2.7 ms interval on Nextage's RARM_JOINT4 in place_on_plate), and the quintic a
-/// controller fits through the points' positions, velocities and accelerations overshoots there
-/// (that joint to 2.60 rad/s² against its 1.5 limit, 73 % over; the finger joints' velocity by up
-/// to 0.26 %). The fix belongs to the emitter (a point at each acceleration switch) or the time
-/// law (continuous accelerations); until then the test fails when a listed finding disappears
-/// (shorten the list) or a new one appears.
-const KNOWN: &[(&str, &str, &[&str])] = &[
-    ("fetch", "door", &[ACC, VEL]),
-    ("fetch", "place_on_plate", &[ACC]),
-    ("fetch", "shelf", &[ACC, VEL]),
-    ("fetch", "wipe", &[ACC, VEL]),
-    ("nextage", "door", &[ACC, VEL]),
-    ("nextage", "place_on_plate", &[ACC, VEL]),
-    ("nextage", "shelf", &[ACC, VEL]),
-    ("nextage", "wipe", &[ACC, VEL]),
-];
-const ACC: &str = "lfoc::verify::acceleration-limit";
-const VEL: &str = "lfoc::verify::velocity-limit";
+/// lfoc and the ROS JSON forms, and nothing else may appear; the test fails when a listed
+/// finding disappears (shorten the list) or a new one appears. Empty since the time law is C²
+/// (`timing/smooth.rs`): the controller's quintics through the points overshot the bang-bang
+/// law's acceleration switches by up to 73 % (Nextage place_on_plate, RARM_JOINT4).
+const KNOWN: &[(&str, &str, &[&str])] = &[];
 
 fn sorted_codes(violations: &[Violation]) -> Vec<&'static str> {
     let mut codes: Vec<&str> = violations.iter().map(|v| v.code).collect();
@@ -296,8 +280,8 @@ fn a_block_on_the_carry_path_is_a_collision() {
 }
 
 /// The command line: exit 0 on a file that holds (the first point of a compiled file, held for
-/// a second), 1 with the code on a planted fault, and `lfoc compile --verify` rejects its own
-/// output with the known finding (KNOWN) and writes nothing.
+/// a second), 1 with the code on a planted fault, and `lfoc compile --verify` verifies its own
+/// output before writing it.
 #[test]
 fn the_command_line_verifies() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("verify-cli");
@@ -313,9 +297,9 @@ fn the_command_line_verifies() {
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains(ACC), "{stderr}");
-    assert!(!file.exists(), "compile --verify wrote a file that failed");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("verified"), "{stderr}");
+    assert!(file.exists(), "compile --verify wrote nothing");
     let (_, text) = compiled("place_on_plate", "fetch", Format::Json);
     let mut doc: Value = serde_json::from_str(&text).unwrap();
     let mut second = doc["points"][0].clone();

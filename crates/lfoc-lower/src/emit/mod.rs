@@ -16,10 +16,11 @@
 //! - `Csv`: `time,<j>…,<j>.vel…,<j>.acc…,segment`, one row per point.
 //!
 //! **Sampling.** Points are the trajectory's knots every `SAMPLE_DT` (20 ms) plus every joint
-//! path waypoint and the end (`Trajectory::knots`). Each piece of the trajectory is a degree-6
-//! polynomial over at most a few hundred milliseconds; a controller's quintic interpolation
-//! through position, velocity and acceleration at 20 ms spacing reproduces it to well under a
-//! microradian, so its interpolated motion stays within the limits the trajectory holds.
+//! path waypoint and the end (`Trajectory::knots`). The trajectory is C² with degree-7 pieces
+//! and keeps 3 % of every limit in reserve (`timing::HEADROOM`, `timing::SMOOTHING`): a
+//! controller's quintic through position, velocity and acceleration at this spacing follows it
+//! within that reserve, so its interpolated motion stays within the limits (`lfoc verify`
+//! checks exactly that).
 //!
 //! **Layout.** The JSON forms are compact (one line and a final newline): a trajectory has
 //! thousands of numbers, and pretty-printing one per line made the output three times larger

@@ -235,6 +235,10 @@ pub fn time_stage(
     })
 }
 
+/// Spacing (s) of the position-limit samples between two path points (`interval_deviations`):
+/// the 1 ms `lfoc verify` samples at.
+pub const LIMIT_DT: f64 = 1e-3;
+
 /// How often the pipeline refines the joint path where the timed motion leaves the Cartesian
 /// path by more than the bounds, before it reports the deviation as an error.
 pub const MAX_REFINEMENTS: usize = 4;
@@ -316,7 +320,8 @@ pub(super) fn refine_and_time(
 /// `k → k + 1` of neighbouring path points in a Cartesian or guarded segment: the tool pose at
 /// a quarter, half and three quarters of the time between them against the nearest of nine
 /// samples of the path between their parameters; and whether an arm joint left its position
-/// limits at one of those instants (the splines through points near a limit can overshoot it).
+/// limits at those instants or every `LIMIT_DT` between the points (the splines through points
+/// near a limit can overshoot it).
 pub fn interval_deviations(
     retargeter: &Retargeter,
     plan: &HandPlan,
@@ -344,6 +349,13 @@ pub fn interval_deviations(
         let (ta, tb) = (times[k], times[k + 1]);
         let mut worst = (0.0_f64, 0.0_f64);
         let mut beyond = false;
+        // The position limits every `LIMIT_DT`: past a limit between these instants a joint is
+        // at most `a (LIMIT_DT / 2)² / 2` (0.2 µrad at 1.5 rad/s²), below what anyone measures.
+        let steps = ((tb - ta) / LIMIT_DT).ceil().max(1.0) as usize;
+        beyond |= (1..steps).any(|i| {
+            let (q, _, _) = trajectory.sample(ta + (tb - ta) * i as f64 / steps as f64);
+            !chain.within_limits(&q[..dof], 0.0)
+        });
         for f in [0.25, 0.5, 0.75] {
             let (q, _, _) = trajectory.sample(ta + f * (tb - ta));
             beyond |= !chain.within_limits(&q[..dof], 0.0);

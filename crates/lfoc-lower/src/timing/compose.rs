@@ -5,7 +5,7 @@
 
 use super::path::Path;
 use super::topp::Profile;
-use crate::trajectory::{Piece, Trajectory};
+use crate::trajectory::{Piece, Poly, Trajectory};
 
 /// The trajectory for `names`; `index_of_input[k]` is the distinct waypoint that input waypoint
 /// `k` became, whose instant is the start of its first grid interval.
@@ -42,7 +42,7 @@ pub(crate) fn trajectory(
 
 /// Local time polynomial of joint position on interval `i` of the solved profile:
 /// `q(σ_i + P(τ))` with `P(τ) = √x_i τ + u τ²/2`, expanded around the interval start.
-fn interval_polys(path: &Path, profile: &Profile, i: usize, dof: usize) -> Vec<[f64; 7]> {
+fn interval_polys(path: &Path, profile: &Profile, i: usize, dof: usize) -> Vec<Poly> {
     let m = profile.per_segment;
     let segment = &path.segments[i / m];
     let sigma = (i % m) as f64 * segment.h / m as f64;
@@ -66,6 +66,7 @@ fn interval_polys(path: &Path, profile: &Profile, i: usize, dof: usize) -> Vec<[
                 e2 * p2 * p2 + 3.0 * e3 * p1 * p1 * p2,
                 3.0 * e3 * p1 * p2 * p2,
                 e3 * p2 * p2 * p2,
+                0.0,
             ]
         })
         .collect()

@@ -19,23 +19,45 @@
 //!    acceleration is a quadratic in `s` there) then tightens the intervals that exceed a limit
 //!    by more than 5% for one re-solve, and a final pass rescales time uniformly by whatever
 //!    excess remains, so the limits hold everywhere, not only at gridpoints.
+//!    The law is solved for [`HEADROOM`] (97 %) of every limit.
 //! 4. **Trajectory** (`compose.rs`). On each grid interval `s(t)` is quadratic, so `q(s(t))` is
-//!    a degree-6 polynomial in time; these form the pieces of `trajectory::Trajectory`.
+//!    a degree-6 polynomial in time.
+//! 5. **Continuous acceleration** (`smooth.rs`). The time-optimal law is bang-bang: its
+//!    acceleration jumps from one limit to the other, which a controller's quintic through the
+//!    emitted points cannot follow without overshooting the limit (by up to 75 %). Each
+//!    stop-to-stop section is replaced by its moving average over [`SMOOTHING`] (40 ms): its
+//!    velocities and accelerations are means of the original's, so the limits still hold
+//!    exactly, the acceleration is continuous, and the pieces have degree 7. Stops are reached
+//!    exactly, at rest with zero acceleration; between them the motion leaves the joint path by
+//!    at most `a w² / 24` (0.1 mrad). Each section lasts 40 ms longer.
 //!
-//! The result is time-optimal for the chosen path up to the grid resolution; other paths
-//! through the same waypoints could be faster, but the spline's time-like spacing keeps this one
-//! close to the shape a time-optimal trajectory has. Velocity is continuous everywhere (the
-//! trajectory is C¹), zero only at the ends and at stops; acceleration is piecewise smooth.
+//! The result is time-optimal for the chosen path and 97 % of the limits up to the grid
+//! resolution and the 40 ms per section; other paths through the same waypoints could be
+//! faster, but the spline's time-like spacing keeps this one close to the shape a time-optimal
+//! trajectory has. Velocity and acceleration are continuous everywhere (the trajectory is C²),
+//! velocity zero only at the ends and at stops.
 //!
 //! Accepted: two waypoints `[0]`, `[1]` with limits `v = 1, a = 2` give the trapezoidal
-//! rest-to-rest motion of 1.5 s (0.5 s accelerating, 0.5 s cruising, 0.5 s braking).
+//! rest-to-rest motion at 97 % of them (0.5 s accelerating, 0.531 s cruising, 0.5 s braking),
+//! averaged over 40 ms: 1.571 s.
 //! Rejected: a waypoint `[NaN]` gives `TimingError::NonFinite { waypoint: 0, joint: 0, .. }`.
 
 mod compose;
 mod path;
+mod smooth;
 mod topp;
 
 use crate::trajectory::Trajectory;
+
+/// Width (s) of the moving average that makes the time-optimal motion C² (`smooth.rs`): twice the
+/// emitter's 20 ms point spacing, so that a controller's quintic through the points stays within
+/// [`HEADROOM`] of the motion (its overshoot is about `0.42 × spacing / width` of a full
+/// acceleration reversal: 2 %). Every stop-to-stop section lasts this much longer.
+pub const SMOOTHING: f64 = 0.04;
+
+/// The time law uses this fraction of every velocity and acceleration limit, leaving the rest
+/// for the controller's interpolation between the emitted points (see [`SMOOTHING`]).
+pub const HEADROOM: f64 = 0.97;
 
 /// Grid intervals per segment between two distinct waypoints. More is closer to time-optimal
 /// and slower to compute; see BENCHMARKS.md "Time parameterisation".
@@ -116,14 +138,24 @@ pub fn parameterise_on_grid(
         return Ok(Trajectory::new(names, times, Vec::new(), points[0].clone()));
     }
     let geometry = path::build(&points, &stops, limits);
-    let profile = topp::solve(&geometry, &stops, limits, per_segment)?;
+    let within: Vec<JointLimits> = limits
+        .iter()
+        .map(|l| JointLimits {
+            name: l.name.clone(),
+            velocity: l.velocity * HEADROOM,
+            acceleration: l.acceleration * HEADROOM,
+        })
+        .collect();
+    let profile = topp::solve(&geometry, &stops, &within, per_segment)?;
     let rest = points[points.len() - 1].clone();
-    Ok(compose::trajectory(
-        names,
-        &geometry,
-        &profile,
+    let raw = compose::trajectory(names, &geometry, &profile, &index_of_input, rest);
+    Ok(smooth::trajectory(
+        &raw,
+        &points,
+        &stops,
         &index_of_input,
-        rest,
+        per_segment,
+        SMOOTHING,
     ))
 }
 
