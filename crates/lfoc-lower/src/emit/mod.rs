@@ -1,6 +1,6 @@
 //! Emitting is the only stage that knows output formats: it turns the lowered program (hand
 //! plan, joint path, timed trajectory) into text, through its own serialisable mirror types
-//! (`model.rs`; the internal IRs do not derive `Serialize`).
+//! (`model.rs`, `document.rs`, `ros.rs`; the internal IRs do not derive `Serialize`).
 //!
 //! Formats (the schemas are in docs/output.md):
 //! - `Json`: `lfoc.trajectory/1`, the full record: joints, densely sampled points, segments
@@ -31,7 +31,9 @@
 //! come in the declaration order of the mirror types, and nothing depends on the clock or on
 //! hash order: the same input gives byte-identical output.
 
+mod document;
 mod model;
+mod ros;
 mod text;
 
 use crate::collision::ClearanceReport;
@@ -91,7 +93,7 @@ pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
     let columns = columns_of(lowered.path, joints);
     match format {
         Format::Json => {
-            let doc = model::document(lowered, &knots);
+            let doc = document::document(lowered, &knots);
             let mut text = serde_json::to_string(&doc).unwrap_or_default();
             text.push('\n');
             text
@@ -100,7 +102,7 @@ pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
             let groups: serde_json::Map<String, serde_json::Value> = GROUPS
                 .iter()
                 .map(|&(name, group)| {
-                    let msg = model::ros(lowered, &knots, &columns_of(lowered.path, group));
+                    let msg = ros::ros(lowered, &knots, &columns_of(lowered.path, group));
                     let value = serde_json::to_value(&msg).unwrap_or_default();
                     (name.to_string(), value)
                 })
@@ -112,7 +114,7 @@ pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
         Format::RosYaml if joints == Joints::Groups => {
             let mut text = String::new();
             for &(name, group) in &GROUPS {
-                let msg = model::ros(lowered, &knots, &columns_of(lowered.path, group));
+                let msg = ros::ros(lowered, &knots, &columns_of(lowered.path, group));
                 text.push_str(name);
                 text.push_str(":\n");
                 for line in text::ros_yaml(&msg).lines() {
@@ -124,12 +126,12 @@ pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
             text
         }
         Format::Ros => {
-            let msg = model::ros(lowered, &knots, &columns);
+            let msg = ros::ros(lowered, &knots, &columns);
             let mut text = serde_json::to_string(&msg).unwrap_or_default();
             text.push('\n');
             text
         }
-        Format::RosYaml => text::ros_yaml(&model::ros(lowered, &knots, &columns)),
+        Format::RosYaml => text::ros_yaml(&ros::ros(lowered, &knots, &columns)),
         Format::Csv => text::csv(lowered, &knots, &columns),
     }
 }

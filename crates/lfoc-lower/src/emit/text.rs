@@ -2,7 +2,8 @@
 
 use std::fmt::Write as _;
 
-use super::model::{round, RosTime, RosTrajectory};
+use super::model::round;
+use super::ros::{RosTime, RosTrajectory};
 use super::{pick, segment_at, segment_label, Lowered};
 use crate::trajectory::Knot;
 
