@@ -159,6 +159,9 @@ fn carried(
     out
 }
 
+/// The clearance (m) below which the collision check measures pairs exactly.
+const RANGE: f64 = 0.05;
+
 /// Sampled collisions: self always, the program's scene when given. Returns the number of
 /// samples and the smallest clearance of pairs not meant to touch.
 #[allow(clippy::type_complexity)]
@@ -182,6 +185,7 @@ pub(crate) fn collisions(
     let hand = Body::hand();
     let mut found: BTreeMap<(String, String), (f64, f64, f64)> = BTreeMap::new();
     let mut clearance: Option<(f64, String, String)> = None;
+    let initial = world.initial_state();
     let instants = motion.instants(COLLISION_DT);
     for &t in &instants {
         let (q, _, _) = motion.sample(t);
@@ -189,12 +193,15 @@ pub(crate) fn collisions(
         let task = program
             .zip(task_at(file, t))
             .and_then(|(p, i)| p.tasks.get(i).map(|k| (i, k)));
-        let state = task.map_or_else(|| world.initial_state(), |(_, k)| k.before.clone());
+        let state = task.map_or(&initial, |(_, k)| &k.before);
         let held = task.and_then(|(i, _)| carried.get(&i));
         let held_body = held.map(|(g, _)| Body::of_grasped(*g));
         // What the task's hand may touch at any depth: what it holds, or what it grasps or lets go.
         let touched = task.and_then(|(_, k)| k.target.map(Body::of_grasped));
-        let pairs = probe.distances(&q, &state, held_body.as_ref().zip(held.map(|h| h.1)), 0.05);
+        // Only pairs that could beat the smallest clearance so far, or overlap, need their exact
+        // distance: the clearance and every violation (an overlap, below 0) come out the same.
+        let range = clearance.as_ref().map_or(RANGE, |c| c.0.clamp(0.0, RANGE));
+        let pairs = probe.distances(&q, state, held_body.as_ref().zip(held.map(|h| h.1)), range);
         for pair in pairs {
             let a_held = held_body.as_ref() == Some(&pair.a.body);
             let grasp = (pair.a.body == hand && Some(&pair.b.body) == touched.as_ref())

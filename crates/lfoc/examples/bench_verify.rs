@@ -1,7 +1,9 @@
 //! Benchmark of `lfoc verify` on the seed demonstrations (place_on_plate, shelf) on each bundled
 //! robot: the compiled `lfoc.trajectory/1` text verified against the target and the program,
 //! from the text (reading, limits every 1 ms, guarded descents, collisions every 5 ms, held
-//! objects). Prints the median of RUNS runs per case, with what was sampled.
+//! objects). Prints the median wall time of RUNS runs per case and the process's CPU time per
+//! run (user + system from `/proc/self/stat`, 10 ms ticks over all runs; on the shared machine
+//! the wall time mostly measures the other processes), with what was sampled.
 //!
 //! `cargo run --release -p lfoc --example bench_verify [RUNS]` (default 21)
 #![allow(clippy::disallowed_methods)]
@@ -33,23 +35,41 @@ fn main() {
                 .expect("the demo checks");
             let mut times = Vec::with_capacity(runs);
             let mut last = None;
+            let cpu_before = cpu_seconds();
             for _ in 0..runs {
                 let start = Instant::now();
                 let result = lfoc::verify::verify(&output.text, &target, Some(&program));
                 times.push(start.elapsed().as_secs_f64() * 1e3);
                 last = Some(result);
             }
+            let cpu = cpu_seconds()
+                .zip(cpu_before)
+                .map(|(b, a)| (b - a) * 1e3 / runs as f64);
             times.sort_by(f64::total_cmp);
             let (samples, collision_samples, violations) = match last.expect("one run") {
                 Ok(v) => (v.samples, v.collision_samples, 0),
                 Err(v) => (0, 0, v.len()),
             };
             println!(
-                "{robot:8} {demo:15} {:>8.1} ms median of {runs} ({} KB; {samples} limit and \
-                 {collision_samples} collision samples; {violations} violations)",
+                "{robot:8} {demo:15} {:>8.1} ms median of {runs}, {} ms CPU per run ({} KB; \
+                 {samples} limit and {collision_samples} collision samples; {violations} \
+                 violations)",
                 times[runs / 2],
+                cpu.map_or("n/a".to_string(), |c| format!("{c:.1}")),
                 output.text.len() / 1000
             );
         }
     }
+}
+
+/// User + system CPU time (s) of this process so far, from `/proc/self/stat` (Linux; ticks of
+/// 1/100 s), or `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses and may contain spaces).
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
 }

@@ -21,6 +21,14 @@ pub struct PairDistance {
     pub distance: f64,
 }
 
+/// One side of a measured pair, by index: a robot body (`RobotModel::bodies`) or a scene body
+/// (`CollisionWorld::bodies`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Side {
+    Link(usize),
+    Scene(usize),
+}
+
 /// The scene and the robot as collision geometry, prepared once.
 pub struct Probe<'a> {
     world: &'a CollisionWorld,
@@ -65,15 +73,11 @@ impl<'a> Probe<'a> {
         let world_from_held = held.map_or(Pose::identity(), |(_, tool_from_object)| {
             base * frames[robot.dof()] * robot.last_from_tool * tool_from_object
         });
-        let link = |i: usize| {
-            let name = robot.bodies[robot.elements[i].body].clone();
-            Named {
-                body: Body::Link(name.clone()),
-                name,
-            }
-        };
-        let mut best: std::collections::BTreeMap<(Named, Named), f64> = Default::default();
-        let mut keep = |a: Named, b: Named, pa: &Pose, ea: &Element, pb: &Pose, eb: &Element| {
+        // Pairs are keyed by index while measuring (a link by its body, a scene body by its
+        // place in the world) and named once at the end: names are strings.
+        let link = |i: usize| Side::Link(robot.elements[i].body);
+        let mut best: std::collections::BTreeMap<(Side, Side), f64> = Default::default();
+        let mut keep = |a: Side, b: Side, pa: &Pose, ea: &Element, pb: &Pose, eb: &Element| {
             let bound = ea.distance_bound(pa, eb, pb);
             if bound >= range {
                 return;
@@ -101,7 +105,7 @@ impl<'a> Probe<'a> {
                     }
                     keep(
                         link(i),
-                        body.named.clone(),
+                        Side::Scene(s),
                         &placed[i],
                         &e.element,
                         &pose,
@@ -111,8 +115,8 @@ impl<'a> Probe<'a> {
                 if let Some(h) = held_index {
                     for he in &self.scene_elements[h] {
                         keep(
-                            self.world.bodies[h].named.clone(),
-                            body.named.clone(),
+                            Side::Scene(h),
+                            Side::Scene(s),
                             &(world_from_held * he.body_from_shape),
                             he,
                             &pose,
@@ -138,7 +142,7 @@ impl<'a> Probe<'a> {
             if let Some(h) = held_index {
                 for he in &self.scene_elements[h] {
                     keep(
-                        self.world.bodies[h].named.clone(),
+                        Side::Scene(h),
                         link(i),
                         &(world_from_held * he.body_from_shape),
                         he,
@@ -148,6 +152,20 @@ impl<'a> Probe<'a> {
                 }
             }
         }
+        let name = |side: Side| match side {
+            Side::Link(body) => {
+                let name = robot.bodies[body].clone();
+                Named {
+                    body: Body::Link(name.clone()),
+                    name,
+                }
+            }
+            Side::Scene(s) => self.world.bodies[s].named.clone(),
+        };
+        let best: std::collections::BTreeMap<(Named, Named), f64> = best
+            .into_iter()
+            .map(|((a, b), d)| ((name(a), name(b)), d))
+            .collect();
         let mut out: Vec<PairDistance> = best
             .into_iter()
             .map(|((a, b), distance)| PairDistance { a, b, distance })
