@@ -7,15 +7,19 @@ use crate::plan::{
     rotation_about, CartesianMotion, GraspRolls, GuardedMotion, Holding, Motion, OrientationRule,
     Path, PostureChange, Segment, StopCondition,
 };
-use lfoc_check::checked::{
-    Articulated, FixtureJoint, GraspType, Grasped, Program, SurfaceId, Task, Value, WorldState,
-};
-use lfoc_core::geometry::{is_finite3, Pose, Translation3, Unit, Vec3};
+use lfoc_check::checked::{FixtureJoint, GraspType, Grasped, Program, SurfaceId, Task};
+use lfoc_core::geometry::{Pose, Translation3, Unit, Vec3};
 
 use super::error::ExpandErrorKind as Kind;
 use super::grasp_frame::{clearance_lift, grasp_pose, grasp_rolls, tilt, GraspTarget, TILTS};
 use super::hand::HandSpec;
-use super::skills::{Arg, GraspTypeName, ParamRef, PostureName, Primitive, StopName};
+use super::skills::{Arg, GraspTypeName, PostureName, Primitive, StopName};
+
+mod args;
+mod geometry;
+
+pub(crate) use geometry::world_from_held;
+use geometry::{handle_point, line, same_pose, translated};
 
 type Result<T> = std::result::Result<T, Kind>;
 
@@ -453,222 +457,5 @@ impl Step<'_> {
             touching: touching.or(state.released.take()),
         });
         state.pose = Some(end);
-    }
-
-    // --- reading arguments --------------------------------------------------------------------
-
-    fn name(&self) -> &'static str {
-        self.primitive.name()
-    }
-
-    fn pose(&self, state: &HandState) -> Result<Pose> {
-        state.pose.ok_or(Kind::NoHandPose {
-            primitive: self.name(),
-        })
-    }
-
-    fn holding_error(&self, needs: &'static str, state: &HandState) -> Kind {
-        Kind::Holding {
-            primitive: self.name(),
-            needs,
-            holds: match state.holding.map(|h| h.what) {
-                None => "nothing",
-                Some(Grasped::Object(_)) => "an object",
-                Some(Grasped::Handle(_)) => "a handle",
-            },
-        }
-    }
-
-    /// A constant, the task's parameter, or the reference's default, converted by `read`.
-    fn resolve<T, U>(
-        &self,
-        arg: &Arg<T>,
-        expected: &'static str,
-        constant: impl Fn(&T) -> U,
-        read: impl Fn(&Value) -> Option<U>,
-    ) -> Result<U> {
-        let ParamRef { param, default } = match arg {
-            Arg::Const(c) => return Ok(constant(c)),
-            Arg::Param(p) => p,
-        };
-        match (self.task.params.get(param), default) {
-            (Some(value), _) => read(value).ok_or_else(|| Kind::ParameterType {
-                primitive: self.name(),
-                param: param.clone(),
-                expected,
-                found: value_kind(value),
-            }),
-            (None, Some(d)) => Ok(constant(d)),
-            (None, None) => Err(Kind::MissingParameter {
-                primitive: self.name(),
-                param: param.clone(),
-            }),
-        }
-    }
-
-    fn direction(&self, arg: &Arg<[f64; 3]>, field: &'static str) -> Result<Unit<Vec3>> {
-        let v = self.resolve(arg, "a direction", to_vec, |v| match v {
-            Value::Direction(d) => Some(d.into_inner()),
-            _ => None,
-        })?;
-        let norm = v.norm();
-        if is_finite3(&v) && norm > 1e-9 {
-            Ok(Unit::new_normalize(v))
-        } else {
-            Err(Kind::ZeroDirection {
-                primitive: self.name(),
-                field,
-                norm,
-            })
-        }
-    }
-
-    fn length(&self, arg: &Arg<f64>) -> Result<f64> {
-        self.resolve(
-            arg,
-            "a length",
-            |c| *c,
-            |v| match v {
-                Value::Length(x) => Some(*x),
-                _ => None,
-            },
-        )
-    }
-
-    fn angle(&self, arg: &Arg<f64>) -> Result<f64> {
-        self.resolve(
-            arg,
-            "an angle",
-            |c| *c,
-            |v| match v {
-                Value::Angle(x) => Some(*x),
-                _ => None,
-            },
-        )
-    }
-
-    fn position(&self, arg: &Arg<[f64; 3]>) -> Result<Vec3> {
-        self.resolve(arg, "a position", to_vec, |v| match v {
-            Value::Position(p) => Some(*p),
-            _ => None,
-        })
-    }
-
-    fn points(&self, arg: &Arg<Vec<[f64; 3]>>) -> Result<Vec<Vec3>> {
-        self.resolve(
-            arg,
-            "a list of points",
-            |c| c.iter().map(to_vec).collect(),
-            |v| match v {
-                Value::Points(p) => Some(p.clone()),
-                _ => None,
-            },
-        )
-    }
-
-    fn grasp_type(&self, arg: &Arg<GraspTypeName>) -> Result<GraspType> {
-        let constant = |c: &GraspTypeName| match c {
-            GraspTypeName::Passive => GraspType::Passive,
-            GraspTypeName::Active => GraspType::Active,
-            GraspTypeName::Lazy => GraspType::Lazy,
-        };
-        self.resolve(arg, "a grasp type", constant, |v| match v {
-            Value::GraspType(g) => Some(*g),
-            _ => None,
-        })
-    }
-
-    /// A surface has no constant form: it is always the task's parameter.
-    fn surface(&self, reference: &ParamRef<()>) -> Result<SurfaceId> {
-        let param = &reference.param;
-        match self.task.params.get(param) {
-            Some(Value::Surface(s)) => Ok(*s),
-            Some(other) => Err(Kind::ParameterType {
-                primitive: self.name(),
-                param: param.clone(),
-                expected: "a surface",
-                found: value_kind(other),
-            }),
-            None => Err(Kind::MissingParameter {
-                primitive: self.name(),
-                param: param.clone(),
-            }),
-        }
-    }
-}
-
-fn to_vec(c: &[f64; 3]) -> Vec3 {
-    Vec3::new(c[0], c[1], c[2])
-}
-
-fn value_kind(value: &Value) -> &'static str {
-    match value {
-        Value::Object(_) => "an object",
-        Value::Surface(_) => "a surface",
-        Value::Fixture(_) => "a fixture",
-        Value::Direction(_) => "a direction",
-        Value::Length(_) => "a length",
-        Value::Angle(_) => "an angle",
-        Value::Scalar(_) => "a number",
-        Value::Position(_) => "a position",
-        Value::Points(_) => "a list of points",
-        Value::GraspType(_) => "a grasp type",
-        Value::Word(_) => "a word",
-    }
-}
-
-/// A straight motion; the orientation is kept when the ends agree, otherwise interpolated.
-fn line(start: Pose, end: Pose) -> Motion {
-    let orientation = if start.rotation.angle_to(&end.rotation) <= SAME {
-        OrientationRule::Keep
-    } else {
-        OrientationRule::Slerp
-    };
-    Motion::Cartesian(CartesianMotion {
-        start,
-        end,
-        path: Path::Line,
-        orientation,
-    })
-}
-
-fn translated(pose: &Pose, offset: &Vec3) -> Pose {
-    Pose::from_parts(
-        Translation3::from(pose.translation.vector + offset),
-        pose.rotation,
-    )
-}
-
-fn same_pose(a: &Pose, b: &Pose) -> bool {
-    (a.translation.vector - b.translation.vector).norm() <= SAME
-        && a.rotation.angle_to(&b.rotation) <= SAME
-}
-
-/// The pose of a held object, or of an articulated fixture's body, in a world state.
-pub(crate) fn world_from_held(program: &Program, what: Grasped, state: &WorldState) -> Pose {
-    match what {
-        Grasped::Object(id) => state.objects[id.0],
-        Grasped::Handle(id) => {
-            let fixture = &program.scene.articulated[id.0];
-            joint_motion(fixture, state.articulated[id.0]) * fixture.world_from_body
-        }
-    }
-}
-
-/// The handle point of an articulated fixture at a joint state (world, m).
-fn handle_point(fixture: &Articulated, joint_state: f64) -> Vec3 {
-    joint_motion(fixture, joint_state)
-        .transform_point(&fixture.handle.into())
-        .coords
-}
-
-/// The rigid motion of the fixture's body from joint state 0 to `joint_state`.
-fn joint_motion(fixture: &Articulated, joint_state: f64) -> Pose {
-    match fixture.joint {
-        FixtureJoint::Prismatic { axis, .. } => Pose::from_parts(
-            Translation3::from(axis.into_inner() * joint_state),
-            Default::default(),
-        ),
-        FixtureJoint::Revolute { axis, origin, .. } => rotation_about(&axis, &origin, joint_state),
     }
 }
