@@ -52,7 +52,8 @@ use state::State;
 
 /// What the checker found.
 pub struct Checked {
-    /// The checked program, when no diagnostic is an error.
+    /// The checked program, when no diagnostic is an error and [`Options::diagnostics_only`]
+    /// is off.
     pub program: Option<checked::Program>,
     /// Every problem, in source order.
     pub diagnostics: Vec<Diagnostic>,
@@ -65,6 +66,9 @@ pub struct Checked {
 pub struct Options {
     /// Record the state trace for `--explain`.
     pub trace: bool,
+    /// Keep only the diagnostics: no checked program is built, so memory does not grow with
+    /// each task's parameters and world states (`lfoc check` of a long program).
+    pub diagnostics_only: bool,
 }
 
 /// Check a parsed program against the library's task typing.
@@ -90,12 +94,16 @@ pub fn check(source: &str, program: &ast::Program, library: &Library, options: O
         .chain(source.match_indices('\n').map(|(i, _)| i + 1))
         .collect();
     let line_of = |offset: usize| line_starts.partition_point(|&s| s <= offset);
-    let mut tasks = Vec::with_capacity(program.tasks.len());
+    let mut tasks = Vec::with_capacity(if options.diagnostics_only {
+        0
+    } else {
+        program.tasks.len()
+    });
     for (index, task) in program.tasks.iter().enumerate() {
         let Some(signature) = library.task(&task.keyword.name) else {
             continue; // the parser reported the unknown keyword
         };
-        let before = state.world();
+        let before = (!options.diagnostics_only).then(|| state.world());
         let reported = problems.len();
         let cx = resolve_task(task, signature, &resolved, &mut problems);
         for id in 0..state.upright.len() {
@@ -136,6 +144,9 @@ pub fn check(source: &str, program: &ast::Program, library: &Library, options: O
                 &mut state,
             );
         }
+        let Some(before) = before else {
+            continue;
+        };
         tasks.push(checked::Task {
             kind: signature.name.clone(),
             spelling: task.keyword.name.clone(),
@@ -161,7 +172,8 @@ pub fn check(source: &str, program: &ast::Program, library: &Library, options: O
     }
     let mut diagnostics: Vec<Diagnostic> = problems.iter().map(Problem::to_diagnostic).collect();
     diagnostics.sort_by_key(|d| d.primary_span().map(|s| (s.start, s.end)));
-    let program = (!lfoc_core::diag::has_errors(&diagnostics)).then(|| checked::Program {
+    let keep = !options.diagnostics_only && !lfoc_core::diag::has_errors(&diagnostics);
+    let program = keep.then(|| checked::Program {
         scene: resolved.scene.clone(),
         hand,
         tasks,

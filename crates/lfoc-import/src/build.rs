@@ -182,12 +182,12 @@ fn value(f: &Filled, span: Span) -> Value {
                 unit: Some(Unit::Deg),
                 span,
             }),
-            Given::Position(p) => Value::Position(vector(*p, 4, span)),
+            Given::Position(p) => Value::Position(Box::new(vector(*p, 4, span))),
             Given::Points(ps) => Value::Points(PointList {
                 points: ps.iter().map(|p| vector(*p, 4, span)).collect(),
                 span,
             }),
-            Given::Laban { upper, fore } => Value::Laban(Laban {
+            Given::Laban { upper, fore } => Value::Laban(Box::new(Laban {
                 upper: LabanDirection {
                     symbol: *upper,
                     span,
@@ -197,7 +197,7 @@ fn value(f: &Filled, span: Span) -> Value {
                     span,
                 },
                 span,
-            }),
+            })),
             Given::Unusable(_) => Value::Hole(ident("unusable", span)),
         },
     }
@@ -242,7 +242,7 @@ fn direction(d: Vec3, span: Span) -> Direction {
         }
     }
     Direction {
-        kind: DirectionKind::Vector(vector(d, 4, span)),
+        kind: DirectionKind::Vector(Box::new(vector(d, 4, span))),
         span,
     }
 }

@@ -204,7 +204,7 @@ pub enum DirectionKind {
     },
     Named(NamedDirection),
     /// A unitless vector; it need not be normalised, and a zero vector is the checker's error.
-    Vector(Vector),
+    Vector(Box<Vector>),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -306,10 +306,10 @@ pub enum Value {
     Direction(Direction),
     /// Kinds `length`, `angle`, `number`: the unit is as written.
     Quantity(Quantity),
-    Position(Vector),
+    Position(Box<Vector>),
     Points(PointList),
-    Laban(Laban),
-    Shape(Shape),
+    Laban(Box<Laban>),
+    Shape(Box<Shape>),
     /// `hole(NAME)`: a value the program's author (or an importer) has not supplied yet. It
     /// binds in any slot; the checker reports each hole by name, so a program with holes
     /// parses and formats but does not check.

@@ -121,7 +121,11 @@ pub(crate) fn bind(
     }
     let mut params = b.params;
     params.sort_by_key(|(order, _)| *order);
-    params.into_iter().map(|(_, p)| p).collect()
+    // A fresh, exact allocation: collecting in place would keep the working list's larger one
+    // for the life of the program.
+    let mut out = Vec::with_capacity(params.len());
+    out.extend(params.into_iter().map(|(_, p)| p));
+    out
 }
 
 fn element_slots(element: &Element) -> usize {
@@ -307,7 +311,7 @@ impl<'a, 's> Binder<'a, 's, '_> {
             (SlotKind::Position, Atom::Vector(v)) => {
                 let result = position(v);
                 self.stray_unit(false);
-                self.ok(result).map(Value::Position)
+                self.ok(result).map(|v| Value::Position(Box::new(v)))
             }
             (SlotKind::Points, Atom::List { items, span }) => {
                 let result = points(items, *span, slot);
@@ -315,11 +319,11 @@ impl<'a, 's> Binder<'a, 's, '_> {
             }
             (SlotKind::Laban, Atom::Call { name, args, span }) if name.name == "laban" => {
                 let result = laban(args, *span);
-                self.ok(result).map(Value::Laban)
+                self.ok(result).map(|l| Value::Laban(Box::new(l)))
             }
             (SlotKind::Shape, Atom::Call { name, args, span }) => {
                 let result = shape(name, args, *span);
-                self.ok(result).map(Value::Shape)
+                self.ok(result).map(|s| Value::Shape(Box::new(s)))
             }
             _ => wrong(self.errors),
         }

@@ -100,6 +100,9 @@ pub fn parse(source: &str, library: &Library) -> (Program, Vec<Diagnostic>) {
         errors: layout.errors,
         open_scene: None,
     };
+    // At most one task per piece: reserved once, the task list is not grown by doubling (which
+    // held up to twice its size, and both copies while it moved).
+    p.program.tasks.reserve_exact(layout.pieces.len());
     for piece in layout.pieces {
         match piece {
             Piece::Open { head, brace } => p.open_block(head, brace),

@@ -151,13 +151,13 @@ impl Params {
     }
     fn position(&mut self, name: &str) -> Option<Vector> {
         match self.take(name)? {
-            Value::Position(v) => Some(v),
+            Value::Position(v) => Some(*v),
             _ => None,
         }
     }
     fn shape(&mut self, name: &str) -> Option<Shape> {
         match self.take(name)? {
-            Value::Shape(s) => Some(s),
+            Value::Shape(s) => Some(*s),
             _ => None,
         }
     }

@@ -48,6 +48,16 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// This thread's CPU time (s) from Linux's `/proc/thread-self/schedstat` (nanoseconds on the
+/// CPU), so that a figure measured on a shared, loaded machine is still the work done; `None`
+/// elsewhere.
+#[allow(clippy::disallowed_methods)] // a kernel counter, not a user's file
+fn cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn main() {
     let sizes: Vec<usize> = std::env::args()
         .skip(1)
@@ -60,21 +70,24 @@ fn main() {
     };
     let library = Library::standard();
     println!(
-        "| tasks | parse (median of 5) | check (median of 5) | check per task | diagnostics |"
+        "| tasks | parse (median of 5) | check (median of 5) | check per task | check CPU per task | diagnostics |"
     );
-    println!("|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|");
     for n in sizes {
         let source = program(n);
-        let (mut parse_t, mut check_t) = (Vec::new(), Vec::new());
+        let (mut parse_t, mut check_t, mut check_cpu) = (Vec::new(), Vec::new(), Vec::new());
         let mut tasks = 0;
         let mut diagnostics = 0;
         for _ in 0..5 {
             let t0 = Instant::now();
             let (ast, parse_diags) = syntax::parse(&source, &library);
             parse_t.push(t0.elapsed().as_secs_f64());
-            let t1 = Instant::now();
+            let (t1, cpu1) = (Instant::now(), cpu_seconds());
             let checked = check(&source, &ast, &library, Options::default());
             check_t.push(t1.elapsed().as_secs_f64());
+            if let (Some(a), Some(b)) = (cpu1, cpu_seconds()) {
+                check_cpu.push(b - a);
+            }
             tasks = ast.tasks.len();
             diagnostics = parse_diags.len() + checked.diagnostics.len();
             assert!(
@@ -83,8 +96,13 @@ fn main() {
             );
         }
         let (p, c) = (median(parse_t), median(check_t));
+        let cpu = if check_cpu.is_empty() {
+            "n/a".to_string()
+        } else {
+            format!("{:.2} µs", median(check_cpu) / tasks as f64 * 1e6)
+        };
         println!(
-            "| {tasks} | {:.1} ms | {:.1} ms | {:.2} µs | {diagnostics} |",
+            "| {tasks} | {:.1} ms | {:.1} ms | {:.2} µs | {cpu} | {diagnostics} |",
             p * 1e3,
             c * 1e3,
             c / tasks as f64 * 1e6

@@ -65,7 +65,15 @@ fn run_scene(path: &Path, library: &Library, tally: &mut Tally) {
         !diagnostics.iter().any(Diagnostic::is_error),
         "{file}: {diagnostics:#?}"
     );
-    let checked = check(&source, &program, library, Options { trace: true });
+    let checked = check(
+        &source,
+        &program,
+        library,
+        Options {
+            trace: true,
+            ..Options::default()
+        },
+    );
     if checked.program.is_none() {
         let codes: Vec<&str> = checked
             .diagnostics

@@ -18,7 +18,34 @@ fn run(source: &str, library: &Library) -> (Vec<Diagnostic>, Option<String>, boo
     if diagnostics.iter().any(Diagnostic::is_error) {
         return (diagnostics, None, false);
     }
-    let checked = check(source, &program, library, Options { trace: true });
+    let checked = check(
+        source,
+        &program,
+        library,
+        Options {
+            trace: true,
+            ..Options::default()
+        },
+    );
+    // `lfoc check` keeps only the diagnostics (no checked program): it must find the same.
+    let lean = check(
+        source,
+        &program,
+        library,
+        Options {
+            trace: true,
+            diagnostics_only: true,
+        },
+    );
+    assert_eq!(
+        lean.diagnostics, checked.diagnostics,
+        "diagnostics_only changed the diagnostics"
+    );
+    assert_eq!(
+        lean.trace.map(|t| t.to_text()),
+        checked.trace.as_ref().map(|t| t.to_text())
+    );
+    assert!(lean.program.is_none());
     diagnostics.extend(checked.diagnostics);
     diagnostics.sort_by_key(|d| d.primary_span().map(|s| (s.start, s.end)));
     let accepted = checked.program.is_some();

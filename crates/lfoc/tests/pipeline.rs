@@ -39,7 +39,7 @@ fn compile(path: &Path) -> Result<HandPlan, String> {
     let name = Path::new(path.file_name().expect("a file name"));
     let (ast, mut diagnostics) = syntax::parse(&source, &library);
     if diagnostics.is_empty() {
-        let checked = check(&source, &ast, &library, Options { trace: false });
+        let checked = check(&source, &ast, &library, Options::default());
         diagnostics.extend(checked.diagnostics);
         if diagnostics.is_empty() {
             let program = checked

@@ -57,7 +57,7 @@ pub(super) fn direction(atom: &Atom) -> Result<Option<Direction>, SyntaxError> {
                     what: "a direction vector",
                 });
             }
-            DirectionKind::Vector(vector(v)?)
+            DirectionKind::Vector(Box::new(vector(v)?))
         }
         _ => return Ok(None),
     };

@@ -104,7 +104,15 @@ pub fn check_text(
     if program.tasks.is_empty() {
         diagnostics.push(no_tasks(Severity::Warning));
     }
-    let checked = check::check(source, &program, library, check::Options { trace: explain });
+    let checked = check::check(
+        source,
+        &program,
+        library,
+        check::Options {
+            trace: explain,
+            diagnostics_only: true,
+        },
+    );
     diagnostics.extend(checked.diagnostics);
     diagnostics.sort_by_key(|d| d.primary_span().map(|s| (s.start, s.end)));
     (diagnostics, checked.trace)
