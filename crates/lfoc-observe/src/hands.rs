@@ -16,9 +16,16 @@
 //!   motion.
 //! - **One hand per motion.** Each hand is segmented on its own (`segment::segment`); the
 //!   motions that count from both hands are merged in time. Where motions of the two hands
-//!   overlap, the one whose activity peak stands higher above its own activity threshold is
-//!   the task, the other a hand carried along by the body. So a resting hand never hides the working one, and a
-//!   demonstration that uses the left hand, then the right, gives each motion its hand.
+//!   overlap, the task decides first: the hand that stops at an object (its **reach**, the
+//!   distance from the hand at either stop of the motion to the nearest grasp point of the
+//!   scene, is under [`AT_HAND`] and shorter than the other hand's by more than [`DISAGREE`])
+//!   is the one that works; the other gestures, or is carried along by the body. Only when the
+//!   distances do not tell (neither hand at an object, or both) does the one whose activity
+//!   peak stands higher above its own activity threshold win. The stops are means over their
+//!   middle (`params::half_stop_skeleton`), so a hand's reach is robust to the tracker's
+//!   jitter. So a resting hand never hides the working one, a hand that waves while the other
+//!   reaches for the cup does not take the grasp however fast it moves, and a demonstration
+//!   that uses the left hand, then the right, gives each motion its hand.
 //!
 //! - **Stops between them.** A motion's stops are cut to the neighbouring motions
 //!   (`clip_stops`): the hand that finished rests while the other works, and its pose is read
@@ -30,6 +37,8 @@ use lfoc_check::checked::Laterality;
 use lfoc_core::diag::Diagnostic;
 use lfoc_core::geometry::Vec3;
 
+use super::choose::{AT_HAND, DISAGREE};
+use super::params::half_stop_skeleton;
 use super::recording::joint;
 use super::segment::{self, Segment, GO_SPEED, SMOOTHING_SIGMA};
 use super::track::Track;
@@ -133,11 +142,37 @@ fn speeds(points: &[Vec3], dt: f64) -> Vec<f64> {
         .collect()
 }
 
+/// How far (m) the hand of a motion comes to the nearest of `grasp_points` at the stop before
+/// the motion (its end) or after it (its start); infinite without grasp points.
+pub fn reach(track: &Track, s: &Segment, grasp_points: &[Vec3]) -> f64 {
+    let hand = hand_joint(s.side);
+    let at = [
+        half_stop_skeleton(track, s.from, false)[hand],
+        half_stop_skeleton(track, s.to, true)[hand],
+    ];
+    at.iter()
+        .flat_map(|h| grasp_points.iter().map(move |p| (p - h).norm()))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Of two overlapping motions of the two hands, whether the later (`b`) is the task rather
+/// than the earlier (`a`) (module doc): by reach when it tells, else by strength.
+fn later_wins(a: (&Segment, f64, f64), b: (&Segment, f64, f64)) -> bool {
+    let ((_, strength_a, reach_a), (_, strength_b, reach_b)) = (a, b);
+    if reach_a.min(reach_b) < AT_HAND && (reach_a - reach_b).abs() > DISAGREE {
+        reach_b < reach_a
+    } else {
+        strength_b > strength_a
+    }
+}
+
 /// The motions of the demonstration, each with the hand that makes it, in time order.
-pub fn working_segments(track: &Track) -> Result<Vec<Segment>, Diagnostic> {
+/// `grasp_points` are the scene's grasp points (objects' centres, handles), for the reach.
+pub fn working_segments(track: &Track, grasp_points: &[Vec3]) -> Result<Vec<Segment>, Diagnostic> {
     let sides = [Laterality::Left, Laterality::Right];
     let activity = sides.map(|s| Activity::of(track, s));
-    let mut candidates: Vec<(Segment, f64)> = Vec::new();
+    // Each motion that counts, with its strength and its reach.
+    let mut candidates: Vec<(Segment, f64, f64)> = Vec::new();
     let mut too_short = None;
     for a in &activity {
         match segment::segment(track, hand_joint(a.side)) {
@@ -145,8 +180,8 @@ pub fn working_segments(track: &Track) -> Result<Vec<Segment>, Diagnostic> {
                 for mut s in seg.segments {
                     if s.peak_speed > a.world_threshold {
                         s.side = a.side;
-
-                        candidates.push((s, a.peak(&s) / a.threshold));
+                        let reach = reach(track, &s, grasp_points);
+                        candidates.push((s, a.peak(&s) / a.threshold, reach));
                     }
                 }
             }
@@ -158,19 +193,19 @@ pub fn working_segments(track: &Track) -> Result<Vec<Segment>, Diagnostic> {
         return Err(d);
     }
     candidates.sort_by(|a, b| a.0.motion.start.total_cmp(&b.0.motion.start));
-    // Of overlapping motions of the two hands, the stronger one (relative to its threshold).
-    let mut kept: Vec<(Segment, f64)> = Vec::new();
-    for (s, strength) in candidates {
+    // Of overlapping motions of the two hands, the one at an object, else the stronger one.
+    let mut kept: Vec<(Segment, f64, f64)> = Vec::new();
+    for (s, strength, reach) in candidates {
         match kept.last() {
-            Some((last, last_strength))
+            Some((last, last_strength, last_reach))
                 if last.side != s.side && last.motion.overlap(s.motion) > 0.0 =>
             {
-                if strength > *last_strength {
+                if later_wins((last, *last_strength, *last_reach), (&s, strength, reach)) {
                     kept.pop();
-                    kept.push((s, strength));
+                    kept.push((s, strength, reach));
                 }
             }
-            _ => kept.push((s, strength)),
+            _ => kept.push((s, strength, reach)),
         }
     }
     if kept.is_empty() {
@@ -189,7 +224,7 @@ pub fn working_segments(track: &Track) -> Result<Vec<Segment>, Diagnostic> {
                 .collect::<Vec<_>>(),
         ));
     }
-    let mut segments: Vec<Segment> = kept.into_iter().map(|(s, _)| s).collect();
+    let mut segments: Vec<Segment> = kept.into_iter().map(|(s, _, _)| s).collect();
     clip_stops(&mut segments);
     Ok(segments)
 }

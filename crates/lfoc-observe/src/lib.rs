@@ -249,7 +249,7 @@ pub fn observe(texts: &DemoTexts) -> Result<Observation, Vec<FileDiagnostic>> {
     let scene_points: Vec<Vec3> = scene.items.iter().filter_map(|i| i.grasp_point()).collect();
     let track = track::build(&recording, &world_from_camera, &scene_points).map_err(body)?;
     // Each motion with the hand that makes it (hands.rs), then the words, then the numbers.
-    let segments = hands::working_segments(&track).map_err(body)?;
+    let segments = hands::working_segments(&track, &scene_points).map_err(body)?;
     let assigned = segment::assign_utterances(&segments, &utterances).map_err(speech)?;
     let recognised = recognise::recognise(&assigned, &scene).map_err(speech)?;
     let extracted = params::extract(&track, &recognised, &scene).map_err(speech)?;

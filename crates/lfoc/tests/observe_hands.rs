@@ -2,6 +2,8 @@
 //! synthetic recording (`observe::synth`) round-tripped through observation:
 //! - a resting hand with heavy tracker jitter beside the working (left) hand;
 //! - a demonstration with both hands in turn: each task gets its hand;
+//! - a hand that waves, faster than the other reaches for the box, beside words that name the
+//!   wrong side: the hand at the box grasps;
 //! - two shelf boards over the same centre at different heights, named partly ("the upper
 //!   board"), by synonyms ("the top shelf", "the mug"), ambiguously ("the board") or wrongly
 //!   ("the lower board": geometry wins, with a warning);
@@ -64,10 +66,9 @@ fn a_resting_jittering_hand_never_hides_the_working_one() {
     assert!(!text.contains(" hand right"), "{text}");
 }
 
-#[test]
-fn both_hands_in_turn_give_each_task_its_hand() {
+/// The left hand puts the box on the plate (two-hands scene).
+fn box_to_plate_left() -> Observation {
     use TaskKind::*;
-    // The left hand puts the box on the plate, then the right hand the cup on the serving tray.
     let mut bring = step(
         Bring,
         "bring it over the plate",
@@ -113,6 +114,15 @@ fn both_hands_in_turn_give_each_task_its_hand() {
     for t in &mut first.tasks {
         t.hand = Laterality::Left;
     }
+    first.laterality = Laterality::Left;
+    first
+}
+
+#[test]
+fn both_hands_in_turn_give_each_task_its_hand() {
+    use TaskKind::*;
+    // The left hand puts the box on the plate, then the right hand the cup on the serving tray.
+    let first = box_to_plate_left();
     let mut grasp = step(
         Grasp,
         "now grab the mug with a power grasp",
@@ -173,6 +183,69 @@ fn both_hands_in_turn_give_each_task_its_hand() {
     assert_eq!(text.matches(" hand right;").count(), 5, "{text}");
     assert!(text.contains("grasp cup passive"), "{text}");
     assert!(text.contains("ptg13 onto serving_tray"), "{text}");
+}
+
+#[test]
+fn the_hand_at_the_object_grasps_though_the_other_moves_faster() {
+    // The left hand reaches down for the box while the right hand, resting on the table, waves:
+    // it rises 30 cm and comes back over the same 0.8 s, about 3.5 times as fast as the reach.
+    // The words mislead too: "with my right hand". Which hand grasps is the one that stops at
+    // the box, under the tracker's noise (3 mm on every joint, 4 mm more on the waving hand),
+    // whatever the seed.
+    let mut want = box_to_plate_left();
+    want.tasks[0].utterance = "grab the box with my right hand".into();
+    for seed in [23, 24, 25] {
+        hand_at_the_box_grasps(&want, seed);
+    }
+}
+
+fn hand_at_the_box_grasps(want: &Observation, seed: u64) {
+    let options = synth::SynthOptions {
+        seed,
+        idle_rest: Some(Vec3::new(0.05, -0.55, 0.02)),
+        idle_jitter: 0.004,
+        idle_gesture: Some((0, 0.3)),
+        ..Default::default()
+    };
+    let demo = synth::render(want, &options);
+    let r = observe::recording::parse(&demo.texts.body).unwrap();
+    let cam = observe::camera::parse(&demo.texts.camera).unwrap();
+    let track = observe::track::build(&r, &cam, &[]).unwrap();
+    // The wave is a motion of its own at the time of the grasp, and by speed alone it wins.
+    let by_speed = observe::hands::working_segments(&track, &[]).unwrap();
+    let at_grasp = |segments: &[observe::segment::Segment]| {
+        let grasp = demo.motions[0];
+        segments
+            .iter()
+            .filter(|s| s.motion.overlap(grasp) > 0.5 * (grasp.end - grasp.start))
+            .map(|s| s.side)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        at_grasp(&by_speed),
+        [Laterality::Right],
+        "seed {seed}: without the scene the faster wave should take the grasp's time"
+    );
+    let box_at = Vec3::new(0.0, 0.15, 0.05);
+    let right = by_speed
+        .iter()
+        .find(|s| s.side == Laterality::Right)
+        .unwrap();
+    let wave_reach = observe::hands::reach(&track, right, &[box_at]);
+    assert!(
+        wave_reach > 0.5,
+        "seed {seed}: the waving hand stays far from the box: {wave_reach:.2} m"
+    );
+    // With the scene the hand at the box takes it, and every task is the left hand's.
+    let by_reach = observe::hands::working_segments(&track, &[box_at]).unwrap();
+    assert_eq!(at_grasp(&by_reach), [Laterality::Left], "seed {seed}");
+    let (got, text) = round_trip(want, &options);
+    let hands: Vec<Laterality> = got.tasks.iter().map(|t| t.hand).collect();
+    assert_eq!(hands, [Laterality::Left; 5], "seed {seed}: {text}");
+    assert_eq!(got.tasks[0].kind, TaskKind::Grasp);
+    assert_eq!(got.tasks[0].object.as_deref(), Some("box"));
+    assert!(text.contains("hand left shadow_lite;"), "{text}");
+    assert!(!text.contains(" hand right"), "{text}");
 }
 
 /// The cup onto the upper board, with `say` as the place's utterance.

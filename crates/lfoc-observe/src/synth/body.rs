@@ -43,6 +43,9 @@ pub(super) struct Phase {
     pub(super) side: Laterality,
     /// Where the other hand rests (world), or `None`: it hangs at the side.
     pub(super) idle: Option<Vec3>,
+    /// How high (m) the other hand rises and comes back down over the phase (a gesture), 0 for
+    /// none.
+    pub(super) gesture: f64,
 }
 
 #[derive(Clone, Copy)]
@@ -156,17 +159,20 @@ pub(super) fn demonstrator_joints(
     j[near[4]] = hand;
     j[near[5]] = hand + fore * 0.07;
     j[near[6]] = hand + frame.up * 0.03;
+    let tau = ((time - phase.start) / span).clamp(0.0, 1.0);
+    let lift = frame.up * phase.gesture * (std::f64::consts::PI * tau).sin().powi(2);
     j[far[0]] = b(-0.02, width - 0.05, 0.0);
     j[far[1]] = b(0.0, width, 0.0);
     match phase.idle {
         None => {
-            j[far[2]] = b(0.0, width + 0.02, -UPPER_ARM);
-            j[far[3]] = b(0.02, width + 0.02, -UPPER_ARM - FOREARM);
-            j[far[4]] = b(0.02, width + 0.02, -UPPER_ARM - FOREARM - HAND);
-            j[far[5]] = b(0.02, width + 0.02, -UPPER_ARM - FOREARM - HAND - 0.07);
-            j[far[6]] = b(0.05, width + 0.02, -UPPER_ARM - FOREARM - HAND);
+            j[far[2]] = b(0.0, width + 0.02, -UPPER_ARM) + lift * 0.5;
+            j[far[3]] = b(0.02, width + 0.02, -UPPER_ARM - FOREARM) + lift;
+            j[far[4]] = b(0.02, width + 0.02, -UPPER_ARM - FOREARM - HAND) + lift;
+            j[far[5]] = b(0.02, width + 0.02, -UPPER_ARM - FOREARM - HAND - 0.07) + lift;
+            j[far[6]] = b(0.05, width + 0.02, -UPPER_ARM - FOREARM - HAND) + lift;
         }
         Some(rest) => {
+            let rest = rest + lift;
             // The hand lies at its rest point, palm down; the arm reaches it by 2-link IK.
             let far_shoulder = j[far[1]];
             let wrist = rest + frame.up * 0.02 - frame.forward * (HAND - 0.02);

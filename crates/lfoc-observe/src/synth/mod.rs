@@ -18,7 +18,7 @@
 //! circle of solutions nearest to the interpolated upper-arm direction. Each task is made by its
 //! own hand (`ObservedTask::hand`); the other arm hangs, or its hand rests at a point
 //! ([`SynthOptions::idle_rest`], with extra jitter [`SynthOptions::idle_jitter`]), reached by
-//! 2-link IK. When the hands change, the body shifts in the middle 8% of the rest between
+//! 2-link IK, and may wave during one task's motion ([`SynthOptions::idle_gesture`]). When the hands change, the body shifts in the middle 8% of the rest between
 //! them, both hands still; before the shift the hand that worked keeps its end pose, after it
 //! the other hand has its start pose.
 //!
@@ -72,6 +72,10 @@ pub struct SynthOptions {
     /// Extra jitter on the resting hand's joints (m, standard deviation per coordinate): a
     /// hand the tracker sees poorly (occluded, at the edge of the view).
     pub idle_jitter: f64,
+    /// `(task, A)`: during the motion of task number `task`, the hand that does not work rises
+    /// `A` metres and comes back down (a gesture while the demonstrator speaks): a motion of the
+    /// other hand at the same time as the working one, faster than it when `A` is large.
+    pub idle_gesture: Option<(usize, f64)>,
 }
 
 impl Default for SynthOptions {
@@ -89,6 +93,7 @@ impl Default for SynthOptions {
             facing: Vec3::x(),
             idle_rest: None,
             idle_jitter: 0.0,
+            idle_gesture: None,
         }
     }
 }
@@ -180,6 +185,7 @@ pub fn render(observation: &Observation, options: &SynthOptions) -> Synthetic {
                 to: pose_now,
                 side,
                 idle: resting[slot(side) ^ 1],
+                gesture: 0.0,
             });
             resting[slot(side)] = Some(hand);
             let mirror = if side == Laterality::Right { 1.0 } else { -1.0 };
@@ -195,6 +201,7 @@ pub fn render(observation: &Observation, options: &SynthOptions) -> Synthetic {
                 to: next,
                 side,
                 idle: resting[slot(side) ^ 1],
+                gesture: 0.0,
             });
             phases.push(Phase {
                 start: b,
@@ -204,6 +211,7 @@ pub fn render(observation: &Observation, options: &SynthOptions) -> Synthetic {
                 to: next,
                 side,
                 idle: resting[slot(side) ^ 1],
+                gesture: 0.0,
             });
             pose_now = next;
         } else {
@@ -215,6 +223,7 @@ pub fn render(observation: &Observation, options: &SynthOptions) -> Synthetic {
                 to: pose_now,
                 side,
                 idle: resting[slot(side) ^ 1],
+                gesture: 0.0,
             });
         }
         let path = task_path(task, hand);
@@ -236,6 +245,10 @@ pub fn render(observation: &Observation, options: &SynthOptions) -> Synthetic {
             to: next,
             side,
             idle: resting[slot(side) ^ 1],
+            gesture: options
+                .idle_gesture
+                .filter(|(task, _)| *task == i)
+                .map_or(0.0, |(_, a)| a),
         });
         t = motion.end;
         hand = end;
@@ -249,6 +262,7 @@ pub fn render(observation: &Observation, options: &SynthOptions) -> Synthetic {
         to: pose_now,
         side,
         idle: resting[slot(side) ^ 1],
+        gesture: 0.0,
     });
     let duration = t + 1.5 * options.pause;
 
