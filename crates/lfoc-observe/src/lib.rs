@@ -53,6 +53,8 @@ pub const BODY_FILE: &str = "body.json";
 pub const TRANSCRIPT_FILE: &str = "transcript.json";
 pub const CAMERA_FILE: &str = "camera.json";
 pub const SCENE_FILE: &str = "scene.lfo";
+/// The scene as `lfoc.scene/1` JSON (docs/scene.md), read when there is no `scene.lfo`.
+pub const SCENE_JSON_FILE: &str = "scene.json";
 
 /// The four texts of one demonstration, with the paths they were read from (for diagnostics).
 #[derive(Clone, Debug)]
@@ -80,7 +82,20 @@ impl DemoTexts {
             body: get(BODY_FILE),
             transcript: get(TRANSCRIPT_FILE),
             camera: get(CAMERA_FILE),
-            scene: get(SCENE_FILE),
+            scene: String::new(),
+        };
+        let mut texts = texts;
+        // scene.lfo, else scene.json; a folder with neither names scene.lfo.
+        let lfo = dir.join(SCENE_FILE);
+        texts.scene = match world.read(&lfo) {
+            Ok(text) => text,
+            Err(e) => match world.read(&dir.join(SCENE_JSON_FILE)) {
+                Ok(text) => text,
+                Err(_) => {
+                    problems.push(error::missing_file(dir, SCENE_FILE, &e));
+                    String::new()
+                }
+            },
         };
         if problems.is_empty() {
             Ok(texts)
@@ -91,6 +106,15 @@ impl DemoTexts {
 
     pub fn path(&self, name: &str) -> PathBuf {
         self.dir.join(name)
+    }
+
+    /// The file the scene text came from: `scene.json` when it is JSON, else `scene.lfo`.
+    pub fn scene_file(&self) -> &'static str {
+        if lfoc_syntax::scene_json::looks_like_json(&self.scene) {
+            SCENE_JSON_FILE
+        } else {
+            SCENE_FILE
+        }
     }
 }
 
@@ -227,7 +251,7 @@ pub fn observe(texts: &DemoTexts) -> Result<Observation, Vec<FileDiagnostic>> {
         camera::parse(&texts.camera).map_err(|d| vec![tag(texts, CAMERA_FILE, d)]);
     let scene = scene::SceneIndex::parse(&texts.scene).map_err(|ds| {
         ds.into_iter()
-            .map(|d| tag(texts, SCENE_FILE, d))
+            .map(|d| tag(texts, texts.scene_file(), d))
             .collect::<Vec<_>>()
     });
     let (recording, utterances, world_from_camera, scene) =

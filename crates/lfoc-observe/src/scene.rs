@@ -1,4 +1,5 @@
-//! The scene of a demonstration, as an lfoc scene block (`scene.lfo`). Observation copies the
+//! The scene of a demonstration, as an lfoc scene block (`scene.lfo`) or as an `lfoc.scene/1`
+//! JSON document (`scene.json`, read into its scene block). Observation copies the
 //! block into the program it writes, verbatim, and reads from it only what recognition and
 //! parameter extraction need: every item's name and kind, its `at` position (an object's
 //! centre), the `handle` position of drawers and doors (the point a hand grasps), a drawer's
@@ -81,8 +82,18 @@ pub struct SceneIndex {
 }
 
 impl SceneIndex {
-    /// Parse `scene.lfo`. Every parse error is returned (warnings are left to `lfoc check`).
+    /// Parse `scene.lfo`, or `scene.json` (an `lfoc.scene/1` document, docs/scene.md, read
+    /// into its scene block first; its diagnostics point into the JSON). Every parse error is
+    /// returned (warnings are left to `lfoc check`).
     pub fn parse(text: &str) -> Result<SceneIndex, Vec<Diagnostic>> {
+        if syntax::scene_json::looks_like_json(text) {
+            let (_, lfo) = syntax::scene_json::SceneDoc::json_to_lfo(text)?;
+            return SceneIndex::parse_lfo(&lfo);
+        }
+        SceneIndex::parse_lfo(text)
+    }
+
+    fn parse_lfo(text: &str) -> Result<SceneIndex, Vec<Diagnostic>> {
         let library = Library::standard();
         let (program, diagnostics) = syntax::parse(text, &library);
         let errors: Vec<Diagnostic> = diagnostics.into_iter().filter(|d| d.is_error()).collect();

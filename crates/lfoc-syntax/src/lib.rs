@@ -24,6 +24,7 @@ mod format;
 mod lexer;
 mod parser;
 pub mod scene;
+pub mod scene_json;
 mod split;
 mod suggest;
 

@@ -35,7 +35,7 @@ pub struct Args {
     pub from: From,
     /// The plan file (JSON).
     pub file: PathBuf,
-    /// A scene file (`scene { ... }`) with the geometry the plan lacks.
+    /// A scene file (`scene { ... }`, or `lfoc.scene/1` JSON) with the geometry the plan lacks.
     #[arg(long)]
     pub scene: Option<PathBuf>,
     /// Write the program here instead of stdout.
@@ -140,8 +140,14 @@ fn finish(
     }
 }
 
-/// The scene of a scene file: a program whose only statement is `scene { ... }`.
+/// The scene of a scene file: a program whose only statement is `scene { ... }`, or an
+/// `lfoc.scene/1` JSON document (docs/scene.md; its errors point into the JSON).
 fn scene_of(text: &str, library: &Library) -> Result<syntax::ast::Scene, Vec<Diagnostic>> {
+    if syntax::scene_json::looks_like_json(text) {
+        let (_, lfo) = syntax::scene_json::SceneDoc::json_to_lfo(text)?;
+        let (program, _) = syntax::parse(&lfo, library);
+        return program.scene.ok_or_else(Vec::new);
+    }
     let (program, diagnostics) = syntax::parse(text, library);
     if has_errors(&diagnostics) {
         return Err(diagnostics);

@@ -22,6 +22,7 @@ pub mod render;
 use out::errln;
 mod robot;
 mod robot_check;
+mod scene;
 pub mod verify;
 
 const EXAMPLES: &str = "\
@@ -33,6 +34,7 @@ Examples:
   lfoc preview --target fetch examples/place_on_plate.lfo -o place_on_plate.html
   lfoc verify --target fetch place_on_plate.json --program examples/place_on_plate.lfo
   lfoc observe demos/place_on_plate -o place_on_plate.lfo
+  lfoc scene --to json scene.lfo
   lfoc targets
   lfoc fk --target nextage 0 -0.7 -1.4 -0.5 0 0";
 
@@ -110,6 +112,8 @@ pub enum Command {
     Observe(observe::Args),
     /// Turn a task plan from another LfO system (ChatGPT, GPT-4V, ITES) into a program.
     Import(import::Args),
+    /// Convert a scene between the scene block and lfoc.scene/1 JSON.
+    Scene(scene::Args),
 }
 
 /// How a subcommand ended; `main` turns it into the process exit code.
@@ -172,6 +176,7 @@ fn run(cli: &Cli) -> Outcome {
         Command::Ik(args) => ik::run(args, format),
         Command::Observe(args) => observe::run(args, format),
         Command::Import(args) => import::run(args, format),
+        Command::Scene(args) => scene::run(args, format),
     }
 }
 
