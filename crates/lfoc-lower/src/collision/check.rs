@@ -52,12 +52,15 @@ use std::collections::BTreeMap;
 use crate::trajectory::Trajectory;
 use lfoc_core::geometry::Pose;
 
+use super::clearance::closer;
 use super::element::{Body, Element, Named};
+use super::motion::{safe_step, Mover};
 use super::parry::signed_distance;
 use super::report::AllowedContact;
 use super::report::{Clearance, ClearanceReport, Collision, CollisionError};
 use super::robot::RobotModel;
 use super::scene::CollisionWorld;
+use super::stand::scene_elements;
 use super::timeline::{Allowance, Interval, Timeline};
 use super::{CONTACT_TOLERANCE, EXACT_RANGE, REPORT_TOLERANCE};
 
@@ -67,94 +70,43 @@ const MIN_STEP: f64 = 1e-9;
 
 /// One side of a pair: a robot element, an element of the held body, or a scene element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Side {
+pub(super) enum Side {
     Robot(usize),
     Held(usize),
     /// (index into `CollisionWorld::bodies`, element index)
     Scene(usize, usize),
 }
 
-struct Pair {
-    a: Side,
-    b: Side,
-    next: f64,
+pub(super) struct Pair {
+    pub(super) a: Side,
+    pub(super) b: Side,
+    pub(super) next: f64,
     /// How fast the distance between the two can change.
-    motion: Mover,
+    pub(super) motion: Mover,
     /// How deep the task lets the two overlap in this interval (`None`: not at all).
-    allowance: Option<Allowance>,
+    pub(super) allowance: Option<Allowance>,
     /// The deepest overlap (m, ≥ 0) of an allowed pair found so far.
-    deepest: f64,
+    pub(super) deepest: f64,
 }
 
 /// Everything placed at one instant.
-struct Placed {
-    robot: Vec<Pose>,
-    held: Vec<Pose>,
-    qd: Vec<f64>,
+pub(super) struct Placed {
+    pub(super) robot: Vec<Pose>,
+    pub(super) held: Vec<Pose>,
+    pub(super) qd: Vec<f64>,
 }
 
 /// The part of an interval's check that does not change with time (`Checker::setup`).
-struct Setup<'a> {
-    held_elements: &'a [Element],
+pub(super) struct Setup<'a> {
+    pub(super) held_elements: &'a [Element],
     /// The held body's frame on the last chain frame.
-    last_from_held: Pose,
+    pub(super) last_from_held: Pose,
     /// Per scene body, its elements placed in the world at the interval's state.
-    scene_poses: Vec<Vec<Pose>>,
-    pairs: Vec<Pair>,
+    pub(super) scene_poses: Vec<Vec<Pose>>,
+    pub(super) pairs: Vec<Pair>,
 }
 
-/// Motion bounds of one moving element, or of one element relative to another: levers and their
-/// sums against the limits.
-#[derive(Clone)]
-struct Mover {
-    levers: Vec<f64>,
-    /// Σ L_j a_j and Σ L_j v_j.
-    accel: f64,
-    top: f64,
-}
-
-impl Mover {
-    fn new(levers: Vec<f64>, robot: &RobotModel) -> Mover {
-        let accel = levers
-            .iter()
-            .zip(&robot.acceleration)
-            .map(|(l, a)| l * a)
-            .sum();
-        let top = levers.iter().zip(&robot.velocity).map(|(l, v)| l * v).sum();
-        Mover { levers, accel, top }
-    }
-
-    fn speed(&self, qd: &[f64]) -> f64 {
-        self.levers.iter().zip(qd).map(|(l, v)| l * v.abs()).sum()
-    }
-
-    /// The motion of an element relative to chain frame `frame`: only the joints after that
-    /// frame move it there, and distances do not change under the motion both share.
-    fn relative_to(levers: &[f64], frame: usize, robot: &RobotModel) -> Mover {
-        let levers = levers
-            .iter()
-            .enumerate()
-            .map(|(j, &l)| if j < frame { 0.0 } else { l })
-            .collect();
-        Mover::new(levers, robot)
-    }
-}
-
-/// The longest `Δ` over which two elements with combined current speed bound `b`, acceleration
-/// bound `a` and top speed `v` cannot close a gap of `s`.
-fn safe_step(s: f64, b: f64, a: f64, v: f64) -> f64 {
-    let by_limit = if v > 0.0 { s / v } else { f64::INFINITY };
-    let by_accel = if a > 0.0 {
-        2.0 * s / (b + (b * b + 2.0 * a * s).sqrt())
-    } else if b > 0.0 {
-        s / b
-    } else {
-        f64::INFINITY
-    };
-    by_limit.max(by_accel)
-}
-
-struct Checker<'a> {
+pub(super) struct Checker<'a> {
     world: &'a CollisionWorld,
     robot: &'a RobotModel,
     trajectory: &'a Trajectory,
@@ -201,158 +153,10 @@ pub fn check_model(
     })
 }
 
-/// The smallest signed distance (m) over a set of pairs at one instant, and between which
-/// bodies.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ClearanceSample {
-    pub distance: f64,
-    /// False when every pair was at least `EXACT_RANGE` apart by the bounding-sphere bound, so
-    /// that `distance` is only a lower bound.
-    pub exact: bool,
-    pub pair: (Named, Named),
-}
-
-/// The clearance at one instant, split by what the robot is kept from: the scene (robot and
-/// held elements against scene bodies), and itself (robot elements against each other, and the
-/// held body against the links). `None` where no pair of that kind is checked. Allowed contacts
-/// are not clearance (the check reports them apart, as `AllowedContact`s), so they are left out
-/// here as there.
-#[derive(Clone, Debug, PartialEq, Default)]
-pub struct ClearanceAt {
-    pub scene: Option<ClearanceSample>,
-    pub robot: Option<ClearanceSample>,
-}
-
-impl ClearanceAt {
-    /// The closest of the two, chosen as the check chooses (an exact distance over a bound).
-    pub fn closest(&self) -> Option<&ClearanceSample> {
-        match (&self.scene, &self.robot) {
-            (Some(a), Some(b)) => Some(if closer(b.distance, b.exact, a.distance, a.exact) {
-                b
-            } else {
-                a
-            }),
-            (a, b) => a.as_ref().or(b.as_ref()),
-        }
-    }
-}
-
-/// True when `d` (exact or a bound) replaces the current best `best`, as the check keeps its
-/// segment minimum: an exact distance beats a bound, then the smaller one.
-fn closer(d: f64, exact: bool, best: f64, best_exact: bool) -> bool {
-    (exact && !best_exact) || (exact == best_exact && d < best)
-}
-
-/// The clearance at each instant of `times` (s): what [`check_model`] measures for a segment's
-/// clearance, at given instants instead of on its own schedule, for plots. The instant belongs
-/// to the interval `Timeline::interval_at` gives, and the pairs, the held body and the allowed
-/// contacts are that interval's: every pair the check counts toward the interval's clearance
-/// (not the allowed ones, not the stand's exemptions) is measured at every instant. So at any
-/// instant of an interval the curve is at least the check's reported minimum less
-/// `REPORT_TOLERANCE`, and at the instant of that minimum it is at most the reported value.
-/// Errors as [`check_model`].
-pub fn clearance_at(
-    world: &CollisionWorld,
-    robot: &RobotModel,
-    trajectory: &Trajectory,
-    timeline: &Timeline,
-    times: &[f64],
-) -> Result<Vec<ClearanceAt>, CollisionError> {
-    if trajectory.joint_names() != robot.joint_names.as_slice() {
-        return Err(CollisionError::Joints {
-            expected: robot.joint_names.clone(),
-            found: trajectory.joint_names().to_vec(),
-        });
-    }
-    let checker = Checker::new(world, robot, trajectory);
-    let mut setups: BTreeMap<usize, Setup> = BTreeMap::new();
-    let mut samples = Vec::with_capacity(times.len());
-    for &t in times {
-        let Some(iv) = timeline.interval_at(t) else {
-            samples.push(ClearanceAt::default());
-            continue;
-        };
-        let setup = setups
-            .entry(iv.segment)
-            .or_insert_with(|| checker.setup(iv));
-        let placed = checker.place(t, &setup.last_from_held, setup.held_elements);
-        // [against the scene, within the robot]
-        let mut best: [Option<(f64, bool, &Pair)>; 2] = [None, None];
-        for pair in setup.pairs.iter().filter(|p| p.allowance.is_none()) {
-            let (d, exact) =
-                checker.measure(pair, &placed, &setup.scene_poses, setup.held_elements);
-            let kind = usize::from(!matches!(pair.b, Side::Scene(..)));
-            if best[kind].map_or(true, |(b, e, _)| closer(d, exact, b, e)) {
-                best[kind] = Some((d, exact, pair));
-            }
-        }
-        let sample = |b: Option<(f64, bool, &Pair)>| {
-            b.map(|(distance, exact, pair)| ClearanceSample {
-                distance,
-                exact,
-                pair: (checker.named(pair.a, iv), checker.named(pair.b, iv)),
-            })
-        };
-        samples.push(ClearanceAt {
-            scene: sample(best[0]),
-            robot: sample(best[1]),
-        });
-    }
-    Ok(samples)
-}
-
-/// Per scene body, its collision elements, each unbounded surface cut at the robot's stand
-/// ([`cut_at_stand`]): what the check and [`super::Probe`] measure the robot against.
-pub(super) fn scene_elements(world: &CollisionWorld, robot: &RobotModel) -> Vec<Vec<Element>> {
-    world
-        .bodies
-        .iter()
-        .map(|b| match &b.named.body {
-            Body::Surface(id) => b
-                .elements
-                .iter()
-                .map(|e| cut_at_stand(&world.scene().surfaces[id.0], robot).unwrap_or(e.clone()))
-                .collect(),
-            _ => b.elements.clone(),
-        })
-        .collect()
-}
-
-/// A support surface of the scene has no edges, but the robot stands beside it, not in it: the
-/// surface is cut by the plane (normal to it) through the front of the robot's stationary body
-/// (the elements on the chain's base frame: Fetch's base and fixed torso, Nextage's stand), facing
-/// from the robot's base toward the world origin, where the task takes place. `None` when that
-/// direction is undefined (the base right below the world origin); the surface stays unbounded.
-pub(super) fn cut_at_stand(
-    surface: &lfoc_check::checked::Surface,
-    robot: &RobotModel,
-) -> Option<Element> {
-    let n = surface.normal.into_inner();
-    let base = robot.world_from_base.translation.vector;
-    let flat = |v: lfoc_core::geometry::Vec3| v - n * n.dot(&v);
-    let toward = [
-        flat(-base),
-        flat(robot.world_from_base.rotation * lfoc_core::geometry::Vec3::x()),
-    ]
-    .into_iter()
-    .find(|v| v.norm() > 1e-6)?
-    .normalize();
-    let front = robot
-        .elements
-        .iter()
-        .filter(|e| e.frame == 0)
-        .map(|e| {
-            let pose = robot.world_from_base * e.frame_from_shape;
-            e.element.extent_along(&pose, &toward)
-        })
-        .fold(toward.dot(&base), f64::max);
-    Some(Element::cut_surface(surface, toward, front))
-}
-
 impl<'a> Checker<'a> {
     /// The checker of `trajectory`: movers per robot element, and the scene's elements with
     /// every unbounded surface cut at the robot's stand.
-    fn new(
+    pub(super) fn new(
         world: &'a CollisionWorld,
         robot: &'a RobotModel,
         trajectory: &'a Trajectory,
@@ -376,7 +180,7 @@ impl<'a> Checker<'a> {
     /// What an interval's checks need besides the instant: the held body's elements and its
     /// pose on the last chain frame, every scene element placed at the interval's state, and the
     /// pairs to check.
-    fn setup(&self, iv: &Interval) -> Setup<'a> {
+    pub(super) fn setup(&self, iv: &Interval) -> Setup<'a> {
         let held_body = iv.held.as_ref().map(|h| Body::of_grasped(h.what));
         let held_index = held_body
             .as_ref()
@@ -638,7 +442,7 @@ impl Checker<'_> {
         pairs
     }
 
-    fn place(&self, t: f64, last_from_held: &Pose, held: &[Element]) -> Placed {
+    pub(super) fn place(&self, t: f64, last_from_held: &Pose, held: &[Element]) -> Placed {
         let (q, qd, _) = self.trajectory.sample(t);
         let frames = self.robot.frames(&q);
         let world_from_base = self.robot.world_from_base;
@@ -661,7 +465,7 @@ impl Checker<'_> {
 
     /// The signed distance (m) of a pair at the placement `placed`, and whether it is exact:
     /// pairs whose bounding-sphere bound is at least `EXACT_RANGE` get the bound alone.
-    fn measure(
+    pub(super) fn measure(
         &self,
         pair: &Pair,
         placed: &Placed,
@@ -694,7 +498,7 @@ impl Checker<'_> {
         }
     }
 
-    fn named(&self, side: Side, iv: &Interval) -> Named {
+    pub(super) fn named(&self, side: Side, iv: &Interval) -> Named {
         match side {
             Side::Robot(i) => self.robot_named(self.robot.elements[i].body),
             Side::Held(_) => {

@@ -20,6 +20,9 @@
 //!   plan (held, touched) and the checker's states (supports).
 //! - `check.rs` — conservative advancement per pair of elements; the module doc there gives the
 //!   argument that no overlap deeper than [`CONTACT_TOLERANCE`] is missed between checks.
+//!   `motion.rs` holds its motion bounds (levers against the joint limits, the safe step),
+//!   `stand.rs` the surfaces cut at the robot's stand (its one exemption), `clearance.rs` the
+//!   same measurement at given instants ([`clearance_at`], for plots).
 //! - `report.rs` — [`Collision`], [`ClearanceReport`] and their diagnostics.
 //! - `probe.rs` — [`Probe`]: every checked pair's distance at one configuration, for a check
 //!   on its own schedule (`lfoc verify`).
@@ -39,16 +42,20 @@
 //! `fixture "shelf_board"`, with the instant and the penetration depth (tests/collision.rs).
 
 mod check;
+mod clearance;
 mod configuration;
 mod element;
+mod motion;
 mod parry;
 mod probe;
 mod report;
 mod robot;
 mod scene;
+mod stand;
 mod timeline;
 
-pub use check::{check_model, clearance_at, ClearanceAt, ClearanceSample};
+pub use check::check_model;
+pub use clearance::{clearance_at, ClearanceAt, ClearanceSample};
 pub use configuration::{
     joint_bounds, segment_interval, ConfigurationSpace, SpaceError, CONTINUOUS_RANGE,
 };

@@ -31,7 +31,7 @@ pub struct Probe<'a> {
 
 impl<'a> Probe<'a> {
     pub fn new(world: &'a CollisionWorld, robot: &'a RobotModel) -> Probe<'a> {
-        let scene_elements = super::check::scene_elements(world, robot);
+        let scene_elements = super::stand::scene_elements(world, robot);
         Probe {
             world,
             robot,

@@ -31,7 +31,7 @@ use lfoc_core::geometry::Pose;
 use lfoc_robot::chain::JointKind;
 use lfoc_robot::target::Target;
 
-use super::check::cut_at_stand;
+use super::stand::cut_at_stand;
 use super::element::{Body, Element, Named};
 use super::parry::signed_distance;
 use super::robot::RobotModel;
