@@ -737,6 +737,14 @@ def load_hand(path):
     for j in data.get("joint", []):
         joints[j["name"]] = (j.get("kind", "revolute"), j["lower"], j["upper"])
         order.append(j["name"])
+    # The hand file's finger links (`[[link]]`): on them sit the shapes the finger joints move.
+    links = {}
+    for l in data.get("link", []):
+        if l["parent"] not in ("mount", *frames, *links):
+            raise ReplayError(f"{path}: link {l['name']}: parent {l['parent']} is not a frame or an earlier link")
+        if "joint" in l and l["joint"] not in joints:
+            raise ReplayError(f"{path}: link {l['name']}: no finger joint {l['joint']}")
+        links[l["name"]] = l
     cols = []
     for c in data.get("collision", []):
         o = transform(c.get("xyz", [0, 0, 0]), rpy_matrix(*c.get("rpy", [0, 0, 0])))
@@ -751,7 +759,7 @@ def load_hand(path):
         else:
             raise ReplayError(f"{path}: a [[collision]] without a shape")
         frame = c["frame"]
-        if frame != "mount" and frame not in frames:
+        if frame != "mount" and frame not in frames and frame not in links:
             raise ReplayError(f"{path}: collision on unknown frame {frame}")
         cols.append((frame, col, c))
     art = None
@@ -763,24 +771,13 @@ def load_hand(path):
             raise ReplayError(f"{art_path}: attach frame {art['attach']} is not a frame of {path}")
         if art["urdf"].root != art["attach"]:
             raise ReplayError(f"{art_path}: the fingers' root link must be named {art['attach']}")
-        kept = []
-        matched = [False] * len(art.get("replaces", []))
-        for frame, col, raw in cols:
-            hit = None
-            for k, r in enumerate(art.get("replaces", [])):
-                shape_keys = [s for s in ("box", "cylinder", "capsule", "sphere") if s in r]
-                if (r["frame"] == frame and shape_keys and shape_keys[0] in raw
-                        and np.allclose(np.atleast_1d(raw[shape_keys[0]]), np.atleast_1d(r[shape_keys[0]]))
-                        and np.allclose(raw.get("xyz", [0, 0, 0]), r.get("xyz", [0, 0, 0]))):
-                    hit = k
-            if hit is None:
-                kept.append((frame, col, raw))
-            else:
-                matched[hit] = True
-        if not all(matched):
-            raise ReplayError(
-                f"{art_path}: the hand file {path} no longer has the shapes this file replaces "
-                f"(#{[k for k, m in enumerate(matched) if not m]}); update the articulation")
+        # Every shape on a hand-file link is the hand file's model of a finger: the articulated
+        # fingers replace them all; the fixed shapes (palm, housing) stay.
+        kept = [(frame, col, raw) for frame, col, raw in cols if frame not in links]
+        moved = {l["joint"] for l in links.values() if "joint" in l}
+        if moved != set(joints):
+            raise ReplayError(f"{path}: the finger links move {sorted(moved)}, not every finger joint "
+                              f"{sorted(joints)}: the articulation would replace fingers the hand file does not model")
         finger_joints = {j.name: j for j in art["urdf"].joints.values() if j.kind != "fixed"}
         if set(finger_joints) != set(joints):
             raise ReplayError(f"{art_path}: finger joints {sorted(finger_joints)} differ from {path}'s {sorted(joints)}")
@@ -790,6 +787,17 @@ def load_hand(path):
                 raise ReplayError(f"{art_path}: joint {n} limits differ from the hand file's")
         cols_out = kept
     else:
+        # The compiler's own model without its finger motion: the links at the open posture.
+        open_q = data.get("posture", {}).get("open", {})
+        for name, l in links.items():
+            origin = transform(l.get("xyz", [0, 0, 0]), rpy_matrix(*l.get("rpy", [0, 0, 0])))
+            if "joint" in l:
+                q, axis = open_q.get(l["joint"], 0.0), np.asarray(l["axis"], float)
+                if joints[l["joint"]][0] == "prismatic":
+                    origin = origin @ transform(axis / np.linalg.norm(axis) * q)
+                else:
+                    origin = origin @ transform(rot=axis_angle(axis, q))
+            frames[name] = (l["parent"], origin)
         cols_out = cols
     index = [1 + next(k for k, c in enumerate(cols) if c[2] is raw) for _, _, raw in cols_out]
     return Hand(path, data["name"], tool, frames, joints, order, data.get("posture", {}),

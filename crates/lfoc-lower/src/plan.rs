@@ -351,8 +351,8 @@ impl HandPlan {
     /// The plan with grasp `g` raised by `lifts[g]` (m, world +z at the grasp, along the object),
     /// tilted by `tilts[g]` (rad, `expand::grasp_frame::tilt`) and turned by `rolls[g]` (rad)
     /// about its approach axis; missing entries count as 0. The hand's poses from the grasp's
-    /// pre-pose to the next grasp move with it, and the held object's motion is unchanged
-    /// (`tool_from_object` takes the inverse).
+    /// pre-pose to the next grasp move with it (the via points of a polyline within the grasp
+    /// too), and the held object's motion is unchanged (`tool_from_object` takes the inverse).
     pub fn adjusted(&self, rolls: &[f64], lifts: &[f64], tilts: &[f64]) -> HandPlan {
         let mut plan = self.clone();
         if rolls.iter().chain(lifts).chain(tilts).all(|r| *r == 0.0) {
@@ -411,6 +411,23 @@ impl HandPlan {
         for (seg, &(g0, g1)) in plan.segments.iter_mut().zip(&at) {
             match &mut seg.motion {
                 Motion::Cartesian(m) => {
+                    // A polyline's via points are tool origins on the way: within one grasp they
+                    // move as the poses there do (a wipe's path, raised with its grasp).
+                    if let (Path::Polyline { via }, Some(g), true) = (&m.path, g0, g0 == g1) {
+                        let corners = m.corners();
+                        let total = m.length();
+                        let mut along = 0.0;
+                        let moved: Vec<Vec3> = corners
+                            .windows(2)
+                            .take(via.len())
+                            .map(|w| {
+                                along += (w[1] - w[0]).norm();
+                                let s = if total > 0.0 { along / total } else { 0.0 };
+                                turn(&m.pose_at(s), Some(g)).translation.vector
+                            })
+                            .collect();
+                        m.path = Path::Polyline { via: moved };
+                    }
                     m.start = turn(&m.start, g0);
                     m.end = turn(&m.end, g1);
                     let rotation =

@@ -29,7 +29,7 @@ use lfoc_lower::collision::{
     EXACT_RANGE,
 };
 use lfoc_lower::emit::{Format, SAMPLE_DT};
-use lfoc_lower::pipeline::{arm_trajectory, emit_stage, Options, Output};
+use lfoc_lower::pipeline::{emit_stage, Options, Output};
 use lfoc_lower::plan::{HandPlan, JointPath};
 use lfoc_lower::trajectory::Trajectory;
 use lfoc_robot::target::Target;
@@ -74,9 +74,9 @@ pub fn document(lowered: &Lowered) -> Result<String, Vec<Diagnostic>> {
         .map_err(|e| vec![Diagnostic::error("lfoc::preview::timeline", e.to_string())])?;
     let knots = lowered.trajectory.knots(SAMPLE_DT);
     let drawing = bodies::drawing(&robot, &world, &timeline, &knots);
-    let arm = arm_trajectory(lowered.trajectory, lowered.path.arm_dof);
     let times: Vec<f64> = knots.iter().map(|k| k.time).collect();
-    let samples = collision::clearance_at(&world, &robot, &arm, &timeline, &times)
+    // The whole trajectory, as the check measures it: the fingers' shapes follow the hand joints.
+    let samples = collision::clearance_at(&world, &robot, lowered.trajectory, &timeline, &times)
         .map_err(collision_error)?;
     let (tracks, bodies) = model::drawing_out(&drawing);
     let target = lowered.target;

@@ -9,6 +9,11 @@
 //!
 //! Loading checks what a planner relies on: every posture names every joint, within limits and
 //! satisfying every coupling; frames form a chain from `mount`; numbers are finite.
+//!
+//! Finger kinematics (`[[link]]`, `links.rs`): each finger link hangs on a fixed frame or an
+//! earlier link and moves with one finger joint, so that the shapes on it (`[[collision]]` with
+//! `frame` = the link) follow the posture; the fixed shapes (`frame` = `mount` or a `[[frame]]`)
+//! do not move.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -105,8 +110,12 @@ pub struct Hand {
     pub postures: BTreeMap<String, Vec<f64>>,
     /// Grasp type → posture name.
     pub grasps: BTreeMap<GraspType, String>,
-    /// Collision shapes placed in the mount frame.
+    /// Collision shapes placed in the mount frame (the palm, the housing: what the finger
+    /// joints do not move).
     pub collisions: Vec<Collision>,
+    /// The finger links with their shapes, parent first ([`HandLink`]); empty for a hand file
+    /// without `[[link]]`s, whose fingers are then among the fixed shapes.
+    pub links: Vec<HandLink>,
 }
 
 /// Why a hand file was rejected.
@@ -223,6 +232,8 @@ impl Hand {
 }
 
 mod file;
+mod links;
 
 pub(crate) use file::pose_of;
 use file::HandFile;
+pub use links::{HandLink, LinkParent};

@@ -28,14 +28,23 @@ fn examples() -> Vec<PathBuf> {
 /// These two compiled before only because the collision check exempted every robot body that
 /// overlapped the table at the first pose for the whole trajectory (issue 20); a physics replay
 /// found the hand 50–84 mm and Fetch's wrist and forearm 22 mm inside the table. The check is now
-/// honest, and lowering cannot yet find a collision-free way for them:
-/// - drawer (both robots): the handle is 5 cm above the table and the program approaches it
-///   along +x; the Shadow hand's open fingers or its forearm housing reach 7–12 cm from the tool
-///   point in every roll, so some part is in the table (Fetch's best roll: forearm_roll_link
-///   1.1 mm in), tilted by up to 20° too. Needs a hand model that follows the hook posture
-///   (issue 20, item 2) or a wider search of the approach.
-///   On Fetch the rolls that might clear fail earlier, at a joint limit or an IK branch flip
-///   in the release's depart (issue 13, item 4).
+/// honest (and its fingers follow the posture), and lowering finds no collision-free way:
+/// - drawer (both robots): the handle is a point 5 cm above the table, 1 cm in front of the
+///   drawer, approached along +x; a handle's grasp puts the tool point (the grasp centre, 5 cm in
+///   front of the palm and 7 cm up it) on the handle for every grasp type, and the program fixes
+///   the approach. Around the approach axis the hand then reaches below the handle by: fingers
+///   down (roll 0, what the grasp rule picks), the open fingers 12.5 cm (the hook posture still
+///   8 cm); fingers up, the palm 8 cm and the forearm housing further; fingers across (±90°), the
+///   forearm housing 4.9 cm (thumb side up) or 7.1 cm, and the thumb 10 cm (thumb side down).
+///   Only thumb-side-up across clears the table, by 1 mm, and there the arm is the limit: Fetch's
+///   forearm_roll_link is 1.1 mm in the table at the pre-pose (x = 0, z = 5 cm) and the depart
+///   hits a joint limit; on Nextage the tool pose 5 cm above the table is out of reach by 3.2 mm
+///   at ±90° and the hand 83.5 mm in the table at 0° (72 choices of roll, tilt and first
+///   configuration tried on each robot, December 2026). What would make it compile without
+///   moving the drawer: a hook grasp whose tool point is the hook's crook (about 7 cm further
+///   along the fingers than the grasp centre, so the hand sits 7 cm higher), closing the hook
+///   before the approach (the open fingers are what reach the table), and an IK seed that lifts
+///   Fetch's elbow; none is built yet.
 const KNOWN_UNREACHABLE: &[(&str, &str)] = &[("fetch", "drawer"), ("nextage", "drawer")];
 
 #[test]
@@ -100,15 +109,14 @@ fn stem(file: &std::path::Path) -> String {
 /// (target, example) pairs that do not compile with the parallel gripper (issue 14, item 5): the
 /// test fails when a listed pair compiles or an unlisted one fails. The gripper's model, its
 /// postures and the skills are not yet fitted to it:
-/// - wipe (both robots): the fingers go 5.0 mm into the table along the wipe (the program's
-///   via points are 15 mm above it, for the Shadow hand);
+/// - (wipe on Fetch compiles since the jaws ride their joints in the hand file and a grasp from
+///   above is raised to keep the fingers above the table, issue 20 item 2);
 /// - fetch shelf: forearm_roll_link 17 mm into the table;
 /// - nextage at `[placement_with.parallel_gripper]` (0.185 m closer): the upper arm sinks into
 ///   the waist box (place_on_plate, wipe; up to 33 mm), and the departs of door, drawer and
 ///   shelf run into RARM_JOINT1's or RARM_JOINT4's limit.
 const KNOWN_GRIPPER_FAILURES: &[(&str, &str)] = &[
     ("fetch", "shelf"),
-    ("fetch", "wipe"),
     ("nextage", "door"),
     ("nextage", "drawer"),
     ("nextage", "place_on_plate"),

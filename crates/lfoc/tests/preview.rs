@@ -205,7 +205,6 @@ fn the_clearance_curve_agrees_with_the_check() {
     use lfoc::collision::{
         clearance_at, segment_end_times, CollisionWorld, RobotModel, Timeline, REPORT_TOLERANCE,
     };
-    use lfoc::lower::pipeline::arm_trajectory;
     for demo in DEMOS {
         for robot in ROBOTS {
             let (source, target, output) = compiled(demo, robot);
@@ -222,7 +221,6 @@ fn the_clearance_curve_agrees_with_the_check() {
                 trajectory.waypoint_times(),
             );
             let timeline = Timeline::from_plan(&program, &output.plan, &ends, &world).unwrap();
-            let arm = arm_trajectory(&trajectory, path.arm_dof);
             let model = RobotModel::new(&target).unwrap();
             let report = output.clearance.unwrap();
             let name = format!("{demo} on {robot}");
@@ -235,7 +233,7 @@ fn the_clearance_curve_agrees_with_the_check() {
                 if !(iv.start <= c.time && c.time < iv.end) {
                     continue; // at a junction the instant belongs to the next segment
                 }
-                let at = clearance_at(&world, &model, &arm, &timeline, &[c.time]).unwrap();
+                let at = clearance_at(&world, &model, &trajectory, &timeline, &[c.time]).unwrap();
                 let closest = at[0].closest().expect("a pair is checked");
                 assert!(
                     closest.distance <= reported + 1e-12,
@@ -253,7 +251,7 @@ fn the_clearance_curve_agrees_with_the_check() {
                 .iter()
                 .map(|k| k.time)
                 .collect();
-            let curve = clearance_at(&world, &model, &arm, &timeline, &times).unwrap();
+            let curve = clearance_at(&world, &model, &trajectory, &timeline, &times).unwrap();
             let mut points = 0;
             for (&t, at) in times.iter().zip(&curve) {
                 let iv = timeline.interval_at(t).unwrap();

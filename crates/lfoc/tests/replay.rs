@@ -69,10 +69,10 @@ fn python(args: &[&str]) -> Option<Output> {
 /// The cases (example/robot) today's compiler lowers but fails the replay on, each with its
 /// deepest collision (December 2026). Every other case that compiles must pass, and every case
 /// here must still fail: when the compiler is fixed, the test says so and the entry goes.
-const REPLAY_KNOWN_FAILING: &[&str] = &[
-    "wipe/fetch",   // hand rh_ffdistal 21.1 mm into the table (fingers opening)
-    "wipe/nextage", // hand rh_rfdistal 21.1 mm into the table (fingers opening)
-];
+/// (The wipe on both robots was here, its fingertips 21.1 mm into the table while closing and
+/// opening, until the hand file's fingers followed the posture and the grasp from above was
+/// raised to keep them above the table: issue 20, item 2.)
+const REPLAY_KNOWN_FAILING: &[&str] = &[];
 
 /// The cases the compiler refuses (no collision-free lowering: `KNOWN_UNREACHABLE` in
 /// tests/examples_compile.rs says why). The replay must report them as not compiled; one that

@@ -124,7 +124,7 @@ pub fn check_model(
     trajectory: &Trajectory,
     timeline: &Timeline,
 ) -> Result<ClearanceReport, CollisionError> {
-    if trajectory.joint_names() != robot.joint_names.as_slice() {
+    if !robot.accepts(trajectory.joint_names()) {
         return Err(CollisionError::Joints {
             expected: robot.joint_names.clone(),
             found: trajectory.joint_names().to_vec(),
@@ -444,13 +444,18 @@ impl Checker<'_> {
 
     pub(super) fn place(&self, t: f64, last_from_held: &Pose, held: &[Element]) -> Placed {
         let (q, qd, _) = self.trajectory.sample(t);
-        let frames = self.robot.frames(&q);
+        let dof = self.robot.dof();
+        let frames = self.robot.frames(&q[..dof]);
         let world_from_base = self.robot.world_from_base;
+        let shapes = self
+            .robot
+            .shapes_on_frames((q.len() > dof).then(|| &q[dof..]));
         let robot = self
             .robot
             .elements
             .iter()
-            .map(|e| world_from_base * frames[e.frame] * e.frame_from_shape)
+            .zip(&shapes)
+            .map(|(e, frame_from_shape)| world_from_base * frames[e.frame] * frame_from_shape)
             .collect();
         let world_from_held = world_from_base * frames[self.robot.dof()] * last_from_held;
         Placed {

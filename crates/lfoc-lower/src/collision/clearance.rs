@@ -68,7 +68,7 @@ pub fn clearance_at(
     timeline: &Timeline,
     times: &[f64],
 ) -> Result<Vec<ClearanceAt>, CollisionError> {
-    if trajectory.joint_names() != robot.joint_names.as_slice() {
+    if !robot.accepts(trajectory.joint_names()) {
         return Err(CollisionError::Joints {
             expected: robot.joint_names.clone(),
             found: trajectory.joint_names().to_vec(),

@@ -17,10 +17,14 @@ impl Mover {
     pub(super) fn new(levers: Vec<f64>, robot: &RobotModel) -> Mover {
         let accel = levers
             .iter()
-            .zip(&robot.acceleration)
+            .zip(robot.acceleration.iter().chain(&robot.finger_acceleration))
             .map(|(l, a)| l * a)
             .sum();
-        let top = levers.iter().zip(&robot.velocity).map(|(l, v)| l * v).sum();
+        let top = levers
+            .iter()
+            .zip(robot.velocity.iter().chain(&robot.finger_velocity))
+            .map(|(l, v)| l * v)
+            .sum();
         Mover { levers, accel, top }
     }
 

@@ -4,6 +4,9 @@
 //!
 //! Frames: frame 0 is the chain's base link, frame `k` the child link of the chain's `k`-th
 //! movable joint (as `urdf::Body::frame`); the hand and anything it holds ride on frame `dof`.
+//! The shapes on the hand's finger links ride there too, placed by the finger joints when the
+//! trajectory gives them (`RobotModel::shapes_on_frames`), at the open posture otherwise; their
+//! levers bound their motion over every finger configuration, and per finger joint.
 
 use lfoc_core::geometry::Pose;
 use lfoc_robot::chain::{Chain, JointKind};
@@ -22,9 +25,13 @@ pub struct RobotElement {
     pub element: Element,
     /// `frame_from_shape` of the element.
     pub frame_from_shape: Pose,
-    /// Per chain joint `j`: the largest speed (m/s) of any point of the element per unit joint
-    /// speed (rad/s or m/s) of joint `j`; zero for joints that do not move it.
+    /// Per chain joint `j`, then per finger joint: the largest speed (m/s) of any point of the
+    /// element per unit joint speed (rad/s or m/s) of that joint; zero for joints that do not
+    /// move it. An element that no finger joint moves may stop after the chain's joints.
     pub levers: Vec<f64>,
+    /// For a shape on a finger link: the link (index into the hand's `links`) and the shape's
+    /// pose in it. `frame_from_shape` is then its pose at the hand's open posture.
+    pub link: Option<(usize, Pose)>,
 }
 
 /// The robot's collision model, built once per target.
@@ -38,8 +45,17 @@ pub struct RobotModel {
     pub last_from_tool: Pose,
     /// Chain joint names, in the order a trajectory must give them.
     pub joint_names: Vec<String>,
+    /// The hand's finger joints, which a trajectory may give after the chain's (`accepts`).
+    pub hand_joint_names: Vec<String>,
     pub velocity: Vec<f64>,
     pub acceleration: Vec<f64>,
+    /// The finger joints' limits: the hand file's velocities and the timed path's accelerations
+    /// (`pipeline::FINGER_ACCELERATION_PER_VELOCITY` × velocity).
+    pub finger_velocity: Vec<f64>,
+    pub finger_acceleration: Vec<f64>,
+    /// The hand (its finger links) and its mount on the last chain frame.
+    hand: lfoc_robot::hand::Hand,
+    last_from_mount: Pose,
     /// Distance bound (m) from frame `j + 1`'s origin to frame `k`'s origin, `reach[j][k]`,
     /// over every configuration (sums of the intermediate joint offsets and prismatic travel).
     reach: Vec<Vec<f64>>,
@@ -83,6 +99,7 @@ impl RobotModel {
                     b.frame,
                     b.frame_from_link * c.body_from_shape,
                     element,
+                    None,
                 ));
             }
         }
@@ -96,7 +113,28 @@ impl RobotModel {
                 index,
                 problem,
             })?;
-            raw.push((hand, dof, last_from_mount * c.body_from_shape, element));
+            raw.push((
+                hand,
+                dof,
+                last_from_mount * c.body_from_shape,
+                element,
+                None,
+            ));
+        }
+        let open = target.hand.link_poses(target.hand.open_posture());
+        let mut index = target.hand.collisions.len();
+        for (l, link) in target.hand.links.iter().enumerate() {
+            for c in &link.collisions {
+                let element = Element::from_robot(c).map_err(|problem| RobotShapeError {
+                    file: format!("hand {}", target.hand.name),
+                    link: format!("hand link {}", link.name),
+                    index,
+                    problem,
+                })?;
+                index += 1;
+                let at_open = last_from_mount * open[l] * c.body_from_shape;
+                raw.push((hand, dof, at_open, element, Some((l, c.body_from_shape))));
+            }
         }
         let kinds: Vec<JointKind> = chain.joints.iter().map(|j| j.kind).collect();
         let mut reach = vec![vec![0.0; dof + 1]; dof];
@@ -118,8 +156,18 @@ impl RobotModel {
             world_from_base: target.world_from_base(),
             last_from_tool: last_from_mount * target.hand.mount_from_tool,
             joint_names: chain.joints.iter().map(|j| j.name.clone()).collect(),
+            hand_joint_names: target.hand.joints.iter().map(|j| j.name.clone()).collect(),
             velocity: target.velocity_limits().to_vec(),
             acceleration: target.acceleration_limits().to_vec(),
+            finger_velocity: target.hand.joints.iter().map(|j| j.velocity).collect(),
+            finger_acceleration: target
+                .hand
+                .joints
+                .iter()
+                .map(|j| crate::pipeline::FINGER_ACCELERATION_PER_VELOCITY * j.velocity)
+                .collect(),
+            hand: target.hand.clone(),
+            last_from_mount,
             reach,
             kinds,
             skipped: Default::default(),
@@ -127,14 +175,22 @@ impl RobotModel {
         };
         model.elements = raw
             .into_iter()
-            .map(|(body, frame, frame_from_shape, element)| {
-                let levers = model.levers(frame, &frame_from_shape, element.radius);
+            .map(|(body, frame, frame_from_shape, element, link)| {
+                let levers = match link {
+                    None => model.levers(frame, &frame_from_shape, element.radius),
+                    Some((l, link_from_shape)) => model.finger_levers(
+                        frame,
+                        l,
+                        link_from_shape.translation.vector.norm() + element.radius,
+                    ),
+                };
                 RobotElement {
                     body,
                     frame,
                     element,
                     frame_from_shape,
                     levers,
+                    link,
                 }
             })
             .collect();
@@ -168,6 +224,52 @@ impl RobotModel {
                 } else {
                     self.reach[j][frame] + offset
                 }
+            })
+            .collect()
+    }
+
+    /// The levers of a point within `offset` (m) of finger link `link`'s origin, over every
+    /// finger configuration: the chain's joints see it at most the link's reach from the mount
+    /// (`Hand::link_reach`) beyond the mount's origin; the finger joints by their own levers.
+    fn finger_levers(&self, frame: usize, link: usize, offset: f64) -> Vec<f64> {
+        let (reach, fingers) = self.hand.link_reach(link, offset);
+        let offset = self.last_from_mount.translation.vector.norm() + reach;
+        let mut levers: Vec<f64> = (0..self.dof())
+            .map(|j| {
+                if j >= frame {
+                    0.0
+                } else if self.kinds[j] == JointKind::Prismatic {
+                    1.0
+                } else {
+                    self.reach[j][frame] + offset
+                }
+            })
+            .collect();
+        levers.extend(fingers);
+        levers
+    }
+
+    /// True when a trajectory with joints `names` can be checked: the chain's joints, alone
+    /// (the fingers then stay at the open posture) or followed by the hand's finger joints
+    /// (the fingers' shapes follow them).
+    pub fn accepts(&self, names: &[String]) -> bool {
+        let dof = self.dof();
+        names.len() >= dof
+            && names[..dof] == self.joint_names[..]
+            && (names.len() == dof || names[dof..] == self.hand_joint_names[..])
+    }
+
+    /// `frame_from_shape` of every element with the fingers at `hand_q` (one value per finger
+    /// joint; `None`: the open posture, `RobotElement::frame_from_shape`).
+    pub fn shapes_on_frames(&self, hand_q: Option<&[f64]>) -> Vec<Pose> {
+        let links = hand_q.map(|q| self.hand.link_poses(q));
+        self.elements
+            .iter()
+            .map(|e| match (e.link, &links) {
+                (Some((l, link_from_shape)), Some(poses)) => {
+                    self.last_from_mount * poses[l] * link_from_shape
+                }
+                _ => e.frame_from_shape,
             })
             .collect()
     }

@@ -49,6 +49,7 @@
 //! The cup of `examples/shelf.lfo` (r 3.5 cm, h 12 cm, upright) approached along +x: the 12 cm
 //! height is widest, so x = world −z and y = world +y: a side grasp, the forearm from the right.
 
+use super::hand::Points;
 use lfoc_check::checked::{GraspType, Shape};
 use lfoc_core::geometry::{Matrix3, Pose, Quat, Translation3, Unit, Vec3};
 use nalgebra::Rotation3;
@@ -276,43 +277,98 @@ pub const GRIP_MARGIN: f64 = 0.02;
 /// An approach counts as from the side when it is within 60° of horizontal.
 const SIDE: f64 = 0.5;
 
-/// How far (m) to raise a side grasp of an object along world +z, per roll, so that the hand
-/// (`envelope`: points and radii in the tool frame) stays [`SUPPORT_CLEARANCE`] above the
-/// object's lowest point, where the support it stands on is at the grasp and the one it lands on
-/// at a place: `Some(0.0)` when the grasp as the rule places it already clears, `Some(h)` the
-/// smallest raise that does, `None` when even the highest hold ([`GRIP_MARGIN`] below the top)
-/// does not. A program's grasp gives the object, the type and the approach; where along the
-/// object's height a side grasp holds is left free, and this is the lowest hold that clears.
-/// Grasps from above or below keep their height (`Some(0.0)`): raising them would change the
-/// grasp's depth, which the grasp type fixes.
+/// How much higher (m) than the lowest clear hold the highest allowed one must be for expansion
+/// to offer it as a further variant of a roll (after every lowest hold).
+pub const HIGHER_HOLD: f64 = 0.003;
+
+/// How far (m) the fingers closing in a grasp from above stay above the support of what they
+/// grasp ([`clearance_lift`]): the arm is still while they close, so less than the hand's
+/// [`SUPPORT_CLEARANCE`] during arm motions.
+pub const SWEEP_CLEARANCE: f64 = 0.005;
+/// How far (m) below the top of an object grasped from above the closed fingers still reach,
+/// at the least, so that they close on it ([`clearance_lift`]).
+pub const TOP_GRIP: f64 = 0.005;
+
+/// How far (m) to raise a grasp of an object along world +z, per roll, so that the hand stays
+/// clear of the support under the object. `open` is the open hand (points and radii in the tool
+/// frame), `sweep` the same over its closing from the open posture to the grasp's, `closed` at
+/// the grasp posture (all three the open hand's envelope, for a hand without finger kinematics).
+///
+/// - **From the side** (within 60° of horizontal): the open hand's lowest point (`open`, moving
+///   with the arm) stays [`SUPPORT_CLEARANCE`] above the object's lowest point, the closing
+///   fingers' [`SWEEP_CLEARANCE`] (where the support it stands on
+///   is at the grasp and the one it lands on at a place); a hold at most [`GRIP_MARGIN`] below
+///   the object's top. Where along its height a side grasp holds is left free by the program,
+///   and this is the lowest hold that clears.
+/// - **From above**: the grasp type fixes the depth, but fingers that close past the tool
+///   origin (a power grasp's sweep reaches 36 mm beyond it) would sweep into the support of a
+///   flat object: the grasp is raised so that the closing fingers stay [`SWEEP_CLEARANCE`]
+///   above the object's lowest point, as long as the closed fingers still reach [`TOP_GRIP`]
+///   below its top.
+/// - **From below**: as the rule places it.
+///
+/// `Some(0.0)` when the grasp as the rule places it already clears, `Some(h)` the smallest raise
+/// that does, `None` when no allowed raise does.
 pub fn clearance_lift(
     grasp: &Pose,
     rolls: &[f64],
-    envelope: &[(Vec3, f64)],
+    hand: (&Points, &Points, &Points),
     shape: &Shape,
     world_from_object: &Pose,
 ) -> Vec<Option<f64>> {
+    lift_range(grasp, rolls, hand, shape, world_from_object)
+        .into_iter()
+        .map(|r| r.map(|(lowest, _)| lowest))
+        .collect()
+}
+
+/// As [`clearance_lift`], with the highest allowed raise as well: `Some((lowest, highest))`.
+/// `highest` is the raise at which the hold reaches its limit ([`GRIP_MARGIN`] below the top
+/// from the side, the closed fingers [`TOP_GRIP`] into the object from above), never below
+/// `lowest`; from below both are 0. The hand's envelope does not see the arm: a wrist lower
+/// than the hand may need a higher hold than the lowest one that clears the hand, which
+/// expansion offers as a later variant ([`HIGHER_HOLD`]).
+pub fn lift_range(
+    grasp: &Pose,
+    rolls: &[f64],
+    (open, sweep, closed): (&Points, &Points, &Points),
+    shape: &Shape,
+    world_from_object: &Pose,
+) -> Vec<Option<(f64, f64)>> {
     let up = Vec3::z();
     let approach = grasp.rotation * Vec3::z();
-    if envelope.is_empty() || approach.dot(&up).abs() > SIDE {
-        return vec![Some(0.0); rolls.len()];
+    let side = approach.dot(&up).abs() <= SIDE;
+    let from_above = approach.dot(&up) < -SIDE;
+    if sweep.is_empty() || !(side || from_above) {
+        return vec![Some((0.0, 0.0)); rolls.len()];
     }
     let in_object = |v: Vec3| world_from_object.rotation.inverse() * v;
     let centre = world_from_object.translation.vector.z;
     let bottom = centre - ray_extent(shape, &in_object(-up));
     let top = centre + ray_extent(shape, &in_object(up));
     let tool_z = grasp.translation.vector.z;
+    let reach = |points: &Points, down: &Vec3| {
+        points
+            .iter()
+            .map(|(p, r)| p.dot(down) + r)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
     rolls
         .iter()
         .map(|&roll| {
             let rotation = grasp.rotation * Quat::from_axis_angle(&Vec3::z_axis(), roll);
             let down = rotation.inverse() * -up;
-            let reach = envelope
-                .iter()
-                .map(|(p, r)| p.dot(&down) + r)
-                .fold(f64::NEG_INFINITY, f64::max);
-            let lift = (bottom + SUPPORT_CLEARANCE - (tool_z - reach)).max(0.0);
-            (lift == 0.0 || tool_z + lift <= top - GRIP_MARGIN).then_some(lift)
+            // The open hand moves with the arm (SUPPORT_CLEARANCE); the closing fingers move
+            // with the arm still (SWEEP_CLEARANCE).
+            let lift = (bottom + SUPPORT_CLEARANCE - (tool_z - reach(open, &down)))
+                .max(bottom + SWEEP_CLEARANCE - (tool_z - reach(sweep, &down)))
+                .max(0.0);
+            let highest = if side {
+                top - GRIP_MARGIN - tool_z
+            } else {
+                top - TOP_GRIP + reach(closed, &down) - tool_z
+            };
+            (lift == 0.0 || lift <= highest).then_some((lift, highest.max(lift)))
         })
         .collect()
 }
@@ -335,4 +391,64 @@ pub fn tilt(grasp: &Pose, angle: f64) -> Quat {
     }
     let axis = Unit::new_normalize(grasp.rotation.inverse() * across);
     Quat::from_axis_angle(&axis, angle)
+}
+
+#[cfg(test)]
+mod lift_tests {
+    use super::*;
+    use lfoc_core::geometry::Translation3;
+
+    /// A flat box on a table at z = 0, grasped from above at its centre (z = 0.015).
+    fn from_above() -> (Pose, Shape, Pose) {
+        let at = Pose::from_parts(
+            Translation3::new(0.0, 0.0, 0.015),
+            Quat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI),
+        );
+        let object = Pose::from_parts(Translation3::new(0.0, 0.0, 0.015), Quat::identity());
+        let shape = Shape::Box {
+            size: Vec3::new(0.08, 0.05, 0.03),
+        };
+        (at, shape, object)
+    }
+
+    /// The open hand, behind the tool origin (its palm 3 cm above it).
+    fn behind_open() -> [(Vec3, f64); 1] {
+        [(Vec3::new(0.0, 0.0, -0.03), 0.0)]
+    }
+
+    /// Fingers that sweep 36 mm past the tool origin (along its +z, down here) raise a grasp
+    /// from above until they stay `SWEEP_CLEARANCE` above the support; closed fingers that then
+    /// no longer reach `TOP_GRIP` into the object give no grasp.
+    #[test]
+    fn a_grasp_from_above_keeps_the_closing_fingers_above_the_support() {
+        let (grasp, shape, object) = from_above();
+        let sweep = [
+            (Vec3::new(0.0, 0.0, 0.036), 0.0),
+            (Vec3::new(0.0, 0.0, -0.1), 0.0),
+        ];
+        let closed = [(Vec3::new(0.0, 0.0, 0.019), 0.0)];
+        let lift = clearance_lift(
+            &grasp,
+            &[0.0],
+            (&behind_open(), &sweep, &closed),
+            &shape,
+            &object,
+        );
+        let expected = 0.036 - 0.015 + SWEEP_CLEARANCE;
+        assert!((lift[0].unwrap() - expected).abs() < 1e-12, "{lift:?}");
+        // Closed fingers ending 5 mm past the tool: raised 2.6 cm they are 6 mm above the top.
+        let short = [(Vec3::new(0.0, 0.0, 0.005), 0.0)];
+        let lift = clearance_lift(
+            &grasp,
+            &[0.0],
+            (&behind_open(), &sweep, &short),
+            &shape,
+            &object,
+        );
+        assert_eq!(lift, vec![None]);
+        // Fingers that stay behind the tool origin need no raise.
+        let behind = [(Vec3::new(0.0, 0.0, -0.01), 0.0)];
+        let lift = clearance_lift(&grasp, &[0.0], (&behind, &behind, &behind), &shape, &object);
+        assert_eq!(lift, vec![Some(0.0)]);
+    }
 }

@@ -25,6 +25,21 @@ pub struct HandSpec {
     /// corners, capsule ends, rim points of cylinders. Expansion keeps it above the support of
     /// what a side grasp holds (`grasp_frame::clearance_lift`); empty, nothing is kept.
     pub envelope: Vec<(Vec3, f64)>,
+    /// Per grasp posture (by name): the same points over the closing from the open posture to
+    /// it (`sweep`) and at it (`closed`). A grasp keeps the closing fingers above the support of
+    /// what it holds (`grasp_frame::clearance_lift`); a posture without an entry uses
+    /// `envelope` for both.
+    pub sweeps: std::collections::BTreeMap<String, Sweep>,
+}
+
+/// Points of the hand (tool frame, m) with the radius (m) that sweeps each.
+pub type Points = [(Vec3, f64)];
+
+/// The hand's points (tool frame, with radii) while it closes to one posture, and at it.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Sweep {
+    pub sweep: Vec<(Vec3, f64)>,
+    pub closed: Vec<(Vec3, f64)>,
 }
 
 impl HandSpec {
@@ -39,6 +54,7 @@ impl HandSpec {
             hook: "hook".to_string(),
             precision_depth: 0.015,
             envelope: Vec::new(),
+            sweeps: Default::default(),
         }
     }
 
@@ -49,6 +65,15 @@ impl HandSpec {
             GraspType::Passive => &self.power,
             GraspType::Active => &self.precision,
             GraspType::Lazy => &self.hook,
+        }
+    }
+
+    /// The open hand's points, those the hand sweeps closing for `grasp_type`, and those of
+    /// its closed posture.
+    pub fn sweep_for(&self, grasp_type: GraspType) -> (&Points, &Points, &Points) {
+        match self.sweeps.get(self.posture_for(grasp_type)) {
+            Some(s) => (&self.envelope, &s.sweep, &s.closed),
+            None => (&self.envelope, &self.envelope, &self.envelope),
         }
     }
 }

@@ -43,7 +43,7 @@ mod primitives;
 pub mod skills;
 
 pub use error::{ExpandError, ExpandErrorKind};
-pub use hand::HandSpec;
+pub use hand::{HandSpec, Sweep};
 pub use skills::{SkillError, SkillLibrary};
 
 use crate::plan::{HandPlan, InitialHint, Motion, Segment, TaskLaban};

@@ -13,7 +13,9 @@ use lfoc_check::checked::{
 use lfoc_core::geometry::{is_finite3, Pose, Translation3, Unit, Vec3};
 
 use super::error::ExpandErrorKind as Kind;
-use super::grasp_frame::{clearance_lift, grasp_pose, grasp_rolls, tilt, GraspTarget, TILTS};
+use super::grasp_frame::{
+    grasp_pose, grasp_rolls, lift_range, tilt, GraspTarget, HIGHER_HOLD, TILTS,
+};
 use super::hand::HandSpec;
 use super::skills::{Arg, GraspTypeName, ParamRef, PostureName, Primitive, StopName};
 
@@ -162,29 +164,39 @@ impl Step<'_> {
         // untilted rolls stay, and the collision check names the contact).
         let (mut angles, mut lifts, mut tilts, mut equivalent) =
             (Vec::new(), Vec::new(), Vec::new(), 0);
+        // The highest holds, offered after every lowest one (`grasp_frame::lift_range`).
+        let mut higher = Vec::new();
         for &angle in &TILTS {
             let tilted = grasp * tilt(&grasp, angle);
             if angle != 0.0 && tilted == grasp {
                 continue;
             }
             let raise = match target {
-                Grasped::Object(id) => clearance_lift(
+                Grasped::Object(id) => lift_range(
                     &tilted,
                     &all_angles,
-                    &self.hand.envelope,
+                    self.hand.sweep_for(grasp_type),
                     &scene.objects[id.0].shape,
                     &before.objects[id.0],
                 ),
-                Grasped::Handle(_) => vec![Some(0.0); all_angles.len()],
+                Grasped::Handle(_) => vec![Some((0.0, 0.0)); all_angles.len()],
             };
-            for (k, (&a, lift)) in all_angles.iter().zip(&raise).enumerate() {
-                if let Some(lift) = lift {
+            for (k, (&a, range)) in all_angles.iter().zip(&raise).enumerate() {
+                if let Some((lift, highest)) = *range {
                     angles.push(a);
-                    lifts.push(*lift);
+                    lifts.push(lift);
                     tilts.push(angle);
                     equivalent += usize::from(angle == 0.0 && k < all_equivalent);
+                    if highest > lift + HIGHER_HOLD {
+                        higher.push((a, highest, angle));
+                    }
                 }
             }
+        }
+        for (a, lift, angle) in higher {
+            angles.push(a);
+            lifts.push(lift);
+            tilts.push(angle);
         }
         if angles.is_empty() {
             (angles, lifts, tilts, equivalent) = (

@@ -12,7 +12,7 @@ use crate::collision::{
     self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline,
 };
 use crate::emit::{self, Lowered};
-use crate::expand::{self, HandSpec, SkillLibrary};
+use crate::expand::{self, HandSpec, SkillLibrary, Sweep};
 use crate::plan::{HandPlan, JointPath};
 use crate::retarget::{
     path_pose, RetargetError, RetargetErrorKind, Retargeter, MAX_DEVIATION_ORIENTATION,
@@ -55,19 +55,42 @@ pub fn hand_spec(target: &Target) -> HandSpec {
     spec.power = name(robot::hand::GraspType::Passive, &spec.power);
     spec.precision = name(robot::hand::GraspType::Active, &spec.precision);
     spec.hook = name(robot::hand::GraspType::Lazy, &spec.hook);
-    spec.envelope = hand_envelope(&target.hand);
+    let hand = &target.hand;
+    spec.envelope = hand_envelope(hand, &hand.collisions_at(hand.open_posture()));
+    for posture in hand.grasps.values() {
+        let (open, closed) = (hand.open_posture(), &hand.postures[posture]);
+        let mut sweep = Vec::new();
+        for k in 0..=SWEEP_SAMPLES {
+            let s = k as f64 / SWEEP_SAMPLES as f64;
+            let q: Vec<f64> = open
+                .iter()
+                .zip(closed)
+                .map(|(a, b)| a + s * (b - a))
+                .collect();
+            sweep.extend(hand_envelope(hand, &hand.collisions_at(&q)));
+        }
+        let closed = hand_envelope(hand, &hand.collisions_at(closed));
+        spec.sweeps.insert(posture.clone(), Sweep { sweep, closed });
+    }
     spec
 }
 
-/// The hand's collision shapes in the tool frame as points swept by a radius (`HandSpec::envelope`):
+/// How many steps the closing from the open posture to a grasp posture is sampled at, on the
+/// straight line between them in joint space, for `HandSpec::sweeps` (a finger point moves at
+/// most about 0.1 m × 1.2 rad / 24 = 5 mm between samples, and the lowest point of a smooth sweep
+/// is missed by far less; the collision check still checks the closing itself).
+const SWEEP_SAMPLES: usize = 24;
+
+/// The hand's collision shapes `collisions` (mount frame) in the tool frame as points swept by a
+/// radius (`HandSpec::envelope`):
 /// the 8 corners of a box, the two ends of a capsule, 16 points on each rim of a cylinder, the
 /// centre of a sphere, the vertices of a convex piece. A mesh shape contributes nothing here (the
 /// collision check still sees it).
-fn hand_envelope(hand: &robot::hand::Hand) -> Vec<(Vec3, f64)> {
+fn hand_envelope(hand: &robot::hand::Hand, collisions: &[robot::Collision]) -> Vec<(Vec3, f64)> {
     use robot::Shape;
     let tool_from_mount = hand.mount_from_tool.inverse();
     let mut out = Vec::new();
-    for c in &hand.collisions {
+    for c in collisions {
         let tool_from_shape = tool_from_mount * c.body_from_shape;
         let mut put = |v: Vec3, r: f64| {
             out.push((tool_from_shape.transform_point(&v.into()).coords, r));
@@ -388,8 +411,8 @@ pub fn collision_stage(
         );
         (vec![d], 0)
     })?;
-    let arm = arm_trajectory(trajectory, path.arm_dof);
-    collision::check(&world, target, &arm, &timeline).map_err(|e| {
+    // The whole trajectory: the fingers' shapes follow the hand joints.
+    collision::check(&world, target, trajectory, &timeline).map_err(|e| {
         let segment = match &e {
             CollisionError::Collisions(list) => list.iter().map(|c| c.segment).min().unwrap_or(0),
             _ => 0,
@@ -443,8 +466,9 @@ pub fn allowed_contacts_text(
     Ok(out)
 }
 
-/// The trajectory of the first `dof` joints (the arm chain): the collision model places the
-/// hand as one rigid body on the tip, so the finger joints do not move any collision element.
+/// The trajectory of the first `dof` joints (the arm chain). The collision check takes the
+/// whole trajectory (the fingers' shapes follow the hand joints); given this one, it holds the
+/// fingers at the open posture.
 pub fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
     let pieces = trajectory
         .pieces()

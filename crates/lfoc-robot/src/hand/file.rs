@@ -5,7 +5,9 @@ use std::collections::BTreeMap;
 
 use serde::Deserialize;
 
-use super::{Coupling, FingerJoint, FingerJointKind, GraspType, Hand, HandFrame};
+use super::{
+    Coupling, FingerJoint, FingerJointKind, GraspType, Hand, HandFrame, HandLink, LinkParent,
+};
 use crate::{Collision, Shape};
 use lfoc_core::geometry::{self, Pose, Vec3};
 
@@ -24,7 +26,22 @@ pub(super) struct HandFile {
     grasp: BTreeMap<String, String>,
     posture: BTreeMap<String, BTreeMap<String, f64>>,
     #[serde(default)]
+    link: Vec<LinkFile>,
+    #[serde(default)]
     collision: Vec<ShapeFile>,
+}
+
+/// A finger link (`links.rs`): its parent (`mount`, a `[[frame]]` or an earlier `[[link]]`),
+/// its origin there, and the finger joint that moves it about or along `axis` (none: fixed).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkFile {
+    name: String,
+    parent: String,
+    joint: Option<String>,
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    axis: Option<[f64; 3]>,
 }
 
 #[derive(Deserialize)]
@@ -209,6 +226,7 @@ impl HandFile {
             postures: BTreeMap::new(),
             grasps: BTreeMap::new(),
             collisions: Vec::new(),
+            links: Vec::new(),
         };
         for (name, values) in &self.posture {
             let mut q = vec![f64::NAN; hand.joints.len()];
@@ -252,10 +270,18 @@ impl HandFile {
                 "[grasp] {extra}: grasp types are passive, active and lazy"
             ));
         }
+        HandFile::links(&self.link, &mut hand)?;
         for s in &self.collision {
             let c = s.to_collision()?;
+            if let Some(link) = hand.links.iter_mut().find(|l| l.name == s.frame) {
+                link.collisions.push(c);
+                continue;
+            }
             let mount_from_frame = hand.mount_from(&s.frame).ok_or_else(|| {
-                format!("collision frame \"{}\" is not a frame of the hand", s.frame)
+                format!(
+                    "collision frame \"{}\" is not a frame or link of the hand",
+                    s.frame
+                )
             })?;
             hand.collisions.push(Collision {
                 body_from_shape: mount_from_frame * c.body_from_shape,
@@ -263,6 +289,71 @@ impl HandFile {
             });
         }
         Ok(hand)
+    }
+
+    /// The `[[link]]`s, checked: unique names apart from the frames, parents defined first,
+    /// known joints with a non-zero finite axis, no axis without a joint.
+    fn links(links: &[LinkFile], hand: &mut Hand) -> Result<(), String> {
+        for l in links {
+            let taken = l.name == "mount"
+                || l.name == "tool"
+                || hand.frames.iter().any(|f| f.name == l.name)
+                || hand.links.iter().any(|k| k.name == l.name);
+            if taken {
+                return Err(format!(
+                    "link \"{}\" is defined twice, shares a frame's name or uses a reserved name",
+                    l.name
+                ));
+            }
+            let parent = match hand.links.iter().position(|k| k.name == l.parent) {
+                Some(k) => LinkParent::Link(k),
+                None => LinkParent::Frame(hand.mount_from(&l.parent).ok_or_else(|| {
+                    format!(
+                        "link \"{}\": parent \"{}\" is not \"mount\", a frame or an earlier link",
+                        l.name, l.parent
+                    )
+                })?),
+            };
+            let origin = pose_of(&l.xyz, &l.rpy, &format!("link \"{}\"", l.name))?;
+            let joint = match &l.joint {
+                None => None,
+                Some(j) => Some(
+                    hand.joint_index(j)
+                        .ok_or_else(|| format!("link \"{}\": no finger joint \"{j}\"", l.name))?,
+                ),
+            };
+            let axis = match (joint, l.axis) {
+                (None, None) => Vec3::z_axis(),
+                (None, Some(_)) => {
+                    return Err(format!(
+                        "link \"{}\": an axis needs a joint (a fixed link has none)",
+                        l.name
+                    ))
+                }
+                (Some(_), None) => {
+                    return Err(format!("link \"{}\": a moving link needs an axis", l.name))
+                }
+                (Some(_), Some(a)) => {
+                    let v = Vec3::new(a[0], a[1], a[2]);
+                    if !(v.iter().all(|x| x.is_finite()) && v.norm() > 1e-9) {
+                        return Err(format!(
+                            "link \"{}\": axis {a:?} must be a finite non-zero vector",
+                            l.name
+                        ));
+                    }
+                    nalgebra::Unit::new_normalize(v)
+                }
+            };
+            hand.links.push(HandLink {
+                name: l.name.clone(),
+                parent,
+                origin,
+                joint,
+                axis,
+                collisions: Vec::new(),
+            });
+        }
+        Ok(())
     }
 
     fn joints(&self) -> Result<Vec<FingerJoint>, String> {

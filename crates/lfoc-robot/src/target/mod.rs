@@ -394,7 +394,7 @@ impl Target {
             .collect()
     }
 
-    /// Every collision shape of the robot and its hand, in the base frame at `q`.
+    /// Every collision shape of the robot and its hand (its fingers open), in the base frame at `q`.
     pub fn collision_shapes(&self, q: &[f64]) -> Vec<PlacedShape<'_>> {
         let frames = self.frames(q);
         let mut shapes = Vec::new();
@@ -412,6 +412,15 @@ impl Target {
             base_from_shape: base_from_mount * c.body_from_shape,
             shape: &c.shape,
         }));
+        // The fingers at the open posture.
+        let links = self.hand.link_poses(self.hand.open_posture());
+        for (link, mount_from_link) in self.hand.links.iter().zip(links) {
+            shapes.extend(link.collisions.iter().map(|c| PlacedShape {
+                body: "hand",
+                base_from_shape: base_from_mount * mount_from_link * c.body_from_shape,
+                shape: &c.shape,
+            }));
+        }
         shapes
     }
 

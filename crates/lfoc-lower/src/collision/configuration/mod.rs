@@ -31,11 +31,11 @@ use lfoc_core::geometry::Pose;
 use lfoc_robot::chain::JointKind;
 use lfoc_robot::target::Target;
 
-use super::stand::cut_at_stand;
 use super::element::{Body, Element, Named};
 use super::parry::signed_distance;
 use super::robot::RobotModel;
 use super::scene::CollisionWorld;
+use super::stand::cut_at_stand;
 use super::timeline::{Interval, Timeline, TimelineError};
 use super::EXACT_RANGE;
 use crate::plan::HandPlan;
