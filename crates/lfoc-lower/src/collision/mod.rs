@@ -38,6 +38,7 @@
 //! Rejected: the same path straight through the board gives a `Collision` whose `b` is
 //! `fixture "shelf_board"`, with the instant and the penetration depth (tests/collision.rs).
 
+mod causes;
 mod check;
 mod configuration;
 mod element;
@@ -48,6 +49,7 @@ mod robot;
 mod scene;
 mod timeline;
 
+pub use causes::{causes, Cause};
 pub use check::{check_model, clearance_at, ClearanceAt, ClearanceSample};
 pub use configuration::{
     joint_bounds, segment_interval, ConfigurationSpace, SpaceError, CONTINUOUS_RANGE,

@@ -133,7 +133,11 @@ pub enum CollisionError {
 impl CollisionError {
     pub fn to_diagnostics(&self) -> Vec<Diagnostic> {
         match self {
-            CollisionError::Collisions(list) => list.iter().map(Collision::to_diagnostic).collect(),
+            // One diagnostic per root cause (`causes`), not per pair and segment.
+            CollisionError::Collisions(list) => super::causes::causes(list)
+                .iter()
+                .map(super::causes::Cause::to_diagnostic)
+                .collect(),
             CollisionError::Robot(e) => vec![Diagnostic::error(
                 "lfoc::collision::robot-shape",
                 e.to_string(),

@@ -103,6 +103,17 @@ pub fn choose(
     retargeter: &mut Retargeter,
     plan: &HandPlan,
 ) -> Result<Chosen, Vec<Diagnostic>> {
+    choose_within(program, retargeter, plan, MAX_ATTEMPTS)
+}
+
+/// [`choose`] with at most `max_attempts` candidates (each way, with and without the posture
+/// pull): the placement search lowers many placements and gives each a smaller budget.
+pub fn choose_within(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    max_attempts: usize,
+) -> Result<Chosen, Vec<Diagnostic>> {
     let counts: Vec<usize> = plan.grasps.iter().map(|g| g.angles.len().max(1)).collect();
     let mut choice = Choice {
         rolls: vec![0; counts.len()],
@@ -110,8 +121,8 @@ pub fn choose(
     };
     let mut furthest: Option<Failure> = None;
     let mut attempts = 0;
-    // One line per failed candidate, for the note of the final error.
-    let mut tried: Vec<String> = Vec::new();
+    // Per failed candidate, the choice in words and its first diagnostic, for the final error.
+    let mut tried: Vec<(String, Option<Diagnostic>)> = Vec::new();
     loop {
         attempts += 1;
         let rolled = plan.adjusted(
@@ -132,21 +143,14 @@ pub fn choose(
             }
             Err(failure) => {
                 let blamed = blamed_grasp(plan, failure.segment);
-                tried.push(format!(
-                    "{}: {}",
-                    choice.describe(plan),
-                    failure
-                        .diagnostics
-                        .first()
-                        .map_or("failed", |d| d.message.as_str())
-                ));
+                tried.push((choice.describe(plan), failure.diagnostics.first().cloned()));
                 if furthest
                     .as_ref()
                     .map_or(true, |f| failure.progress() > f.progress())
                 {
                     furthest = Some(failure);
                 }
-                if attempts >= MAX_ATTEMPTS || !advance(&mut choice, &counts, blamed) {
+                if attempts >= max_attempts || !advance(&mut choice, &counts, blamed) {
                     break;
                 }
             }
@@ -156,7 +160,7 @@ pub fn choose(
     // lowers with it, the same search runs without it (the first configuration still follows
     // the posture, and the output's `laban` report says how close the arm came).
     if !plan.demonstrated.is_empty() && retargeter.set_posture_pull(false) {
-        let without = choose(program, retargeter, plan);
+        let without = choose_within(program, retargeter, plan, max_attempts);
         retargeter.set_posture_pull(true);
         if without.is_ok() {
             return without;
@@ -166,28 +170,19 @@ pub fn choose(
     if attempts > 1 {
         if let Some(d) = diagnostics.first_mut() {
             d.notes.push(format!(
-                "lfoc tried {attempts} choices of grasp roll about the approach axis and of the \
-                 arm's first configuration on {}; none was reachable and collision-free, and \
-                 this is the one that got furthest",
+                "lfoc tried {attempts} choices of grasp roll about the approach axis (with the \
+                 raise along the object and the tilt of the approach each roll needs) and of \
+                 the arm's first configuration on {}; none was reachable and collision-free, \
+                 and this is the one that got furthest; the notes below group every candidate by what \
+                 stopped it",
                 retargeter.target().name
             ));
-            let shown = tried.len().min(TRIED_SHOWN);
-            let mut list = String::from("candidates tried:");
-            for line in &tried[..shown] {
-                list.push_str("\n  ");
-                list.push_str(line);
-            }
-            if tried.len() > shown {
-                list.push_str(&format!("\n  … and {} more", tried.len() - shown));
-            }
-            d.notes.push(list);
+            // What stopped them, one note per cause (`tried`).
+            d.notes.extend(super::tried::notes(&tried));
         }
     }
     Err(diagnostics)
 }
-
-/// How many failed candidates the final error lists.
-pub const TRIED_SHOWN: usize = 12;
 
 /// The grasp whose segments hold segment `f` (a transit counts for the grasp it leads to), or
 /// `None` before the first grasp.

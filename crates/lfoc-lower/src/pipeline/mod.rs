@@ -11,8 +11,9 @@
 mod choose;
 mod estimates;
 mod stages;
+mod tried;
 
-pub use choose::{choose, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS, TRIED_SHOWN};
+pub use choose::{choose, choose_within, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS};
 pub use estimates::SceneEstimates;
 pub use stages::{
     allowed_contacts_text, arm_stage, arm_trajectory, collision_stage, emit_stage, expand_stage,
@@ -135,7 +136,9 @@ pub fn compile_with(
 
 /// Every hand the program names, `true` for left, with the span of its word: the `hand`
 /// declaration and each task's `hand` clause.
-fn named_hands(program: &lfoc_syntax::ast::Program) -> Vec<(bool, Option<lfoc_core::span::Span>)> {
+pub(crate) fn named_hands(
+    program: &lfoc_syntax::ast::Program,
+) -> Vec<(bool, Option<lfoc_core::span::Span>)> {
     use lfoc_syntax::ast::{Laterality, Value};
     let declared = program
         .hand
