@@ -7,6 +7,7 @@ pub mod collision;
 pub mod emit;
 pub mod expand;
 pub mod pipeline;
+pub mod placement;
 pub mod plan;
 pub mod planner;
 pub mod retarget;

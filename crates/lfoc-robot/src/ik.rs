@@ -483,7 +483,7 @@ impl IkSolver {
 /// lengths of every later offset and the full travel of every later prismatic joint (rotations
 /// about an axis through the centre keep distances to it; the triangle inequality does the
 /// rest). A chain of prismatic joints only is centred at its tip at mid-range.
-fn reach_bound(chain: &Chain) -> (Vec3, f64) {
+pub fn reach_bound(chain: &Chain) -> (Vec3, f64) {
     let mut base_from_link = Pose::identity();
     let mut radius = 0.0;
     let mut joints = chain.joints.iter();

@@ -35,6 +35,9 @@ pub struct Manifest {
     /// `[placement]` (a shorter tool reaches less far, so the cell is set up closer).
     #[serde(default)]
     pub placement_with: BTreeMap<String, PoseSpec>,
+    /// `[placement_search]`: how far from its placement `lfoc place` may move the robot.
+    #[serde(default)]
+    pub placement_search: PlacementSearch,
     /// `tip_from_mount` for each hand this robot can carry, keyed by hand name.
     pub mount: BTreeMap<String, PoseSpec>,
     pub roles: Roles,
@@ -92,6 +95,21 @@ pub struct JointLimits {
     pub velocity: f64,
     /// rad/s² or m/s².
     pub acceleration: f64,
+}
+
+/// `[placement_search]`: the box `lfoc place` searches, as offsets from the placement in use
+/// (`[placement]` or `[placement_with.<hand>]`); each key optional (docs/targets.md gives the
+/// defaults).
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlacementSearch {
+    /// Offsets (m) along world x and y from the placement in use, `[lo, hi]`.
+    pub x: Option<[f64; 2]>,
+    pub y: Option<[f64; 2]>,
+    /// Offset (m) of the base's height; absent: the height is fixed.
+    pub z: Option<[f64; 2]>,
+    /// Turn (rad) about world z from the placement's yaw.
+    pub yaw: Option<[f64; 2]>,
 }
 
 /// A pose as `xyz` (m) and URDF fixed-axis `rpy` (rad).

@@ -151,6 +151,10 @@ fn the_same_fault_has_the_same_exit_code_in_every_subcommand() {
                     no_stdin,
                 ),
                 (
+                    vec!["place", "--target", "fetch", "{dir}/none.lfo"],
+                    no_stdin,
+                ),
+                (
                     vec![
                         "compile",
                         "--target",
@@ -177,6 +181,7 @@ fn the_same_fault_has_the_same_exit_code_in_every_subcommand() {
             code: 2,
             cases: vec![
                 (vec!["compile", "--target", "nobot", EXAMPLE], no_stdin),
+                (vec!["place", "--target", "nobot", EXAMPLE], no_stdin),
                 (
                     vec!["compile", "--target", "{dir}/nobot", EXAMPLE],
                     no_stdin,
@@ -189,7 +194,7 @@ fn the_same_fault_has_the_same_exit_code_in_every_subcommand() {
             fault: "an unknown flag",
             code: 2,
             cases: [
-                "check", "fmt", "compile", "targets", "fk", "ik", "observe", "import",
+                "check", "fmt", "compile", "place", "targets", "fk", "ik", "observe", "import",
             ]
             .into_iter()
             .map(|c| (vec![c, "--no-such-flag"], no_stdin))
@@ -205,6 +210,31 @@ fn the_same_fault_has_the_same_exit_code_in_every_subcommand() {
                 (vec!["--max-input-size", "lots", "check", EXAMPLE], no_stdin),
                 (
                     vec!["compile", "--target", "fetch", "--joints", "arm", EXAMPLE],
+                    no_stdin,
+                ),
+                (
+                    vec!["compile", "--target", "fetch", "--base", "1,2", EXAMPLE],
+                    no_stdin,
+                ),
+                (
+                    vec![
+                        "compile",
+                        "--target",
+                        "fetch",
+                        "--base",
+                        "auto",
+                        "--emit",
+                        "hand-plan",
+                        EXAMPLE,
+                    ],
+                    no_stdin,
+                ),
+                (
+                    vec!["place", "--target", "fetch", "--best", "0", EXAMPLE],
+                    no_stdin,
+                ),
+                (
+                    vec!["--format", "ros", "place", "--target", "fetch", EXAMPLE],
                     no_stdin,
                 ),
                 (vec!["import", "--from", "nowhere", PLAN], no_stdin),
@@ -228,6 +258,10 @@ fn the_same_fault_has_the_same_exit_code_in_every_subcommand() {
                 (vec!["fmt", "{dir}/bad.lfo"], no_stdin),
                 (
                     vec!["compile", "--target", "fetch", "{dir}/bad.lfo"],
+                    no_stdin,
+                ),
+                (
+                    vec!["place", "--target", "fetch", "{dir}/bad.lfo"],
                     no_stdin,
                 ),
                 (
@@ -296,6 +330,10 @@ fn the_same_fault_has_the_same_exit_code_in_every_subcommand() {
                 (vec!["fmt", "-"], b"ptg11 up 10 km;\n"),
                 (
                     vec!["compile", "--target", "fetch", "{dir}/wrong.lfo"],
+                    no_stdin,
+                ),
+                (
+                    vec!["place", "--target", "fetch", "{dir}/wrong.lfo"],
                     no_stdin,
                 ),
                 (

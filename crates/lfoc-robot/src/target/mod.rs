@@ -75,6 +75,9 @@ pub struct Target {
     pub velocity: Vec<f64>,
     pub acceleration: Vec<f64>,
     pub world_from_base: Pose,
+    /// Where `lfoc place` may move the base (`[placement_search]`, offsets from
+    /// `world_from_base`).
+    pub placement_search: PlacementRange,
     pub hand: Hand,
     pub tip_from_mount: Pose,
     pub roles: BodyRoles,
@@ -86,6 +89,54 @@ pub struct Target {
     pub ignored_pairs: BTreeSet<(String, String)>,
     /// What became of each collision mesh of the URDF (empty for primitives only).
     pub meshes: Vec<MeshReport>,
+}
+
+/// The box of base placements `lfoc place` searches: offsets from the target's
+/// `world_from_base`, each `(lo, hi)` with `lo ≤ hi` (m along world x, y, z; rad about world z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacementRange {
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+    pub z: (f64, f64),
+    pub yaw: (f64, f64),
+}
+
+impl PlacementRange {
+    /// The box when the manifest says nothing: 0.3 m either way in x and y, 45° either way in
+    /// yaw, the height fixed.
+    pub const DEFAULT: PlacementRange = PlacementRange {
+        x: (-0.3, 0.3),
+        y: (-0.3, 0.3),
+        z: (0.0, 0.0),
+        yaw: (-std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4),
+    };
+
+    /// Largest offset (m) and turn (rad) a manifest may give: beyond them the robot stands in
+    /// another room, not beside the same table.
+    pub const MAX_OFFSET: f64 = 2.0;
+
+    fn from_manifest(spec: &crate::manifest::PlacementSearch) -> Result<Self, String> {
+        let d = PlacementRange::DEFAULT;
+        let range = |key: &str, given: Option<[f64; 2]>, default: (f64, f64), max: f64| match given
+        {
+            None => Ok(default),
+            Some([lo, hi])
+                if lo.is_finite() && hi.is_finite() && lo <= hi && lo >= -max && hi <= max =>
+            {
+                Ok((lo, hi))
+            }
+            Some([lo, hi]) => Err(format!(
+                "[placement_search] {key} = [{lo}, {hi}] must be two finite numbers, the first \
+                 not above the second, within ±{max}"
+            )),
+        };
+        Ok(PlacementRange {
+            x: range("x", spec.x, d.x, Self::MAX_OFFSET)?,
+            y: range("y", spec.y, d.y, Self::MAX_OFFSET)?,
+            z: range("z", spec.z, d.z, Self::MAX_OFFSET)?,
+            yaw: range("yaw", spec.yaw, d.yaw, std::f64::consts::PI)?,
+        })
+    }
 }
 
 /// Why a target could not be loaded.
@@ -312,6 +363,7 @@ impl Target {
                 file: file.clone(),
                 error,
             })?;
+        let placement_search = PlacementRange::from_manifest(&m.placement_search).map_err(&bad)?;
         let mut ignored_pairs = BTreeSet::new();
         for [a, b] in &m.self_collision.ignore {
             for link in [a, b] {
@@ -334,6 +386,7 @@ impl Target {
             velocity,
             acceleration,
             world_from_base,
+            placement_search,
             hand,
             tip_from_mount,
             roles,

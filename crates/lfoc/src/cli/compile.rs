@@ -30,8 +30,9 @@ pub struct Args {
     /// Execution-time object pose estimates (JSON, docs/output.md).
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
-    /// Robot base placement in the world, replacing the manifest's: x,y,z (m), yaw (rad).
-    #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,yaw")]
+    /// Robot base placement in the world, replacing the manifest's: x,y,z (m), yaw (rad); or
+    /// `auto`, the best placement `lfoc place` finds.
+    #[arg(long, allow_hyphen_values = true, value_name = "x,y,z,yaw|auto")]
     pub base: Option<String>,
     /// Output form, the same as `--format json|ros|ros-yaml|csv` (default json).
     #[arg(long, value_enum)]
@@ -113,7 +114,8 @@ pub fn parse_base(text: &str) -> Result<Pose, String> {
             Quat::from_axis_angle(&Vec3::z_axis(), v[3]),
         )),
         _ => Err(format!(
-            "--base {text}: expected four finite numbers x,y,z,yaw (m, m, m, rad)"
+            "--base {text}: expected four finite numbers x,y,z,yaw (m, m, m, rad), or `auto` \
+             (compile only)"
         )),
     }
 }
@@ -174,6 +176,13 @@ fn inapplicable(args: &Args, to: OutputFormat) -> Option<String> {
             name(to)
         ));
     }
+    if args.emit == EmitKind::HandPlan && args.base.as_deref() == Some("auto") {
+        return Some(
+            "--base auto: the hand plan does not depend on where the robot stands; drop \
+             --base auto or emit the trajectory"
+                .to_string(),
+        );
+    }
     if args.emit == EmitKind::HandPlan && args.joints.is_some() {
         return Some("--joints: the hand plan has no joints; drop --joints".to_string());
     }
@@ -198,22 +207,32 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         Err(outcome) => return outcome,
     };
     let report = |diagnostics: &[Diagnostic]| report(&args.file, &source, diagnostics, format);
+    let scene = match read_scene(&args.file, &source, args.scene.as_deref(), format) {
+        Ok(s) => s,
+        Err(outcome) => return outcome,
+    };
+    // `--base auto`: the best placement of `lfoc place`, then everything as with that `--base`.
+    let mut placed = None;
+    let resolved;
+    let args = if args.base.as_deref() == Some("auto") {
+        let search =
+            super::place::search(&args.target, &args.file, &source, scene.clone(), 1, format);
+        let best = match search {
+            Ok(s) => s.placements[0].clone(),
+            Err(outcome) => return outcome,
+        };
+        resolved = Args {
+            base: Some(super::place::base_text(&best)),
+            ..args.clone()
+        };
+        placed = Some(best);
+        &resolved
+    } else {
+        args
+    };
     let base = match args.base.as_deref().map(parse_base).transpose() {
         Ok(b) => b,
         Err(m) => return super::usage_error(m),
-    };
-    let scene = match &args.scene {
-        None => None,
-        Some(path) => {
-            let text = match read(path, format) {
-                Ok(t) => t,
-                Err(outcome) => return outcome,
-            };
-            match SceneEstimates::parse(&text, &path.display().to_string()) {
-                Ok(s) => Some(s),
-                Err(d) => return report(&[d]),
-            }
-        }
     };
     let options = Options {
         format: match args.to.unwrap_or(OutputFormat::Json) {
@@ -241,10 +260,13 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         options,
         load: &super::packages::options(),
     };
-    let output = match lower::compile(&DiskWorld, &request) {
+    let mut output = match lower::compile(&DiskWorld, &request) {
         Ok(o) => o,
         Err(d) => return report(&d),
     };
+    if let Some(p) = &placed {
+        output.notes.insert(0, placed_note(&args.target, p));
+    }
     if output.plan.segments.is_empty() {
         return report(&[no_tasks(Severity::Error)]);
     }
@@ -296,6 +318,46 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     match preview {
         Some((path, page)) if written == Outcome::Ok => super::preview::write(path, &inputs, &page),
         _ => written,
+    }
+}
+
+/// The warning of `--base auto`: the trajectory is for a robot standing elsewhere than its
+/// manifest says.
+fn placed_note(target: &str, p: &lfoc_lower::placement::Placement) -> Diagnostic {
+    let [dx, dy, dz, dyaw] = p.offset;
+    Diagnostic::warning(
+        "lfoc::place::moved",
+        format!(
+            "--base auto: the trajectory is for {target} standing at --base {} (moved {:+.2} m, \
+             {:+.2} m, {:+.2} m and {:+.0}° from the manifest's placement)",
+            super::place::base_text(p),
+            dx,
+            dy,
+            dz,
+            dyaw.to_degrees()
+        ),
+    )
+    .with_help(format!(
+        "stand the robot there before running it; `lfoc place --target {target} FILE` lists \
+         the best placements with their clearance and reach margin"
+    ))
+}
+
+/// The `--scene` file of a command, parsed: `Ok(None)` without one, `Err` the outcome once
+/// its problem is printed.
+pub(super) fn read_scene(
+    file: &Path,
+    source: &str,
+    scene: Option<&Path>,
+    format: DiagFormat,
+) -> Result<Option<SceneEstimates>, Outcome> {
+    let Some(path) = scene else {
+        return Ok(None);
+    };
+    let text = read(path, format)?;
+    match SceneEstimates::parse(&text, &path.display().to_string()) {
+        Ok(s) => Ok(Some(s)),
+        Err(d) => Err(report(file, source, &[d], format)),
     }
 }
 

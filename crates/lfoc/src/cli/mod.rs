@@ -16,6 +16,7 @@ pub(crate) mod input;
 mod observe;
 pub(crate) mod out;
 mod packages;
+pub mod place;
 pub mod preview;
 pub mod render;
 
@@ -30,6 +31,7 @@ Examples:
   lfoc check --explain examples/shelf.lfo
   lfoc fmt --check examples/*.lfo
   lfoc compile --target fetch examples/place_on_plate.lfo
+  lfoc place --target nextage examples/place_on_plate.lfo
   lfoc preview --target fetch examples/place_on_plate.lfo -o place_on_plate.html
   lfoc verify --target fetch place_on_plate.json --program examples/place_on_plate.lfo
   lfoc observe demos/place_on_plate -o place_on_plate.lfo
@@ -94,6 +96,8 @@ pub enum Command {
     Fmt(fmt::Args),
     /// Lower a task program to a timed joint trajectory for one robot.
     Compile(compile::Args),
+    /// Search where the robot base should stand for the program to compile.
+    Place(place::Args),
     /// Compile, then write the result as one self-contained HTML page to look at.
     Preview(preview::Args),
     /// Re-check a trajectory file against the robot and the program, independently of the compiler.
@@ -164,6 +168,7 @@ fn run(cli: &Cli) -> Outcome {
         Command::Check(args) => check::run(args, format),
         Command::Fmt(args) => fmt::run(args, format),
         Command::Compile(args) => compile::run(args, format),
+        Command::Place(args) => place::run(args, format),
         Command::Preview(args) => preview::run(args, format),
         Command::Verify(args) => verify::run(args, format),
         Command::Targets(args) => robot::targets(args, format),
