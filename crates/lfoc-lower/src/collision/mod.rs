@@ -41,6 +41,7 @@
 //! Rejected: the same path straight through the board gives a `Collision` whose `b` is
 //! `fixture "shelf_board"`, with the instant and the penetration depth (tests/collision.rs).
 
+mod causes;
 mod check;
 mod clearance;
 mod configuration;
@@ -54,6 +55,7 @@ mod scene;
 mod stand;
 mod timeline;
 
+pub use causes::{causes, Cause};
 pub use check::check_model;
 pub use clearance::{clearance_at, ClearanceAt, ClearanceSample};
 pub use configuration::{
