@@ -184,7 +184,9 @@ fn no_placement_and_bad_flags_are_clear() {
 
 #[test]
 fn one_root_cause_is_one_diagnostic() {
-    let base = "--base=-0.2,-0.3,0.05,0";
+    // At -0.2 m the grasp search now finds a raised hold that clears the waist (the fingers'
+    // sweep is modelled), so the robot stands 5 cm further back, where no choice does.
+    let base = "--base=-0.25,-0.3,0.05,0";
     let json = lfoc(&[
         "compile",
         "--target",
