@@ -13,7 +13,8 @@
 //! every candidate tried, the chosen one included), and `total` is parse + check + expand +
 //! search + emit, what one compile costs: from the target's `[home]` to the first pre-grasp,
 //! through the program and back home (the start and end transits are in `search`). Loading a target and preparing its retargeter happen
-//! once per target, outside the runs, and are reported separately. Each demonstration also
+//! once per target, outside the runs, and are reported separately. `CPU` is the median of this
+//! thread's CPU time per whole run (all stages, the collision check's timing included). Each demonstration also
 //! runs without its `laban(...)` clauses, which is what the clause costs.
 //!
 
@@ -41,6 +42,19 @@ const STAGES: [&str; 9] = [
     "emit",
     "search",
 ];
+
+/// CPU time of this thread so far (`/proc/thread-self/schedstat`), so that a figure taken on a
+/// loaded machine is not only its wall time; zero off Linux.
+fn cpu() -> Duration {
+    #[allow(clippy::disallowed_methods)] // a benchmark reads the kernel's clock, not a program
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    let ns: u64 = text
+        .split_whitespace()
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(0);
+    Duration::from_nanos(ns)
+}
 
 fn median(mut xs: Vec<Duration>) -> Duration {
     xs.sort();
@@ -178,7 +192,7 @@ fn main() {
     for s in STAGES {
         print!("{s:>10}");
     }
-    println!("{:>10}{:>10}", "total", "bytes");
+    println!("{:>10}{:>10}{:>10}", "total", "CPU", "bytes");
     for target_name in ["fetch", "nextage"] {
         let clock = Instant::now();
         let target = Target::load(&DiskWorld, target_name).expect("target");
@@ -204,6 +218,7 @@ fn main() {
         for (name, source) in cases {
             let mut per_stage: Vec<Vec<Duration>> = vec![Vec::new(); 9];
             let mut totals = Vec::new();
+            let mut cpus = Vec::new();
             let mut bytes = 0;
             let n = if name.starts_with("generated") {
                 runs.div_ceil(5).max(3)
@@ -212,7 +227,10 @@ fn main() {
             };
             let mut failed = None;
             for _ in 0..n {
-                match run_once(source, &library, &mut r) {
+                let before = cpu();
+                let result = run_once(source, &library, &mut r);
+                cpus.push(cpu().saturating_sub(before));
+                match result {
                     Ok((t, b)) => {
                         bytes = b;
                         totals.push(t[0] + t[1] + t[2] + t[8] + t[7]);
@@ -234,7 +252,12 @@ fn main() {
             for s in per_stage {
                 print!("{:>10.3}", ms(median(s)));
             }
-            println!("{:>10.3}{:>10}", ms(median(totals)), bytes);
+            println!(
+                "{:>10.3}{:>10.3}{:>10}",
+                ms(median(totals)),
+                ms(median(cpus)),
+                bytes
+            );
         }
     }
 }

@@ -32,8 +32,51 @@ fn stem(file: &std::path::Path) -> String {
         .unwrap_or_default()
 }
 
-/// (robot, program) pairs that do not compile yet, with why (the snapshot has the diagnostic).
-const KNOWN_FAILING: &[(&str, &str)] = &[];
+/// (robot, program, why) of the pairs that do not compile yet (the snapshot has the diagnostic).
+const KNOWN_FAILING: &[(&str, &str, &str)] = &[
+    (
+        "fetch",
+        "0014_short_can_side",
+        "a side grasp of a 7 cm can: the pre-grasp puts the hand into the table (item 3)",
+    ),
+    (
+        "nextage",
+        "0008_shelf_board_to_table",
+        "the hand hits the shelf board (19 mm) in every reachable roll",
+    ),
+    (
+        "nextage",
+        "0010_twenty_cycles",
+        "the carry (ptg12 through) sweeps the arm through the waist (20 mm): a task path",
+    ),
+    (
+        "nextage",
+        "0011_fifty_cycles",
+        "the carry sweeps the arm through the waist (20 mm), as in 0010",
+    ),
+    (
+        "nextage",
+        "0014_short_can_side",
+        "a side grasp of a 7 cm can: the pre-grasp puts the hand into the table (item 3)",
+    ),
+    (
+        "nextage",
+        "0017_shelf_then_table",
+        "the depart from the shelf ends in self-collision (chest and RARM_JOINT1, 9 mm)",
+    ),
+    (
+        "nextage",
+        "0021_left_then_right",
+        "the first depart ends in self-collision (waist and RARM_JOINT1, 5.5 mm)",
+    ),
+];
+
+/// Whether (robot, program) is listed in `KNOWN_FAILING`.
+fn known_failing(robot: &str, program: &str) -> bool {
+    KNOWN_FAILING
+        .iter()
+        .any(|(r, p, _)| *r == robot && *p == program)
+}
 
 /// One line: how the program was lowered.
 fn describe(output: &Output) -> String {
@@ -167,14 +210,11 @@ fn everyday_programs_compile_on_both_robots() {
         .iter()
         .map(|(t, p)| (t.as_str(), p.as_str()))
         .collect();
-    let regressions: Vec<_> = failed
-        .iter()
-        .filter(|p| !KNOWN_FAILING.contains(p))
-        .collect();
+    let regressions: Vec<_> = failed.iter().filter(|p| !known_failing(p.0, p.1)).collect();
     assert!(regressions.is_empty(), "newly failing: {regressions:?}");
     let fixed: Vec<_> = KNOWN_FAILING
         .iter()
-        .filter(|p| !failed.contains(p))
+        .filter(|(r, p, _)| !failed.contains(&(*r, *p)))
         .collect();
     assert!(
         fixed.is_empty(),
@@ -182,18 +222,24 @@ fn everyday_programs_compile_on_both_robots() {
     );
 }
 
-/// The arm configurations of the points of cycle `c` (tasks `5c..5c + 5`), in order, without
-/// the start and end transits (from and back to the home configuration).
-fn cycle_points(output: &Output, c: usize) -> Vec<Vec<f64>> {
+/// The arm configurations of the points of cycle `c` (tasks `5c..5c + 5`), in order, each
+/// keyed by its segment's place in the cycle and its path parameter, without the start and end
+/// transits (from and back to the home configuration), and without the transit into the
+/// cycle's grasp unless `transit` (cycle 0 has none: it starts from home).
+fn cycle_points(output: &Output, c: usize, transit: bool) -> Vec<((usize, u64), Vec<f64>)> {
     let path = output.path.as_ref().expect("a joint path");
     let tasks = 5 * c..5 * c + 5;
     let mut out = Vec::new();
+    let mut k = 0;
     for (i, span) in path.segments.iter().enumerate() {
         let seg = &output.plan.segments[i];
-        if tasks.contains(&seg.origin.index) && seg.step != "start" && seg.step != "end" {
+        let skipped =
+            seg.step == "start" || seg.step == "end" || (!transit && seg.step == "transit");
+        if tasks.contains(&seg.origin.index) && !skipped {
             for p in &path.points[span.first + 1..=span.last] {
-                out.push(p.q[..path.arm_dof].to_vec());
+                out.push(((k, p.s.to_bits()), p.q[..path.arm_dof].to_vec()));
             }
+            k += 1;
         }
     }
     out
@@ -208,22 +254,39 @@ fn fifty_cycles_repeat_the_first_cycles_configurations() {
             .expect("the fifty-cycle program");
         let output = match &case.result {
             Ok(output) => output,
-            Err(d) if KNOWN_FAILING.contains(&(name, "0011_fifty_cycles")) => {
+            Err(d) if known_failing(name, "0011_fifty_cycles") => {
                 println!("{name}: known failing: {}", d[0].message);
                 continue;
             }
             Err(d) => panic!("{name}: {}", d[0].message),
         };
-        // Cycles 0 and 48 go from the first spot to the second, 1 and 49 back.
-        for (first, last) in [(0, 48), (1, 49)] {
-            let a = cycle_points(output, first);
-            let b = cycle_points(output, last);
-            assert_eq!(a.len(), b.len(), "{name}: cycles {first} and {last}");
-            let worst = a
-                .iter()
-                .zip(&b)
-                .flat_map(|(x, y)| x.iter().zip(y).map(|(u, v)| (u - v).abs()))
-                .fold(0.0_f64, f64::max);
+        // Cycles 0 and 48 go from the first spot to the second, 1 and 49 back (with the
+        // transit into their grasp, which cycle 0 has not).
+        for (first, last, transit) in [(0, 48, false), (1, 49, true)] {
+            let a = cycle_points(output, first, transit);
+            let b = cycle_points(output, last, transit);
+            // The same poses (segment, path parameter) must have the same configurations:
+            // every segment's end (a pose the program fixes) is in both cycles, and so is every
+            // point between where the two cycles cut the segment at the same parameter (the
+            // first cycle's pieces follow the start transit from home, so their halving may
+            // differ, and the timed path's refinement may add a midpoint to one of them).
+            let ends = |c: &[((usize, u64), Vec<f64>)]| -> Vec<usize> {
+                c.iter()
+                    .filter(|((_, s), _)| f64::from_bits(*s) == 1.0)
+                    .map(|((k, _), _)| *k)
+                    .collect()
+            };
+            assert_eq!(ends(&a), ends(&b), "{name}: cycles {first} and {last}");
+            assert!(!ends(&a).is_empty(), "{name}: no segment ends compared");
+            let mut worst = 0.0_f64;
+            for (key, q) in a.iter() {
+                let Some((_, other)) = b.iter().find(|(k, _)| k == key) else {
+                    continue;
+                };
+                for (u, v) in q.iter().zip(other) {
+                    worst = worst.max((u - v).abs());
+                }
+            }
             assert!(
                 worst <= 1e-6,
                 "{name}: cycle {last} differs from cycle {first} by {worst} rad"

@@ -74,6 +74,10 @@ impl Choice {
 pub const START_VARIANTS: usize = 2;
 /// Most candidates `choose` lowers before it gives up.
 pub const MAX_ATTEMPTS: usize = 96;
+/// Consecutive candidates failing of one cause (`tried::cause_key`: the same code, place and
+/// message but for its numbers) after which `choose` stops: what no roll, raise, tilt or first
+/// configuration among them changed is not a matter of the choice.
+pub const SAME_CAUSE_LIMIT: usize = 12;
 
 /// One plan lowered onto one robot.
 pub struct Chosen {
@@ -96,7 +100,8 @@ pub struct Chosen {
 /// belongs to the grasp it leads to) and advances that grasp's roll, resetting the later ones;
 /// a grasp out of rolls carries into the one before it, and grasp 0 into the start variant.
 /// The first candidate is the plan's own rule with start 0, so a program that lowers as written
-/// lowers exactly as before. When all candidates fail (or `MAX_ATTEMPTS` are spent), the error
+/// lowers exactly as before. When all candidates fail (or `MAX_ATTEMPTS` are spent, or
+/// `SAME_CAUSE_LIMIT` in a row failed of one cause), the error
 /// is that of the candidate that got furthest (`Failure::progress`; the first of those on a tie),
 /// with a note of how many candidates were tried: an error in the grasp that no roll repairs is
 /// reported on the grasp, and a joint limit three tasks later is not hidden behind it.
@@ -106,7 +111,7 @@ pub fn choose(
     plan: &HandPlan,
 ) -> Result<Chosen, Vec<Diagnostic>> {
     let ends = Ends::home(retargeter.target());
-    choose_with(program, retargeter, plan, &ends)
+    choose_within(program, retargeter, plan, &ends, MAX_ATTEMPTS)
 }
 
 /// [`choose`] from and to the given ends (`Ends::resolve`: `--start`, `--end`).
@@ -116,6 +121,18 @@ pub fn choose_with(
     plan: &HandPlan,
     ends: &Ends,
 ) -> Result<Chosen, Vec<Diagnostic>> {
+    choose_within(program, retargeter, plan, ends, MAX_ATTEMPTS)
+}
+
+/// [`choose_with`] with at most `max_attempts` candidates (each way, with and without the
+/// posture pull): the placement search lowers many placements and gives each a smaller budget.
+pub fn choose_within(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    ends: &Ends,
+    max_attempts: usize,
+) -> Result<Chosen, Vec<Diagnostic>> {
     let counts: Vec<usize> = plan.grasps.iter().map(|g| g.angles.len().max(1)).collect();
     let mut choice = Choice {
         rolls: vec![0; counts.len()],
@@ -123,8 +140,10 @@ pub fn choose_with(
     };
     let mut furthest: Option<Failure> = None;
     let mut attempts = 0;
-    // One line per failed candidate, for the note of the final error.
-    let mut tried: Vec<String> = Vec::new();
+    // Per failed candidate, the choice in words and its first diagnostic, for the final error.
+    let mut tried: Vec<(String, Option<Diagnostic>)> = Vec::new();
+    // The cause of the latest failures and how many in a row had it.
+    let mut same: (Option<super::tried::CauseKey>, usize) = (None, 0);
     loop {
         attempts += 1;
         let rolled = plan.adjusted(
@@ -145,21 +164,23 @@ pub fn choose_with(
             }
             Err(failure) => {
                 let blamed = blamed_grasp(plan, failure.segment);
-                tried.push(format!(
-                    "{}: {}",
-                    choice.describe(plan),
-                    failure
-                        .diagnostics
-                        .first()
-                        .map_or("failed", |d| d.message.as_str())
-                ));
+                tried.push((choice.describe(plan), failure.diagnostics.first().cloned()));
+                let key = failure.diagnostics.first().map(super::tried::cause_key);
+                same = if key.is_some() && key == same.0 {
+                    (key, same.1 + 1)
+                } else {
+                    (key, 1)
+                };
                 if furthest
                     .as_ref()
                     .map_or(true, |f| failure.progress() > f.progress())
                 {
                     furthest = Some(failure);
                 }
-                if attempts >= MAX_ATTEMPTS || !advance(&mut choice, &counts, blamed) {
+                if attempts >= max_attempts
+                    || same.1 >= SAME_CAUSE_LIMIT
+                    || !advance(&mut choice, &counts, blamed)
+                {
                     break;
                 }
             }
@@ -169,7 +190,7 @@ pub fn choose_with(
     // lowers with it, the same search runs without it (the first configuration still follows
     // the posture, and the output's `laban` report says how close the arm came).
     if !plan.demonstrated.is_empty() && retargeter.set_posture_pull(false) {
-        let without = choose_with(program, retargeter, plan, ends);
+        let without = choose_within(program, retargeter, plan, ends, max_attempts);
         retargeter.set_posture_pull(true);
         if without.is_ok() {
             return without;
@@ -179,28 +200,19 @@ pub fn choose_with(
     if attempts > 1 {
         if let Some(d) = diagnostics.first_mut() {
             d.notes.push(format!(
-                "lfoc tried {attempts} choices of grasp roll about the approach axis and of the \
-                 arm's first configuration on {}; none was reachable and collision-free, and \
-                 this is the one that got furthest",
+                "lfoc tried {attempts} choices of grasp roll about the approach axis (with the \
+                 raise along the object and the tilt of the approach each roll needs) and of \
+                 the arm's first configuration on {}; none was reachable and collision-free, \
+                 and this is the one that got furthest; the notes below group every candidate by what \
+                 stopped it",
                 retargeter.target().name
             ));
-            let shown = tried.len().min(TRIED_SHOWN);
-            let mut list = String::from("candidates tried:");
-            for line in &tried[..shown] {
-                list.push_str("\n  ");
-                list.push_str(line);
-            }
-            if tried.len() > shown {
-                list.push_str(&format!("\n  … and {} more", tried.len() - shown));
-            }
-            d.notes.push(list);
+            // What stopped them, one note per cause (`tried`).
+            d.notes.extend(super::tried::notes(&tried));
         }
     }
     Err(diagnostics)
 }
-
-/// How many failed candidates the final error lists.
-pub const TRIED_SHOWN: usize = 12;
 
 /// The grasp whose segments hold segment `f` (a transit counts for the grasp it leads to), or
 /// `None` before the first grasp.
@@ -250,7 +262,10 @@ fn attempt(
     start: usize,
     ends: &Ends,
 ) -> Result<Attempt, Failure> {
-    let mut corners = Corners::Pass;
+    // At rest at every waypoint of a planned transit: the executed motion is then the
+    // planner's polyline, which its conservative motion check proved collision-free
+    // (a spline through the waypoints leaves it, and the check over time samples it).
+    let mut corners = Corners::Stop;
     loop {
         let (executed, path, trajectory, deviation) =
             refine_and_time(program, retargeter, plan, start, (ends, corners))?;

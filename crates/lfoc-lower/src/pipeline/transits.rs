@@ -21,14 +21,17 @@
 //!    between neighbouring points must be collision-free (`ConfigSpace::motion_valid`,
 //!    conservative). Most transits pass, and keep retargeting's points (the plan's Cartesian
 //!    line, or the joint-space line `Retargeter` left where it could not follow the line).
+//!    A transit whose end is a task's own pose that collides (the last pose of the task
+//!    before, the first of the task after) is left as it is: the collision check over time
+//!    reports that collision with its task, as one cause.
 //! 3. **Planned otherwise.** A transit that fails is planned between its two ends with
 //!    `planner::plan` (RRT-Connect and shortcutting, no corner cutting; seeded, so the output
-//!    is the same on every run): a handful of waypoints. The robot is at rest only at the
-//!    transit's two ends; timing draws one smooth motion through the waypoints (a spline, not
-//!    the polyline the planner proved), and the collision check over time checks what is
-//!    executed. When that check finds a collision in a planned transit, the candidate is
-//!    lowered again with the robot at rest at every waypoint of its planned transits
-//!    (`Corners::Stop`), so that the executed motion is the planner's collision-free polyline.
+//!    is the same on every run): a handful of waypoints. The robot rests at every waypoint
+//!    (`Corners::Stop`, what `choose` lowers with), so that the executed motion is the planner's
+//!    polyline, which its conservative motion check proved collision-free; a spline through
+//!    the waypoints (`Corners::Pass`, at rest only at the two ends) leaves that polyline, and
+//!    the collision check over time, which samples it, was seen to miss a 1.6 mm overlap of the
+//!    hand with the table on such a spline (shelf on Fetch; `lfoc verify` found it).
 //!
 //! Accepted: on Nextage, a transit whose straight line sweeps the forearm through the waist is
 //! replaced by a planned path around it (tests/planner.rs). Rejected: a start state with the
@@ -172,6 +175,13 @@ pub(super) fn transit_stage(
         let seg = &plan.segments[segment];
         let first = segment == 0 && ends.start.is_some();
         let last = segment + 1 == plan.segments.len() && ends.end.is_some();
+        // An end that is a task's own pose (the previous task's last, the next task's first)
+        // and collides: no motion to it is free, and the collision is the task's. The straight
+        // motion stays, so that the collision check over time reports it with its task, as one
+        // cause over every segment it shows in.
+        if (!first && !space.valid(&start)) || (!last && !space.valid(&goal)) {
+            continue;
+        }
         let planned = plan_from_the_narrow_end(&space, &start, &goal, last).map_err(|e| {
             let d = plan_error(&e, target, seg, (first, last), ends.start_given);
             let d = match deepest_conflict(&space, &start, &goal) {
@@ -346,6 +356,30 @@ fn plan_error(
         .with_help(
             "end where the last task leaves the arm (--end stay), or move what is in the way",
         ),
+        // An end that is a task's own pose (the previous task's last, the next task's first)
+        // collides: the task collides there, whatever the transit does; a collision, not a
+        // planning failure.
+        planner::PlanError::StartInvalid(planner::Invalid::Collides(c))
+        | planner::PlanError::GoalInvalid(planner::Invalid::Collides(c)) => {
+            let at = if matches!(e, planner::PlanError::StartInvalid(_)) {
+                "where the previous task leaves the arm, before this task's transit"
+            } else {
+                "at this task's first pose, where its transit ends"
+            };
+            Diagnostic::error(
+                "lfoc::collision::contact",
+                format!(
+                    "{} ({} step): {c} {at} (overlaps up to {:.3} m are contact)",
+                    seg.task_kind,
+                    seg.step,
+                    crate::collision::CONTACT_TOLERANCE
+                ),
+            )
+            .with_label(seg.origin.span, "this task's pose collides")
+            .with_help(
+                "the pose itself collides, so no motion to it is free: leave more room around                  the object, or change the approach direction",
+            )
+        }
         _ => Diagnostic::error(
             "lfoc::transit::no-path",
             format!(

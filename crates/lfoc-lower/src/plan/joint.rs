@@ -1,6 +1,6 @@
 //! The joint path: the hand plan retargeted onto one robot (`retarget::retarget`), before timing.
 
-use super::*;
+use lfoc_check::checked::TaskOrigin;
 
 /// The hand plan on one target: a sequence of joint configurations (arm joints, then the hand's
 /// finger joints) that time parameterisation turns into a trajectory.

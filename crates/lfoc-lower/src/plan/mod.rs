@@ -14,9 +14,6 @@
 //! into the one a robot executes with one of them per grasp; retargeting chooses (see
 //! `pipeline::lower`), and the hand plan printed by `--emit hand-plan` is the unrolled one.
 
-use lfoc_check::checked::{Grasped, Laban, Laterality, TaskOrigin};
-use lfoc_core::geometry::{Pose, Quat, Translation3, Unit, Vec3};
-
 mod adjust;
 mod joint;
 mod text;
@@ -26,6 +23,9 @@ pub use joint::{
     GuardedJoints, JointPath, JointPoint, JointSegment, LabanAgreement, TransitKind, TransitPath,
 };
 pub use text::{num, pose_text};
+
+use lfoc_check::checked::{Grasped, Laban, Laterality, TaskOrigin};
+use lfoc_core::geometry::{Pose, Quat, Translation3, Unit, Vec3};
 
 /// The hand's plan for one program.
 ///

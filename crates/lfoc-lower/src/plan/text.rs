@@ -2,7 +2,10 @@
 
 use std::fmt::Write as _;
 
-use super::*;
+use lfoc_check::checked::{Grasped, Laterality};
+use lfoc_core::geometry::{Pose, Vec3};
+
+use super::{HandPlan, Motion, OrientationRule, Path, Segment};
 
 /// Decimal places of lengths (0.1 mm) and of quaternion components and angles in the text form.
 const DIGITS: usize = 4;

@@ -9,15 +9,24 @@
 //!    limits, or the two bodies that overlap and by how much ([`Conflict`]).
 //! 2. **Straight line.** If the segment from start to goal is valid it is the path: the cheapest
 //!    answer, and the one the pipeline had before planning.
-//! 3. **RRT-Connect** (J. Kuffner and S. LaValle, "RRT-Connect: An Efficient Approach to
-//!    Single-Query Path Planning", ICRA 2000; `rrt.rs`). Two trees grow from the ends; each
+//! 3. **Joint by joint** (`smooth::sequenced`): paths with one or two intermediate
+//!    configurations, each made of the start's and the goal's coordinates (the first k joints
+//!    moved, the last k, one joint alone, all but one; then the same from each first
+//!    intermediate), the first whose straight pieces are valid. A robot that starts folded
+//!    (Fetch's tucked arm) leaves its pocket this way, one joint group at a time, where uniform
+//!    samples mostly pull the arm into its own body; it costs at most a few hundred motion
+//!    checks, no samples.
+//! 4. **RRT-Connect** (J. Kuffner and S. LaValle, "RRT-Connect: An Efficient Approach to
+//!    Single-Query Path Planning", ICRA 2000; `rrt.rs`). Two trees grow from the ends, each
+//!    starting with the joint-by-joint intermediates its end reaches as first branches; each
 //!    iteration draws one uniform sample within the bounds, extends one tree by at most
 //!    `Options::step` toward it, then greedily connects the other tree to the new node; the
 //!    trees swap roles every iteration. Nearest neighbours are found by a linear scan (ties go to
 //!    the older node), so the trees depend only on the sample sequence.
-//! 4. **Shortcutting** (`smooth.rs`): `Options::shortcuts` times, two random points on the path
-//!    (on different edges) are joined directly when that segment is valid.
-//! 5. **Smoothing** (`smooth.rs`): `Options::smoothing` rounds of corner cutting (Chaikin): each
+//! 5. **Shortcutting** (`smooth.rs`): `Options::shortcuts` times, two random points on the path
+//!    (on different edges) are joined directly when that segment is valid; then greedily, from
+//!    each kept waypoint the furthest later one it reaches in a straight valid piece.
+//! 6. **Smoothing** (`smooth.rs`): `Options::smoothing` rounds of corner cutting (Chaikin): each
 //!    interior corner is replaced by the points a quarter of the way along its two edges when the
 //!    new segment between them is valid. The two cut-off pieces lie on the old edges, so the path
 //!    stays valid everywhere, not only at its waypoints.
@@ -184,9 +193,26 @@ pub fn plan<S: ConfigSpace + ?Sized>(
             nodes: 0,
         });
     }
+    let from_start = smooth::legs(space, start, goal);
+    let from_goal = smooth::legs(space, goal, start);
+    if let Some(waypoints) = smooth::sequenced(space, (start, goal), &from_start, &from_goal) {
+        return Ok(Path {
+            waypoints,
+            straight: false,
+            samples: 0,
+            nodes: 0,
+        });
+    }
     let mut rng = SplitMix64::new(options.seed);
-    let found = rrt::connect(space, start, goal, options, &mut rng)?;
-    let mut waypoints = smooth::shortcut(space, found.waypoints, options.shortcuts, &mut rng);
+    let found = rrt::connect(
+        space,
+        (start, goal),
+        [from_start, from_goal],
+        options,
+        &mut rng,
+    )?;
+    let waypoints = smooth::shortcut(space, found.waypoints, options.shortcuts, &mut rng);
+    let mut waypoints = smooth::greedy(space, &waypoints);
     for _ in 0..options.smoothing {
         waypoints = smooth::cut_corners(space, &waypoints);
     }

@@ -25,11 +25,13 @@ enum Extend {
 }
 
 impl Tree {
-    fn new(root: &[f64]) -> Tree {
-        Tree {
-            q: vec![root.to_vec()],
-            parent: vec![None],
-        }
+    /// A tree of `root` and `branches`, each joined to the root by a valid edge.
+    fn new(root: &[f64], branches: Vec<Vec<f64>>) -> Tree {
+        let mut parent = vec![None];
+        parent.extend(branches.iter().map(|_| Some(0)));
+        let mut q = vec![root.to_vec()];
+        q.extend(branches);
+        Tree { q, parent }
     }
 
     /// The node nearest `q` (Euclidean); the oldest of equally near ones.
@@ -53,7 +55,9 @@ impl Tree {
         } else {
             (lerp(&self.q[near], target, step / d), false)
         };
-        if !space.motion_valid(&self.q[near], &q_new) {
+        // The end first: one placement rejects most steps into an obstacle, where the motion
+        // check would advance toward it in ever shorter steps before it gave up.
+        if !space.valid(&q_new) || !space.motion_valid(&self.q[near], &q_new) {
             return Extend::Trapped;
         }
         self.q.push(q_new);
@@ -92,18 +96,21 @@ fn squared(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
-/// Grow the two trees until they meet, at most `options.samples` iterations.
+/// Grow the two trees until they meet, at most `options.samples` iterations. `branches` are
+/// configurations joined to the start and to the goal by valid edges, the trees' first nodes
+/// after their roots.
 pub(super) fn connect<S: ConfigSpace + ?Sized>(
     space: &S,
-    start: &[f64],
-    goal: &[f64],
+    (start, goal): (&[f64], &[f64]),
+    branches: [Vec<Vec<f64>>; 2],
     options: &Options,
     rng: &mut SplitMix64,
 ) -> Result<Found, PlanError> {
     let bounds = space.bounds();
     let step = options.step;
     // trees[0] grows from the start, trees[1] from the goal; `a` is the one that extends.
-    let mut trees = [Tree::new(start), Tree::new(goal)];
+    let [from_start, from_goal] = branches;
+    let mut trees = [Tree::new(start, from_start), Tree::new(goal, from_goal)];
     let mut sample = vec![0.0; bounds.len()];
     for i in 0..options.samples {
         for (x, &(lo, hi)) in sample.iter_mut().zip(bounds) {

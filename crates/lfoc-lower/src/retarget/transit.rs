@@ -1,11 +1,11 @@
 //! Transits and repeated poses of a retargeting run (steps 8 and 9 of the module doc): the
 //! run's memory of solved poses, and how a motion no task fixes is lowered.
 
-use super::{
-    ik, JointKind, RetargetError, Retargeter, Run, MAX_PIECE_LENGTH, MAX_PIECE_ROTATION, SAME_POSE,
-};
+use super::{RetargetError, Retargeter, Run, MAX_PIECE_LENGTH, MAX_PIECE_ROTATION, SAME_POSE};
 use crate::plan::{CartesianMotion, JointPoint, TransitKind};
 use lfoc_core::geometry::Pose;
+use lfoc_robot::chain::JointKind;
+use lfoc_robot::ik;
 
 impl Retargeter {
     /// Lower a transit (a motion no task fixes) from the run's last point: when its end pose

@@ -16,12 +16,14 @@ pub(crate) mod input;
 mod observe;
 pub(crate) mod out;
 mod packages;
+pub mod place;
 pub mod preview;
 pub mod render;
 
 use out::errln;
 mod robot;
 mod robot_check;
+mod scene;
 pub mod verify;
 
 const EXAMPLES: &str = "\
@@ -30,9 +32,11 @@ Examples:
   lfoc check --explain examples/shelf.lfo
   lfoc fmt --check examples/*.lfo
   lfoc compile --target fetch examples/place_on_plate.lfo
+  lfoc place --target nextage examples/place_on_plate.lfo
   lfoc preview --target fetch examples/place_on_plate.lfo -o place_on_plate.html
   lfoc verify --target fetch place_on_plate.json --program examples/place_on_plate.lfo
   lfoc observe demos/place_on_plate -o place_on_plate.lfo
+  lfoc scene --to json scene.lfo
   lfoc targets
   lfoc fk --target nextage 0 -0.7 -1.4 -0.5 0 0";
 
@@ -94,6 +98,8 @@ pub enum Command {
     Fmt(fmt::Args),
     /// Lower a task program to a timed joint trajectory for one robot.
     Compile(compile::Args),
+    /// Search where the robot base should stand for the program to compile.
+    Place(place::Args),
     /// Compile, then write the result as one self-contained HTML page to look at.
     Preview(preview::Args),
     /// Re-check a trajectory file against the robot and the program, independently of the compiler.
@@ -110,6 +116,8 @@ pub enum Command {
     Observe(observe::Args),
     /// Turn a task plan from another LfO system (ChatGPT, GPT-4V, ITES) into a program.
     Import(import::Args),
+    /// Convert a scene between the scene block and lfoc.scene/1 JSON.
+    Scene(scene::Args),
 }
 
 /// How a subcommand ended; `main` turns it into the process exit code.
@@ -164,6 +172,7 @@ fn run(cli: &Cli) -> Outcome {
         Command::Check(args) => check::run(args, format),
         Command::Fmt(args) => fmt::run(args, format),
         Command::Compile(args) => compile::run(args, format),
+        Command::Place(args) => place::run(args, format),
         Command::Preview(args) => preview::run(args, format),
         Command::Verify(args) => verify::run(args, format),
         Command::Targets(args) => robot::targets(args, format),
@@ -172,6 +181,7 @@ fn run(cli: &Cli) -> Outcome {
         Command::Ik(args) => ik::run(args, format),
         Command::Observe(args) => observe::run(args, format),
         Command::Import(args) => import::run(args, format),
+        Command::Scene(args) => scene::run(args, format),
     }
 }
 
