@@ -176,6 +176,39 @@ impl Trajectory {
             .collect()
     }
 
+    /// Per joint, upper bounds on `|q̇|` and `|q̈|` over the time span `[start, end]` (s), from
+    /// the convex-hull property of each overlapping piece's polynomial in Bernstein form: a
+    /// joint that does not move there has bounds 0. Sound (never below the true maximum) up to
+    /// a relative margin far above the rounding of the conversion.
+    pub fn motion_bounds(&self, start: f64, end: f64) -> (Vec<f64>, Vec<f64>) {
+        let mut velocity = vec![0.0; self.dof()];
+        let mut acceleration = vec![0.0; self.dof()];
+        let first = self.piece_at(start).unwrap_or(0);
+        for piece in self.pieces.iter().skip(first) {
+            if piece.start > end {
+                break;
+            }
+            let from = (start - piece.start).clamp(0.0, piece.duration);
+            let to = (end - piece.start).clamp(0.0, piece.duration);
+            if to < from {
+                continue;
+            }
+            for (j, poly) in piece.joints.iter().enumerate() {
+                let mut v = [0.0; MAX_DEGREE];
+                for (k, c) in v.iter_mut().enumerate() {
+                    *c = (k + 1) as f64 * poly[k + 1];
+                }
+                let mut a = [0.0; MAX_DEGREE - 1];
+                for (k, c) in a.iter_mut().enumerate() {
+                    *c = (k + 1) as f64 * v[k + 1];
+                }
+                velocity[j] = f64::max(velocity[j], range_bound(&v, from, to));
+                acceleration[j] = f64::max(acceleration[j], range_bound(&a, from, to));
+            }
+        }
+        (velocity, acceleration)
+    }
+
     /// The index of the piece containing `t`, or `None` for a trajectory without pieces.
     fn piece_at(&self, t: f64) -> Option<usize> {
         if self.pieces.is_empty() {
@@ -184,6 +217,63 @@ impl Trajectory {
         let after = self.pieces.partition_point(|p| p.start <= t);
         Some(after.saturating_sub(1))
     }
+}
+
+/// An upper bound on `|p(τ)|` over `τ ∈ [from, to]` for the power-basis polynomial `c`: the
+/// largest Bernstein coefficient of `p(from + (to − from) u)` on `u ∈ [0, 1]` in magnitude
+/// (the polynomial lies in their convex hull), with a margin for rounding.
+#[allow(clippy::needless_range_loop)] // the triangle is indexed by degree on both sides
+fn range_bound(c: &[f64], from: f64, to: f64) -> f64 {
+    // Pascal's triangle up to the highest degree a piece carries.
+    const N: usize = MAX_DEGREE + 1;
+    const BINOMIAL: [[f64; N]; N] = {
+        let mut t = [[0.0; N]; N];
+        let mut n = 0;
+        while n < N {
+            t[n][0] = 1.0;
+            let mut k = 1;
+            while k <= n {
+                t[n][k] = t[n - 1][k - 1] + if k < n { t[n - 1][k] } else { 0.0 };
+                k += 1;
+            }
+            n += 1;
+        }
+        t
+    };
+    let n = c.len().min(N);
+    if n == 0 {
+        return 0.0;
+    }
+    if c[1..n].iter().all(|&x| x == 0.0) {
+        return c[0].abs();
+    }
+    let h = to - from;
+    // d_k = h^k Σ_{i ≥ k} c_i C(i, k) from^(i−k): the coefficients in u.
+    let mut d = [0.0; N];
+    let mut scale = 0.0_f64;
+    let mut hk = 1.0;
+    for k in 0..n {
+        let mut sum = 0.0;
+        let mut power = 1.0;
+        for i in k..n {
+            let term = c[i] * BINOMIAL[i][k] * power;
+            sum += term;
+            scale += (term * hk).abs();
+            power *= from;
+        }
+        d[k] = sum * hk;
+        hk *= h;
+    }
+    let m = n - 1;
+    let mut bound = 0.0_f64;
+    for j in 0..=m {
+        let mut b = 0.0;
+        for k in 0..=j {
+            b += BINOMIAL[j][k] / BINOMIAL[m][k] * d[k];
+        }
+        bound = bound.max(b.abs());
+    }
+    bound + 1e-12 * scale
 }
 
 /// Value, first and second derivative of a polynomial at `tau` (Horner).
@@ -211,6 +301,43 @@ mod tests {
         assert!((p - (1.0 + 1.0 + 0.75 + 0.5)).abs() < 1e-12);
         assert!((v - (2.0 + 3.0 + 3.0)).abs() < 1e-12);
         assert!((a - (6.0 + 12.0)).abs() < 1e-12);
+    }
+
+    /// The Bernstein bound is never below the sampled maximum and is exact where the extreme
+    /// is at an end; a joint held still has bounds 0.
+    #[test]
+    fn motion_bounds_cover_the_sampled_motion() {
+        let mut rng = lfoc_core::rng::SplitMix64::new(7);
+        for _ in 0..200 {
+            let mut poly = [0.0; MAX_DEGREE + 1];
+            for c in poly.iter_mut() {
+                *c = rng.uniform(-2.0, 2.0);
+            }
+            let traj = Trajectory::new(
+                vec!["j".into(), "still".into()],
+                vec![0.0, 1.5],
+                vec![Piece {
+                    start: 0.0,
+                    duration: 1.5,
+                    joints: vec![poly, [0.3, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]],
+                }],
+                vec![0.0, 0.3],
+            );
+            let (start, end) = (rng.uniform(0.2, 0.7), rng.uniform(0.8, 1.5));
+            let (v, a) = traj.motion_bounds(start, end);
+            assert_eq!((v[1], a[1]), (0.0, 0.0));
+            for k in 0..=400 {
+                let t = start + (end - start) * k as f64 / 400.0;
+                let (_, qd, qdd) = traj.sample(t);
+                assert!(qd[0].abs() <= v[0], "|q̇| {} > bound {}", qd[0].abs(), v[0]);
+                assert!(
+                    qdd[0].abs() <= a[0],
+                    "|q̈| {} > bound {}",
+                    qdd[0].abs(),
+                    a[0]
+                );
+            }
+        }
     }
 
     #[test]

@@ -8,22 +8,36 @@
 //! the allowed contacts a timeline derives from such a plan (the hand with the cup it touches or
 //! holds, the cup with the table it leaves and lands on). The joint path is cut into ≤ 2 cm
 //! pieces solved by IK and timed by `timing::parameterise`, like lowering does. Prints the
-//! median check time over many runs, with the trajectory's duration, the number of distance
-//! queries and the smallest clearance.
+//! median check time over many runs and the CPU time per run (this thread's, from
+//! `/proc/thread-self/schedstat`, so that a figure on a shared machine is still the work done),
+//! with the trajectory's duration, the number of distance queries and the smallest clearance;
+//! then the same for the exhaustive reference check (`collision::check_exhaustive`: every joint
+//! at its limit in every interval, what `check_model` did before its per-interval bounds).
+//!
+//! Two variants per robot: `arm` is the trajectory of the arm's joints alone (the fingers stay
+//! open), `fingers` adds the hand's finger joints, as `lfoc compile` checks it: the hand closes
+//! to its power posture on the cup before the lift and opens after setting it down, with the
+//! arm still (two more intervals, the hand touching the cup).
 
 use std::time::Instant;
 
 use lfoc::checked::{
     Fixture, Grasped, Object, ObjectId, Scene, Shape, Support, Surface, SurfaceId, TaskOrigin,
 };
+use lfoc::collision::check_exhaustive;
 use lfoc::collision::{check_model, Body, CollisionWorld, Held, Interval, RobotModel, Timeline};
 use lfoc::geometry::{pose, Pose, Quat, Unit, Vec3};
+use lfoc::robot::hand::GraspType;
 use lfoc::robot::ik::{IkRequest, IkSolver};
 use lfoc::robot::target::Target;
 use lfoc::span::Span;
 use lfoc::timing::{parameterise, JointLimits, Waypoint};
 
 const RUNS: usize = 201;
+/// Runs of the (slower) exhaustive reference.
+const REFERENCE_RUNS: usize = 21;
+
+type Checked = Result<lfoc::collision::ClearanceReport, lfoc::collision::CollisionError>;
 
 fn start(robot: &str) -> Vec<f64> {
     match robot {
@@ -32,29 +46,60 @@ fn start(robot: &str) -> Vec<f64> {
     }
 }
 
-/// The legs of the demo: tool offsets from the start (m), and whether the cup is held.
-const LEGS: [([f64; 3], bool); 5] = [
-    ([0.0, 0.0, -0.06], false), // approach
-    ([0.0, 0.0, 0.02], true),   // lift
-    ([0.14, 0.0, 0.02], true),  // carry over the bar
-    ([0.14, 0.0, -0.06], true), // set down
-    ([0.14, 0.0, 0.0], false),  // release and depart
+/// The legs of the demo: tool offsets from the start (m), whether the cup is held, and whether
+/// the fingers are closed at the leg's end; the two legs with `Some` are the closing and the
+/// opening of the `fingers` variant (the arm still), left out of the `arm` variant.
+const LEGS: [([f64; 3], bool, Option<bool>); 7] = [
+    ([0.0, 0.0, -0.06], false, None),         // approach
+    ([0.0, 0.0, -0.06], false, Some(true)),   // close on the cup
+    ([0.0, 0.0, 0.02], true, None),           // lift
+    ([0.14, 0.0, 0.02], true, None),          // carry over the bar
+    ([0.14, 0.0, -0.06], true, None),         // set down
+    ([0.14, 0.0, -0.06], false, Some(false)), // open
+    ([0.14, 0.0, 0.0], false, None),          // depart
 ];
 
+/// This thread's CPU time (s) from Linux's `/proc/thread-self/schedstat` (nanoseconds on the
+/// CPU); `None` elsewhere.
+#[allow(clippy::disallowed_methods)] // a kernel counter, not a user's file
+fn cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn main() {
-    for robot in ["fetch", "nextage"] {
+    for (robot, fingers) in [
+        ("fetch", false),
+        ("nextage", false),
+        ("fetch", true),
+        ("nextage", true),
+    ] {
+        let legs: Vec<([f64; 3], bool, bool)> = {
+            let mut closed = false;
+            LEGS.iter()
+                .filter(|l| fingers || l.2.is_none())
+                .map(|&(o, held, close)| {
+                    closed = close.unwrap_or(closed);
+                    (o, held, closed)
+                })
+                .collect()
+        };
         let t = Target::bundled(robot).expect("bundled").expect("loads");
         let sign = if robot == "fetch" { -1.0 } else { 1.0 };
         let q0 = start(robot);
         let p0 = t.world_from_tool(&q0);
         let p = p0.translation.vector;
         let offset = |o: [f64; 3]| Vec3::new(sign * o[0], o[1], o[2]);
-        let cup_at = |o: [f64; 3]| pose(p + offset(o), Quat::identity());
+        // With the fingers closing, the hand holds the cup 3 cm above its centre (the cup, the
+        // table and the bar that much lower), so that the curled fingertips stay above the table.
+        let sink = if fingers { 0.03 } else { 0.0 };
+        let cup_at = |o: [f64; 3]| pose(p + offset(o) - Vec3::z() * sink, Quat::identity());
         let scene = Scene {
             surfaces: vec![Surface {
                 name: "table".to_string(),
                 normal: Unit::new_normalize(Vec3::z()),
-                offset: p.z - 0.14,
+                offset: p.z - 0.14 - sink,
             }],
             objects: vec![Object {
                 name: "cup".to_string(),
@@ -69,7 +114,7 @@ fn main() {
             fixtures: vec![Fixture {
                 name: "bar".to_string(),
                 size: Vec3::new(0.02, 0.40, 0.04),
-                world_from_fixture: pose(p + offset([0.07, 0.0, -0.12]), Quat::identity()),
+                world_from_fixture: pose(p + offset([0.07, 0.0, -0.12 - sink]), Quat::identity()),
             }],
             ..Scene::default()
         };
@@ -78,10 +123,24 @@ fn main() {
         // Joint path: every leg cut into ≤ 2 cm pieces, solved by IK from the previous solution.
         let mut solver = IkSolver::new(&t.chain).expect("chain");
         let mut q = q0.clone();
-        let mut waypoints = vec![Waypoint { q: q0, stop: true }];
+        let hand = &t.hand;
+        let posture = |closed: bool| -> Vec<f64> {
+            if !fingers {
+                vec![]
+            } else if closed {
+                hand.grasp_posture(GraspType::Passive).to_vec()
+            } else {
+                hand.open_posture().to_vec()
+            }
+        };
+        let with = |q: &[f64], closed: bool| [q, &posture(closed)[..]].concat();
+        let mut waypoints = vec![Waypoint {
+            q: with(&q0, false),
+            stop: true,
+        }];
         let mut leg_end = Vec::new();
         let mut from = Vec3::zeros();
-        for (o, _) in LEGS {
+        for &(o, _, closed) in &legs {
             let to = offset(o);
             let n = (((to - from).norm() / 0.02).ceil() as usize).max(1);
             for k in 1..=n {
@@ -94,14 +153,14 @@ fn main() {
                     .unwrap_or_else(|e| panic!("{robot}: IK: {e}"))
                     .q;
                 waypoints.push(Waypoint {
-                    q: q.clone(),
+                    q: with(&q, closed),
                     stop: k == n,
                 });
             }
             leg_end.push(waypoints.len() - 1);
             from = to;
         }
-        let limits: Vec<JointLimits> = t
+        let mut limits: Vec<JointLimits> = t
             .joint_names()
             .iter()
             .enumerate()
@@ -111,6 +170,9 @@ fn main() {
                 acceleration: t.acceleration_limits()[j],
             })
             .collect();
+        if fingers {
+            limits = lfoc::lower::pipeline::joint_limits(&t);
+        }
         let trajectory = parameterise(&waypoints, &limits).expect("timed");
         let times = trajectory.waypoint_times();
 
@@ -119,11 +181,12 @@ fn main() {
         let table = Body::Surface(SurfaceId(0));
         let mut intervals = Vec::new();
         let mut start_time = 0.0;
-        for (i, (_, held)) in LEGS.iter().enumerate() {
+        let set_down = legs.len() - 1 - usize::from(fingers);
+        for (i, (_, held, _)) in legs.iter().enumerate() {
             let end = times[leg_end[i]];
             let mut state = world.initial_state();
-            if i == LEGS.len() - 1 {
-                state.objects[0] = cup_at(LEGS[3].0);
+            if i > set_down {
+                state.objects[0] = cup_at(legs[set_down].0);
             }
             let mut iv = Interval {
                 start: start_time,
@@ -138,12 +201,16 @@ fn main() {
                 state,
                 held: held.then(|| Held {
                     what: Grasped::Object(ObjectId(0)),
-                    tool_from_object: Pose::identity(),
+                    tool_from_object: pose(
+                        p0.rotation.inverse() * (-Vec3::z() * sink),
+                        Quat::identity(),
+                    ),
                 }),
                 allowed: Default::default(),
             };
             iv.allow(cup.clone(), Body::hand());
-            if i == 1 || i == 3 {
+            let lifting = i == usize::from(fingers) + 1;
+            if lifting || i == set_down {
                 iv.allow(cup.clone(), table.clone());
             }
             intervals.push(iv);
@@ -152,39 +219,52 @@ fn main() {
         let timeline = Timeline { intervals };
 
         let model = RobotModel::new(&t).expect("robot model");
-        let report = check_model(&world, &model, &trajectory, &timeline);
-        let mut samples = Vec::with_capacity(RUNS);
-        for _ in 0..RUNS {
-            let begin = Instant::now();
-            let r = check_model(&world, &model, &trajectory, &timeline);
-            samples.push(begin.elapsed().as_secs_f64());
-            std::hint::black_box(r).ok();
-        }
-        samples.sort_by(f64::total_cmp);
-        let median = samples[RUNS / 2];
-        let (queries, clearance) = match &report {
-            Ok(r) => {
-                let c = r.minimum().expect("a clearance");
-                (
-                    r.queries,
-                    format!(
-                        "min clearance {:.4} m ({} / {})",
-                        c.distance.unwrap(),
-                        c.pair.as_ref().unwrap().0,
-                        c.pair.as_ref().unwrap().1
-                    ),
-                )
+        let variant = if fingers { "fingers" } else { "arm" };
+        let line = |name: &str, runs: usize, check: &dyn Fn() -> Checked| {
+            let report = check();
+            let mut samples = Vec::with_capacity(runs);
+            let cpu0 = cpu_seconds();
+            for _ in 0..runs {
+                let begin = Instant::now();
+                let r = check();
+                samples.push(begin.elapsed().as_secs_f64());
+                std::hint::black_box(r).ok();
             }
-            Err(e) => (0, format!("NOT CLEAR: {:?}", e.to_diagnostics())),
+            let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| (b - a) / runs as f64);
+            samples.sort_by(f64::total_cmp);
+            let median = samples[runs / 2];
+            let (queries, clearance) = match &report {
+                Ok(r) => {
+                    let c = r.minimum().expect("a clearance");
+                    (
+                        r.queries,
+                        format!(
+                            "min clearance {:.4} m ({} / {})",
+                            c.distance.unwrap(),
+                            c.pair.as_ref().unwrap().0,
+                            c.pair.as_ref().unwrap().1
+                        ),
+                    )
+                }
+                Err(e) => (0, format!("NOT CLEAR: {:?}", e.to_diagnostics())),
+            };
+            println!(
+                "{robot:8} {variant:7} {name:10} {} waypoints, {:.2} s trajectory, {} robot elements: \
+                 median {:.3} ms (p90 {:.3} ms), CPU {} per run over {runs} runs, {queries} pair \
+                 queries; {clearance}",
+                waypoints.len(),
+                trajectory.duration(),
+                model.elements.len(),
+                median * 1e3,
+                samples[runs * 9 / 10] * 1e3,
+                cpu.map_or("-".to_string(), |c| format!("{:.3} ms", c * 1e3)),
+            );
         };
-        println!(
-            "{robot:8} {} waypoints, {:.2} s trajectory, {} robot elements: check median {:.3} ms \
-             (p90 {:.3} ms) over {RUNS} runs, {queries} pair queries; {clearance}",
-            waypoints.len(),
-            trajectory.duration(),
-            model.elements.len(),
-            median * 1e3,
-            samples[RUNS * 9 / 10] * 1e3,
-        );
+        line("check", RUNS, &|| {
+            check_model(&world, &model, &trajectory, &timeline)
+        });
+        line("exhaustive", REFERENCE_RUNS, &|| {
+            check_exhaustive(&world, &model, &trajectory, &timeline)
+        });
     }
 }

@@ -7,8 +7,11 @@
 //! is at most the distance from the joint origin to the body frame's origin (bounded, whatever the
 //! configuration, by the sum of the intermediate joint offsets and prismatic travel) plus the
 //! point's distance from that origin (`robot.rs`); for a prismatic joint `L_j = 1`. The
-//! trajectory keeps every joint within its velocity limit `v_j` and acceleration limit `a_j`
-//! everywhere (an invariant of `trajectory::Trajectory`), so over `[t, t + Δ]` every point of an
+//! trajectory keeps every joint within its velocity limit and acceleration limit everywhere (an
+//! invariant of `trajectory::Trajectory`); within one interval of the timeline `v_j` and `a_j`
+//! are the smaller of those limits and the bounds the trajectory's own polynomials give there
+//! (`Trajectory::motion_bounds`, `motion::Limits`), so a joint still in the interval (the
+//! fingers, outside a closing or an opening) adds nothing. Over `[t, t + Δ]` every point of an
 //! element moves at most
 //!
 //! `D(Δ) = min( Σ L_j v_j · Δ ,  Σ L_j (|q̇_j(t)| Δ + a_j Δ²/2) )`,
@@ -54,7 +57,7 @@ use lfoc_core::geometry::Pose;
 
 use super::clearance::closer;
 use super::element::{Body, Element, Named};
-use super::motion::{safe_step, Mover};
+use super::motion::{safe_step, Limits, Mover};
 use super::parry::signed_distance;
 use super::report::AllowedContact;
 use super::report::{Clearance, ClearanceReport, Collision, CollisionError};
@@ -110,10 +113,10 @@ pub(super) struct Checker<'a> {
     world: &'a CollisionWorld,
     robot: &'a RobotModel,
     trajectory: &'a Trajectory,
-    robot_movers: Vec<Mover>,
     /// The scene's elements per body, with every unbounded surface cut at the robot's stand.
     scene_elements: Vec<Vec<Element>>,
     queries: usize,
+    exhaustive: bool,
 }
 
 /// Check a timed trajectory of `robot` in `world` against the task semantics of `timeline`.
@@ -124,6 +127,30 @@ pub fn check_model(
     trajectory: &Trajectory,
     timeline: &Timeline,
 ) -> Result<ClearanceReport, CollisionError> {
+    run(world, robot, trajectory, timeline, false)
+}
+
+/// [`check_model`] the slow way, the reference the fast check is tested against
+/// (tests/collision): every joint bounded by its limit in every interval (a finger that does
+/// not move still counts as moving at full speed) and every pair on its own schedule. It finds
+/// the same collisions, and the same minima within [`REPORT_TOLERANCE`], at several times the
+/// cost.
+pub fn check_exhaustive(
+    world: &CollisionWorld,
+    robot: &RobotModel,
+    trajectory: &Trajectory,
+    timeline: &Timeline,
+) -> Result<ClearanceReport, CollisionError> {
+    run(world, robot, trajectory, timeline, true)
+}
+
+fn run(
+    world: &CollisionWorld,
+    robot: &RobotModel,
+    trajectory: &Trajectory,
+    timeline: &Timeline,
+    exhaustive: bool,
+) -> Result<ClearanceReport, CollisionError> {
     if !robot.accepts(trajectory.joint_names()) {
         return Err(CollisionError::Joints {
             expected: robot.joint_names.clone(),
@@ -131,6 +158,7 @@ pub fn check_model(
         });
     }
     let mut checker = Checker::new(world, robot, trajectory);
+    checker.exhaustive = exhaustive;
     let mut collisions = Vec::new();
     let mut segments = Vec::new();
     let mut allowed = Vec::new();
@@ -154,26 +182,21 @@ pub fn check_model(
 }
 
 impl<'a> Checker<'a> {
-    /// The checker of `trajectory`: movers per robot element, and the scene's elements with
-    /// every unbounded surface cut at the robot's stand.
+    /// The checker of `trajectory`: the scene's elements with every unbounded surface cut at
+    /// the robot's stand.
     pub(super) fn new(
         world: &'a CollisionWorld,
         robot: &'a RobotModel,
         trajectory: &'a Trajectory,
     ) -> Checker<'a> {
-        let robot_movers = robot
-            .elements
-            .iter()
-            .map(|e| Mover::new(e.levers.clone(), robot))
-            .collect();
         let scene_elements = scene_elements(world, robot);
         Checker {
             world,
             robot,
             trajectory,
-            robot_movers,
             scene_elements,
             queries: 0,
+            exhaustive: false,
         }
     }
 
@@ -190,6 +213,11 @@ impl<'a> Checker<'a> {
         let last_from_held = iv.held.as_ref().map_or(Pose::identity(), |h| {
             self.robot.last_from_tool * h.tool_from_object
         });
+        let limits = if self.exhaustive {
+            Limits::whole(self.robot)
+        } else {
+            Limits::over(self.robot, self.trajectory, iv.start, iv.end)
+        };
         let held_movers: Vec<Mover> = held_elements
             .iter()
             .map(|e| {
@@ -198,7 +226,7 @@ impl<'a> Checker<'a> {
                     &(last_from_held * e.body_from_shape),
                     e.radius,
                 );
-                Mover::new(levers, self.robot)
+                Mover::new(levers, &limits)
             })
             .collect();
         let scene_poses: Vec<Vec<Pose>> = self
@@ -211,7 +239,7 @@ impl<'a> Checker<'a> {
                 elements.iter().map(|e| p * e.body_from_shape).collect()
             })
             .collect();
-        let pairs = self.pairs(iv, held_index, &held_movers);
+        let pairs = self.pairs(iv, held_index, &held_movers, &limits);
         Setup {
             held_elements,
             last_from_held,
@@ -373,8 +401,19 @@ impl Checker<'_> {
     /// how fast their distance can change: a robot or held element against the static scene
     /// moves with all its levers; two robot elements (or a held one and a link) move relative to
     /// each other only by the joints between their frames.
-    fn pairs(&self, iv: &Interval, held_index: Option<usize>, held: &[Mover]) -> Vec<Pair> {
+    fn pairs(
+        &self,
+        iv: &Interval,
+        held_index: Option<usize>,
+        held: &[Mover],
+        limits: &Limits,
+    ) -> Vec<Pair> {
         let robot = self.robot;
+        let movers: Vec<Mover> = robot
+            .elements
+            .iter()
+            .map(|e| Mover::new(e.levers.clone(), limits))
+            .collect();
         let mut pairs = Vec::new();
         let push = |pairs: &mut Vec<Pair>, a, b, motion, allowance| {
             pairs.push(Pair {
@@ -404,7 +443,7 @@ impl Checker<'_> {
                         &mut pairs,
                         Side::Robot(i),
                         Side::Scene(s, k),
-                        self.robot_movers[i].clone(),
+                        movers[i].clone(),
                         iv.allowance(&link, scene_body),
                     );
                 }
@@ -426,7 +465,7 @@ impl Checker<'_> {
             for (j, b) in robot.elements.iter().enumerate().skip(i + 1) {
                 if robot.checks_pair(a.body, b.body) {
                     let (low, high) = if a.frame <= b.frame { (a, b) } else { (b, a) };
-                    let motion = Mover::relative_to(&high.levers, low.frame, robot);
+                    let motion = Mover::relative_to(&high.levers, low.frame, limits);
                     push(&mut pairs, Side::Robot(i), Side::Robot(j), motion, None);
                 }
             }
@@ -434,7 +473,7 @@ impl Checker<'_> {
                 let link = Body::Link(robot.bodies[a.body].clone());
                 let allowance = iv.allowance(held_body, &link);
                 for (h, m) in held.iter().enumerate() {
-                    let motion = Mover::relative_to(&m.levers, a.frame, robot);
+                    let motion = Mover::relative_to(&m.levers, a.frame, limits);
                     push(&mut pairs, Side::Held(h), Side::Robot(i), motion, allowance);
                 }
             }

@@ -56,7 +56,7 @@ mod stand;
 mod timeline;
 
 pub use causes::{causes, Cause};
-pub use check::check_model;
+pub use check::{check_exhaustive, check_model};
 pub use clearance::{clearance_at, ClearanceAt, ClearanceSample};
 pub use configuration::{
     joint_bounds, segment_interval, ConfigurationSpace, SpaceError, CONTINUOUS_RANGE,

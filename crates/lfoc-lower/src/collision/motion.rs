@@ -2,6 +2,7 @@
 //! longest step over which a pair cannot close a gap (the argument is in `check.rs`).
 
 use super::robot::RobotModel;
+use crate::trajectory::Trajectory;
 
 /// Motion bounds of one moving element, or of one element relative to another: levers and their
 /// sums against the limits.
@@ -13,16 +14,72 @@ pub(super) struct Mover {
     pub(super) top: f64,
 }
 
-impl Mover {
-    pub(super) fn new(levers: Vec<f64>, robot: &RobotModel) -> Mover {
-        let accel = levers
+/// The joints' speed and acceleration bounds (chain joints, then the finger joints the
+/// trajectory gives) that hold over one interval of the check: the smaller of each joint's
+/// limit and what the trajectory does there (`Trajectory::motion_bounds`), so that a joint
+/// which does not move in the interval (the fingers outside a grasp's closing or a release's
+/// opening) adds nothing to any bound. A trajectory without finger joints keeps the fingers at
+/// the open posture: they never move.
+#[derive(Clone, Debug)]
+pub(super) struct Limits {
+    pub(super) velocity: Vec<f64>,
+    pub(super) acceleration: Vec<f64>,
+}
+
+impl Limits {
+    /// The robot's own limits, chain and finger joints, whatever the trajectory does: the
+    /// exhaustive reference check's bound.
+    pub(super) fn whole(robot: &RobotModel) -> Limits {
+        Limits {
+            velocity: robot
+                .velocity
+                .iter()
+                .chain(&robot.finger_velocity)
+                .copied()
+                .collect(),
+            acceleration: robot
+                .acceleration
+                .iter()
+                .chain(&robot.finger_acceleration)
+                .copied()
+                .collect(),
+        }
+    }
+
+    pub(super) fn over(
+        robot: &RobotModel,
+        trajectory: &Trajectory,
+        start: f64,
+        end: f64,
+    ) -> Limits {
+        let (v, a) = trajectory.motion_bounds(start, end);
+        let velocity = v
+            .iter()
+            .zip(robot.velocity.iter().chain(&robot.finger_velocity))
+            .map(|(v, limit)| v.min(*limit))
+            .collect();
+        let acceleration = a
             .iter()
             .zip(robot.acceleration.iter().chain(&robot.finger_acceleration))
+            .map(|(a, limit)| a.min(*limit))
+            .collect();
+        Limits {
+            velocity,
+            acceleration,
+        }
+    }
+}
+
+impl Mover {
+    pub(super) fn new(levers: Vec<f64>, limits: &Limits) -> Mover {
+        let accel = levers
+            .iter()
+            .zip(&limits.acceleration)
             .map(|(l, a)| l * a)
             .sum();
         let top = levers
             .iter()
-            .zip(robot.velocity.iter().chain(&robot.finger_velocity))
+            .zip(&limits.velocity)
             .map(|(l, v)| l * v)
             .sum();
         Mover { levers, accel, top }
@@ -34,13 +91,13 @@ impl Mover {
 
     /// The motion of an element relative to chain frame `frame`: only the joints after that
     /// frame move it there, and distances do not change under the motion both share.
-    pub(super) fn relative_to(levers: &[f64], frame: usize, robot: &RobotModel) -> Mover {
+    pub(super) fn relative_to(levers: &[f64], frame: usize, limits: &Limits) -> Mover {
         let levers = levers
             .iter()
             .enumerate()
             .map(|(j, &l)| if j < frame { 0.0 } else { l })
             .collect();
-        Mover::new(levers, robot)
+        Mover::new(levers, limits)
     }
 }
 
