@@ -1186,12 +1186,19 @@ class Timeline:
             start = close["end_time"]
             end = opening["start_time"] if opening else math.inf
             if hand_idx:
-                q_close, _ = sample_hand(np.array([start]))
+                # The fingers close toward the named posture and stop where they meet the object
+                # (issue 20, item 2): at the closing's end every finger joint lies between where
+                # it started and the named posture (the contact itself is judged from the
+                # geometry: GRASP_REACH, and the hand no deeper than PENETRATION_TOL in it).
+                q_close, _ = sample_hand(np.array([close["start_time"], start]))
                 want = np.array([hand.postures[posture][n] for n in hand.joint_order if n in traj.names])
-                off = float(np.max(np.abs(q_close[0] - want)))
-                if off > POSTURE_TOL:
+                lo = np.minimum(q_close[0], want) - POSTURE_TOL
+                hi = np.maximum(q_close[0], want) + POSTURE_TOL
+                off = float(np.max(np.maximum(lo - q_close[1], q_close[1] - hi)))
+                if off > 0.0:
                     self.problems.append(f"grasp task {g.index}: at {start:.3f} s the fingers are {off:.3f} "
-                                         f"from the `{posture}` posture the posture event closes to")
+                                         f"beyond the closing toward the `{posture}` posture the posture "
+                                         "event closes to")
             how = "the release's posture event starts"
             # The fingers themselves: when do they leave the grasp posture?
             if hand_idx:
@@ -1830,6 +1837,13 @@ class Replay:
                             c.depth, c.time, c.where = d, t, tl.where(t)
                     elif d > rec.depth:
                         rec.depth, rec.time, rec.where = d, t, f"{tl.where(t)}, hand {part}"
+                # The hand on what it grasps, not in it (issue 20, item 2): while closing,
+                # holding and opening no part deeper than the penetration tolerance.
+                if rec.depth > PENETRATION_TOL:
+                    key = (f"the hand ({rec.where.rsplit(', ', 1)[-1]})",
+                           f"{self.items[obj].kind} {obj} (grasped: deeper than its surface)", h.grasp.index)
+                    c = res.collisions.setdefault(key, PairRecord())
+                    c.depth, c.time, c.where = rec.depth, rec.time, rec.where
 
     def final_pose(self, name):
         p, q = self.body_pose(self.dd, name)

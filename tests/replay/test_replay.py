@@ -93,6 +93,26 @@ def plant_early_release(doc, new_start, points=True, events=True):
     return doc
 
 
+def plant_preshape_grasp(doc):
+    """Hold the first grasp's fingers at the hand file's preshape (the named grasp posture, which
+    closes past any real object) from the end of its posture event to the start of the
+    release's, as lfoc did before it stopped each finger on the object (issue 20, item 2)."""
+    doc = copy.deepcopy(doc)
+    close = [e for e in doc["hand_postures"] if e["to"] != "open"][0]
+    opening = [e for e in doc["hand_postures"] if e["to"] == "open" and e["start_time"] >= close["end_time"]][0]
+    hand = R.load_hand(REPO / "stdlib" / "hands" / f"{doc['hand']}.toml")
+    names = doc["joint_names"]
+    cols = [names.index(n) for n in doc["hand_joints"]]
+    want = [hand.postures[close["to"]][n] for n in doc["hand_joints"]]
+    for p in doc["points"]:
+        if close["end_time"] <= p["time"] <= opening["start_time"]:
+            for k, c in enumerate(cols):
+                p["positions"][c] = float(want[k])
+                p["velocities"][c] = 0.0
+                p["accelerations"][c] = 0.0
+    return doc
+
+
 def segment_start(doc, kind, step=None, last=False):
     segs = [s for s in doc["segments"] if s["task_kind"] == kind and (step is None or s["step"] == step)]
     return (segs[-1] if last else segs[0])["start_time"]
@@ -427,6 +447,14 @@ class PlantedFaultTests(unittest.TestCase):
         res = run("place_on_plate", "nextage", bad)
         self.assertCaught(res, "box is released")
         self.assertTrue(any("the fingers leave the grasp posture" in n for n in res.notes), res.notes)
+
+    # (a') the fingers held at the preshape, inside what they grasp (issue 20, item 2)
+
+    def test_fingers_closed_into_the_object_are_caught(self):
+        for example in ("shelf", "place_on_plate"):
+            doc = compiled(example, "fetch")
+            res = run(example, "fetch", plant_preshape_grasp(doc))
+            self.assertCaught(res, "grasped: deeper than its surface")
 
     # (b) an obstacle planted in the carry's path (the replay's scene only)
 

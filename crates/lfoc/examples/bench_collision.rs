@@ -14,10 +14,13 @@
 //! then the same for the exhaustive reference check (`collision::check_exhaustive`: every joint
 //! at its limit in every interval, what `check_model` did before its per-interval bounds).
 //!
-//! Two variants per robot: `arm` is the trajectory of the arm's joints alone (the fingers stay
-//! open), `fingers` adds the hand's finger joints, as `lfoc compile` checks it: the hand closes
-//! to its power posture on the cup before the lift and opens after setting it down, with the
-//! arm still (two more intervals, the hand touching the cup).
+//! Three variants per robot: `arm` is the trajectory of the arm's joints alone (the fingers stay
+//! open) with the tool at the cup's centre, the hand deep in the cup (the demo as it was first
+//! measured); `surface` the same with the grasp backed off until the open hand is on the cup's
+//! surface, as `lfoc compile` grasps since issue 20 item 2 (`RobotModel::standoff`); `fingers`
+//! adds the hand's finger joints, as `lfoc compile` checks it: the hand closes on the cup until
+//! the fingers touch it (`RobotModel::close_on`) before the lift and opens after setting it
+//! down, with the arm still (two more intervals, the hand touching the cup).
 
 use std::time::Instant;
 
@@ -69,11 +72,13 @@ fn cpu_seconds() -> Option<f64> {
 }
 
 fn main() {
-    for (robot, fingers) in [
-        ("fetch", false),
-        ("nextage", false),
-        ("fetch", true),
-        ("nextage", true),
+    for (robot, fingers, on_surface) in [
+        ("fetch", false, false),
+        ("nextage", false, false),
+        ("fetch", false, true),
+        ("nextage", false, true),
+        ("fetch", true, true),
+        ("nextage", true, true),
     ] {
         let legs: Vec<([f64; 3], bool, bool)> = {
             let mut closed = false;
@@ -93,7 +98,39 @@ fn main() {
         let offset = |o: [f64; 3]| Vec3::new(sign * o[0], o[1], o[2]);
         // With the fingers closing, the hand holds the cup 3 cm above its centre (the cup, the
         // table and the bar that much lower), so that the curled fingertips stay above the table.
-        let sink = if fingers { 0.03 } else { 0.0 };
+        // `on_surface`: as `lfoc compile` grasps (issue 20, item 2), the grasp backed off until
+        // the open hand is on the cup's surface (`RobotModel::standoff`, here the cup, the table
+        // and the bar lower by it: the approach is straight down) and the fingers closed until
+        // they touch it (`RobotModel::close_on`), not the hand sunk into the cup at its centre.
+        let model = RobotModel::new(&t).expect("robot model");
+        let grasp_at = pose(p + offset(LEGS[0].0), p0.rotation);
+        assert!(
+            (p0.rotation * Vec3::z()).z < -0.99,
+            "{robot}: the hand points down"
+        );
+        let cup_shape = Shape::Cylinder {
+            radius: 0.03,
+            height: 0.16,
+        };
+        let cup_element = lfoc::collision::Element::from_object(&cup_shape).expect("cup");
+        let mut sink = if fingers { 0.03 } else { 0.0 };
+        if on_surface {
+            let cup = pose(p + offset(LEGS[0].0) - Vec3::z() * sink, Quat::identity());
+            sink += model.standoff(&grasp_at, &[(cup, &cup_element)]);
+        }
+        let closed_posture = {
+            let cup = pose(p + offset(LEGS[0].0) - Vec3::z() * sink, Quat::identity());
+            let (open, power) = (
+                t.hand.open_posture(),
+                t.hand.grasp_posture(GraspType::Passive),
+            );
+            let world_from_last = grasp_at * model.last_from_tool.inverse();
+            if on_surface {
+                model.close_on(&world_from_last, open, power, &[(cup, &cup_element)])
+            } else {
+                power.to_vec()
+            }
+        };
         let cup_at = |o: [f64; 3]| pose(p + offset(o) - Vec3::z() * sink, Quat::identity());
         let scene = Scene {
             surfaces: vec![Surface {
@@ -103,10 +140,7 @@ fn main() {
             }],
             objects: vec![Object {
                 name: "cup".to_string(),
-                shape: Shape::Cylinder {
-                    radius: 0.03,
-                    height: 0.16,
-                },
+                shape: cup_shape,
                 world_from_object: cup_at(LEGS[0].0),
                 support: Some(Support::Surface(SurfaceId(0))),
                 upright: Unit::new_normalize(Vec3::z()),
@@ -128,7 +162,7 @@ fn main() {
             if !fingers {
                 vec![]
             } else if closed {
-                hand.grasp_posture(GraspType::Passive).to_vec()
+                closed_posture.clone()
             } else {
                 hand.open_posture().to_vec()
             }
@@ -218,8 +252,11 @@ fn main() {
         }
         let timeline = Timeline { intervals };
 
-        let model = RobotModel::new(&t).expect("robot model");
-        let variant = if fingers { "fingers" } else { "arm" };
+        let variant = match (fingers, on_surface) {
+            (true, _) => "fingers",
+            (false, true) => "surface",
+            (false, false) => "arm",
+        };
         let line = |name: &str, runs: usize, check: &dyn Fn() -> Checked| {
             let report = check();
             let mut samples = Vec::with_capacity(runs);

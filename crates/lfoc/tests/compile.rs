@@ -180,10 +180,21 @@ fn the_robot_chooses_the_grasp_roll_and_says_so() {
     );
     assert!(r.retarget(&plan).is_err());
     // The executed plan is the hand plan turned by the chosen roll about the approach axis:
-    // same positions, orientation turned, the held object moving exactly as in the hand plan.
+    // same positions (but for the standoff that keeps the open hand on the box's surface, along
+    // the approach), orientation turned, the held object moving exactly as in the hand plan.
+    let standoff = chosen
+        .plan
+        .applied_standoffs
+        .first()
+        .copied()
+        .unwrap_or(0.0);
     for (a, b) in plan.segments.iter().zip(&chosen.plan.segments) {
         let (pa, pb) = (a.motion.end(), b.motion.end());
-        assert!((pa.translation.vector - pb.translation.vector).norm() < 1e-12);
+        let moved = (pa.translation.vector - pb.translation.vector).norm();
+        assert!(
+            moved < 1e-12 || (moved - standoff).abs() < 1e-9,
+            "moved {moved}"
+        );
         let turn = pa.rotation.angle_to(&pb.rotation);
         assert!(
             (turn - angles[0].abs()).abs() < 1e-9,

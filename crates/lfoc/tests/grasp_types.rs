@@ -7,6 +7,7 @@
 //! Tests read the examples directly; the core reads through `World`.
 #![allow(clippy::disallowed_methods)]
 
+use lfoc::collision::CONTACT_TOLERANCE;
 use lfoc::lower::pipeline::{compile_with, Options};
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
@@ -99,6 +100,7 @@ fn every_grasp_type_compiles_with_every_task_kind_on_every_bundled_target() {
     }
     let mut failures = Vec::new();
     let mut compiled = 0;
+    let mut deepest = 0.0_f64;
     for name in Target::bundled_names() {
         let target = Target::load(&DiskWorld, name).expect("bundled target loads");
         let mut retargeter = Retargeter::new(target).expect("bundled chain");
@@ -111,6 +113,25 @@ fn every_grasp_type_compiles_with_every_task_kind_on_every_bundled_target() {
                 match compile_with(&program, &mut retargeter, &Options::default()) {
                     Ok(output) => {
                         assert!(output.trajectory.is_some(), "{name} {stem} {grasp_type}");
+                        // The hand on what it grasps, not in it (issue 20, item 2): every
+                        // contact of the hand with what it grasps or holds within the contact
+                        // tolerance, its approach, closing, carry, opening and departure.
+                        let clearance = output.clearance.as_ref().expect("a clearance report");
+                        for c in clearance.allowed.iter().filter(|c| c.why == "grasp") {
+                            if c.depth > CONTACT_TOLERANCE {
+                                failures.push(format!(
+                                    "{name} {stem} {grasp_type}: {} {} mm into {} in segment {} \
+                                     ({}) at t = {:.3} s",
+                                    c.a,
+                                    c.depth * 1e3,
+                                    c.b,
+                                    c.segment,
+                                    c.label,
+                                    c.time
+                                ));
+                            }
+                            deepest = deepest.max(c.depth);
+                        }
                         if known {
                             failures.push(format!(
                                 "{name} {stem} {grasp_type}: compiles now; remove it from \
@@ -138,4 +159,8 @@ fn every_grasp_type_compiles_with_every_task_kind_on_every_bundled_target() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert_eq!(compiled, 2 * 5 * 3 - KNOWN_COLLIDING.len());
+    eprintln!(
+        "the hand at most {:.2} mm into what it grasps",
+        deepest * 1e3
+    );
 }

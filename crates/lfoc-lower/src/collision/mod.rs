@@ -23,6 +23,8 @@
 //!   `motion.rs` holds its motion bounds (levers against the joint limits, the safe step),
 //!   `stand.rs` the surfaces cut at the robot's stand (its one exemption), `clearance.rs` the
 //!   same measurement at given instants ([`clearance_at`], for plots).
+//! - `closing.rs` — [`RobotModel::close_on`]: where the fingers closing on what they grasp
+//!   first touch it, the posture a grasp closes to (`pipeline` puts it in the joint path).
 //! - `report.rs` — [`Collision`], [`ClearanceReport`] and their diagnostics.
 //! - `probe.rs` — [`Probe`]: every checked pair's distance at one configuration, for a check
 //!   on its own schedule (`lfoc verify`).
@@ -44,6 +46,7 @@
 mod causes;
 mod check;
 mod clearance;
+mod closing;
 mod configuration;
 mod element;
 mod motion;
@@ -58,10 +61,11 @@ mod timeline;
 pub use causes::{causes, Cause};
 pub use check::{check_exhaustive, check_model};
 pub use clearance::{clearance_at, ClearanceAt, ClearanceSample};
+pub use closing::CLOSING_DEPTH;
 pub use configuration::{
     joint_bounds, segment_interval, ConfigurationSpace, SpaceError, CONTINUOUS_RANGE,
 };
-pub use element::{Body, Extent, Named, ShapeProblem};
+pub use element::{Body, Element, Extent, Named, ShapeProblem};
 pub use probe::{PairDistance, Probe};
 pub use report::{
     scene_diagnostic, AllowedContact, Clearance, ClearanceReport, Collision, CollisionError,

@@ -54,8 +54,8 @@ pub struct RobotModel {
     pub finger_velocity: Vec<f64>,
     pub finger_acceleration: Vec<f64>,
     /// The hand (its finger links) and its mount on the last chain frame.
-    hand: lfoc_robot::hand::Hand,
-    last_from_mount: Pose,
+    pub(super) hand: lfoc_robot::hand::Hand,
+    pub(super) last_from_mount: Pose,
     /// Distance bound (m) from frame `j + 1`'s origin to frame `k`'s origin, `reach[j][k]`,
     /// over every configuration (sums of the intermediate joint offsets and prismatic travel).
     reach: Vec<Vec<f64>>,

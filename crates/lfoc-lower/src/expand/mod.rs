@@ -128,6 +128,7 @@ pub fn expand(
         applied_rolls: Vec::new(),
         applied_lifts: Vec::new(),
         applied_tilts: Vec::new(),
+        applied_standoffs: Vec::new(),
     })
 }
 

@@ -125,11 +125,15 @@ pub fn choose_within(
     let mut tried: Vec<(String, Option<Diagnostic>)> = Vec::new();
     loop {
         attempts += 1;
-        let rolled = plan.adjusted(
-            &choice.angles(plan),
-            &choice.lifts(plan),
-            &choice.tilts(plan),
-        );
+        let (angles, lifts, tilts) = (choice.angles(plan), choice.lifts(plan), choice.tilts(plan));
+        let rolled = plan.adjusted(&angles, &lifts, &tilts);
+        // The open hand on the surface of what it grasps, not in it (issue 20, item 2).
+        let standoffs = super::closing::standoffs(program, retargeter.target(), &rolled);
+        let rolled = if standoffs.iter().any(|s| *s > 0.0) {
+            plan.adjusted_standing_off(&angles, &lifts, &tilts, &standoffs)
+        } else {
+            rolled
+        };
         match attempt(program, retargeter, &rolled, choice.start) {
             Ok((path, trajectory, deviation, clearance)) => {
                 return Ok(Chosen {

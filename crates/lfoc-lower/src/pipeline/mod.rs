@@ -9,6 +9,7 @@
 //! over grasp rolls and first configurations in `choose`, scene estimates in `estimates`.
 
 mod choose;
+mod closing;
 mod estimates;
 mod stages;
 mod tried;

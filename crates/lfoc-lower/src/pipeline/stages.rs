@@ -285,6 +285,8 @@ pub(super) fn refine_and_time(
         .map_err(|e| retarget_failure(e, retargeter))?;
     let mut round = 0;
     loop {
+        // The grasp postures close on what they grasp, not past it (issue 20, item 2).
+        super::closing::close_grasps(program, retargeter.target(), plan, &mut path);
         let trajectory =
             time_stage(retargeter.target(), plan, &path).map_err(|diagnostics| Failure {
                 diagnostics,

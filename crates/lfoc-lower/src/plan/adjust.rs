@@ -17,8 +17,27 @@ impl HandPlan {
     /// pre-pose to the next grasp move with it (the via points of a polyline within the grasp
     /// too), and the held object's motion is unchanged (`tool_from_object` takes the inverse).
     pub fn adjusted(&self, rolls: &[f64], lifts: &[f64], tilts: &[f64]) -> HandPlan {
+        self.adjusted_standing_off(rolls, lifts, tilts, &[])
+    }
+
+    /// [`HandPlan::adjusted`], with grasp `g` then backed off by `standoffs[g]` (m) along its
+    /// (rolled and tilted) approach axis, toward the hand: where the open hand no longer sinks
+    /// into what it grasps (`pipeline`'s standoff, issue 20 item 2).
+    pub fn adjusted_standing_off(
+        &self,
+        rolls: &[f64],
+        lifts: &[f64],
+        tilts: &[f64],
+        standoffs: &[f64],
+    ) -> HandPlan {
         let mut plan = self.clone();
-        if rolls.iter().chain(lifts).chain(tilts).all(|r| *r == 0.0) {
+        if rolls
+            .iter()
+            .chain(lifts)
+            .chain(tilts)
+            .chain(standoffs)
+            .all(|r| *r == 0.0)
+        {
             return plan;
         }
         plan.applied_tilts = (0..self.grasps.len())
@@ -30,6 +49,11 @@ impl HandPlan {
         plan.applied_lifts = (0..self.grasps.len())
             .map(|g| lifts.get(g).copied().unwrap_or(0.0))
             .collect();
+        if !standoffs.is_empty() {
+            plan.applied_standoffs = (0..self.grasps.len())
+                .map(|g| standoffs.get(g).copied().unwrap_or(0.0))
+                .collect();
+        }
         // Per grasp, the tool-frame motion `G = T(o) · Rz(roll)` every pose of the grasp takes:
         // `o` is the raise along world +z in the tool frame of the grasp pose (the end of its
         // approach), so it is the same point of the object for every pose that holds it.
@@ -42,12 +66,12 @@ impl HandPlan {
                 let roll = rolls.get(g).copied().unwrap_or(0.0);
                 let tilt = tilts.get(g).copied().unwrap_or(0.0);
                 let at = self.segments[grasp.first].motion.end();
-                let offset = at.rotation.inverse() * Vec3::new(0.0, 0.0, lift);
-                Pose::from_parts(
-                    Translation3::from(offset),
-                    crate::expand::grasp_frame::tilt(&at, tilt)
-                        * Quat::from_axis_angle(&Vec3::z_axis(), roll),
-                )
+                let standoff = standoffs.get(g).copied().unwrap_or(0.0);
+                let rotation = crate::expand::grasp_frame::tilt(&at, tilt)
+                    * Quat::from_axis_angle(&Vec3::z_axis(), roll);
+                let offset = at.rotation.inverse() * Vec3::new(0.0, 0.0, lift)
+                    - rotation * Vec3::new(0.0, 0.0, standoff);
+                Pose::from_parts(Translation3::from(offset), rotation)
             })
             .collect();
         let roll_of = |g: usize| g;

@@ -64,6 +64,9 @@ pub struct HandPlan {
     pub applied_lifts: Vec<f64>,
     /// The tilt (rad) applied to each grasp (`HandPlan::adjusted`); empty for the plan as expanded.
     pub applied_tilts: Vec<f64>,
+    /// The standoff (m) applied to each grasp along its approach (`HandPlan::adjusted_standing_off`,
+    /// the open hand on the surface of what it grasps); empty for the plan as expanded.
+    pub applied_standoffs: Vec<f64>,
 }
 
 /// One grasp's freedom about its approach axis.
