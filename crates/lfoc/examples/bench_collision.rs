@@ -99,27 +99,24 @@ fn main() {
         // With the fingers closing, the hand holds the cup 3 cm above its centre (the cup, the
         // table and the bar that much lower), so that the curled fingertips stay above the table.
         // `on_surface`: as `lfoc compile` grasps (issue 20, item 2), the grasp backed off until
-        // the open hand is on the cup's surface (`RobotModel::standoff`, here the cup, the table
-        // and the bar lower by it: the approach is straight down) and the fingers closed until
+        // the open hand is on the cup's surface (`RobotModel::standoff`; here the cup, the table
+        // and the bar move that far along the approach instead) and the fingers closed until
         // they touch it (`RobotModel::close_on`), not the hand sunk into the cup at its centre.
         let model = RobotModel::new(&t).expect("robot model");
         let grasp_at = pose(p + offset(LEGS[0].0), p0.rotation);
-        assert!(
-            (p0.rotation * Vec3::z()).z < -0.99,
-            "{robot}: the hand points down"
-        );
         let cup_shape = Shape::Cylinder {
             radius: 0.03,
             height: 0.16,
         };
         let cup_element = lfoc::collision::Element::from_object(&cup_shape).expect("cup");
-        let mut sink = if fingers { 0.03 } else { 0.0 };
+        let approach = p0.rotation * Vec3::z();
+        let mut shift = -Vec3::z() * if fingers { 0.03 } else { 0.0 };
         if on_surface {
-            let cup = pose(p + offset(LEGS[0].0) - Vec3::z() * sink, Quat::identity());
-            sink += model.standoff(&grasp_at, &[(cup, &cup_element)]);
+            let cup = pose(p + offset(LEGS[0].0) + shift, Quat::identity());
+            shift += approach * model.standoff(&grasp_at, &[(cup, &cup_element)]);
         }
         let closed_posture = {
-            let cup = pose(p + offset(LEGS[0].0) - Vec3::z() * sink, Quat::identity());
+            let cup = pose(p + offset(LEGS[0].0) + shift, Quat::identity());
             let (open, power) = (
                 t.hand.open_posture(),
                 t.hand.grasp_posture(GraspType::Passive),
@@ -131,12 +128,12 @@ fn main() {
                 power.to_vec()
             }
         };
-        let cup_at = |o: [f64; 3]| pose(p + offset(o) - Vec3::z() * sink, Quat::identity());
+        let cup_at = |o: [f64; 3]| pose(p + offset(o) + shift, Quat::identity());
         let scene = Scene {
             surfaces: vec![Surface {
                 name: "table".to_string(),
                 normal: Unit::new_normalize(Vec3::z()),
-                offset: p.z - 0.14 - sink,
+                offset: p.z - 0.14 + shift.z,
             }],
             objects: vec![Object {
                 name: "cup".to_string(),
@@ -148,7 +145,7 @@ fn main() {
             fixtures: vec![Fixture {
                 name: "bar".to_string(),
                 size: Vec3::new(0.02, 0.40, 0.04),
-                world_from_fixture: pose(p + offset([0.07, 0.0, -0.12 - sink]), Quat::identity()),
+                world_from_fixture: pose(p + offset([0.07, 0.0, -0.12]) + shift, Quat::identity()),
             }],
             ..Scene::default()
         };
@@ -235,10 +232,7 @@ fn main() {
                 state,
                 held: held.then(|| Held {
                     what: Grasped::Object(ObjectId(0)),
-                    tool_from_object: pose(
-                        p0.rotation.inverse() * (-Vec3::z() * sink),
-                        Quat::identity(),
-                    ),
+                    tool_from_object: pose(p0.rotation.inverse() * shift, Quat::identity()),
                 }),
                 allowed: Default::default(),
             };
