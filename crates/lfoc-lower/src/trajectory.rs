@@ -136,11 +136,22 @@ impl Trajectory {
         (q, qd, qdd)
     }
 
-    /// Knots for emitting: every multiple of `dt` (s) in `[0, duration()]`, every waypoint time
-    /// and the final instant, merged into one strictly increasing list (times closer than 1 µs
-    /// to an already chosen one are dropped, keeping waypoints and the end). `dt` must be
-    /// positive; a non-positive or non-finite `dt` emits only the waypoints.
+    /// Knots for emitting: [`Trajectory::knot`] at every instant of
+    /// [`Trajectory::knot_times`].
     pub fn knots(&self, dt: f64) -> Vec<Knot> {
+        self.knot_times(dt)
+            .into_iter()
+            .map(|t| self.knot(t))
+            .collect()
+    }
+
+    /// The instants of the emitted knots: every multiple of `dt` (s) in `[0, duration()]`,
+    /// every waypoint time and the final instant, merged into one strictly increasing list
+    /// (times closer than 1 µs to an already chosen one are dropped, keeping waypoints and the
+    /// end). `dt` must be positive; a non-positive or non-finite `dt` gives only the waypoints.
+    /// The emitter samples each knot from these as it writes it, so the output's points are
+    /// never all in memory together (8 bytes a point here, against about 500 in the text).
+    pub fn knot_times(&self, dt: f64) -> Vec<f64> {
         const MERGE: f64 = 1e-6;
         let end = self.duration();
         let mut times: Vec<(f64, bool)> = self.waypoint_times.iter().map(|&t| (t, true)).collect();
@@ -162,18 +173,18 @@ impl Trajectory {
                 _ => chosen.push((t, required)),
             }
         }
-        chosen
-            .into_iter()
-            .map(|(time, _)| {
-                let (positions, velocities, accelerations) = self.sample(time);
-                Knot {
-                    time,
-                    positions,
-                    velocities,
-                    accelerations,
-                }
-            })
-            .collect()
+        chosen.into_iter().map(|(t, _)| t).collect()
+    }
+
+    /// Position, velocity and acceleration of every joint at `time` ([`Trajectory::sample`]).
+    pub fn knot(&self, time: f64) -> Knot {
+        let (positions, velocities, accelerations) = self.sample(time);
+        Knot {
+            time,
+            positions,
+            velocities,
+            accelerations,
+        }
     }
 
     /// The index of the piece containing `t`, or `None` for a trajectory without pieces.

@@ -33,12 +33,13 @@ fn main() {
             let program = lfoc::check::check(&source, &ast, &library, Default::default())
                 .program
                 .expect("the demo checks");
+            let text = output.text();
             let mut times = Vec::with_capacity(runs);
             let mut last = None;
             let cpu_before = cpu_seconds();
             for _ in 0..runs {
                 let start = Instant::now();
-                let result = lfoc::verify::verify(&output.text, &target, Some(&program));
+                let result = lfoc::verify::verify(&text, &target, Some(&program));
                 times.push(start.elapsed().as_secs_f64() * 1e3);
                 last = Some(result);
             }
@@ -56,7 +57,7 @@ fn main() {
                  violations)",
                 times[runs / 2],
                 cpu.map_or("n/a".to_string(), |c| format!("{c:.1}")),
-                output.text.len() / 1000
+                text.len() / 1000
             );
         }
     }

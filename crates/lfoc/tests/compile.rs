@@ -197,7 +197,7 @@ fn the_robot_chooses_the_grasp_roll_and_says_so() {
         }
     }
     let out = lowered(&program, "nextage", Format::Json);
-    let doc: serde_json::Value = serde_json::from_str(&out.text).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&out.text()).unwrap();
     let grasps = doc["choice"]["grasps"].as_array().expect("choice.grasps");
     assert_eq!(grasps.len(), 1);
     let roll = grasps[0]["roll"].as_f64().unwrap();
@@ -250,7 +250,7 @@ fn condensed(mut v: serde_json::Value) -> serde_json::Value {
 fn demonstrations_compile_and_snapshot() {
     for (name, program, target) in cases() {
         let out = lowered(&program, target, Format::Json);
-        let doc: serde_json::Value = serde_json::from_str(&out.text).expect("valid JSON");
+        let doc: serde_json::Value = serde_json::from_str(&out.text()).expect("valid JSON");
         assert_eq!(doc["format"], "lfoc.trajectory/1");
         assert_eq!(doc["target"], target);
         let summary = &doc["summary"];
@@ -263,10 +263,10 @@ fn demonstrations_compile_and_snapshot() {
         );
         insta::assert_json_snapshot!(format!("{name}_{target}_json"), condensed(doc));
         let ros: serde_json::Value =
-            serde_json::from_str(&lowered(&program, target, Format::Ros).text).expect("JSON");
+            serde_json::from_str(&lowered(&program, target, Format::Ros).text()).expect("JSON");
         insta::assert_json_snapshot!(format!("{name}_{target}_ros"), condensed(ros));
         for (format, suffix) in [(Format::Csv, "csv"), (Format::RosYaml, "ros_yaml")] {
-            let text = lowered(&program, target, format).text;
+            let text = lowered(&program, target, format).text();
             let head: Vec<&str> = text.lines().take(3).collect();
             let tail: Vec<&str> = text.lines().rev().take(2).collect();
             let sample = format!(
@@ -328,9 +328,9 @@ fn hand_plan_is_identical_across_targets() {
             ..Options::default()
         };
         let emitted = lower(&program, &mut retargeter("nextage"), &options).expect("hand plan");
+        let text = emitted.text();
         // The plan, then the contacts the task allows per segment (robot-agnostic too).
-        let allowed = emitted
-            .text
+        let allowed = text
             .strip_prefix(plans[0].as_str())
             .expect("the emitted hand plan starts with the plan");
         assert!(!allowed.is_empty());
@@ -442,7 +442,7 @@ fn ros_output_obeys_the_controller_rules() {
                 ..Options::default()
             };
             let out = lower(&program, &mut retargeter(target), &options).unwrap();
-            let msg: serde_json::Value = serde_json::from_str(&out.text).unwrap();
+            let msg: serde_json::Value = serde_json::from_str(&out.text()).unwrap();
             let names: Vec<&str> = msg["joint_names"]
                 .as_array()
                 .unwrap()
@@ -486,12 +486,71 @@ fn ros_output_obeys_the_controller_rules() {
     }
 }
 
+/// A writer that records the size of every write it is given, and fails once `fail_after`
+/// bytes have arrived.
+struct Recorder {
+    bytes: Vec<u8>,
+    writes: Vec<usize>,
+    fail_after: usize,
+}
+
+impl std::io::Write for Recorder {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.bytes.len() >= self.fail_after {
+            return Err(std::io::Error::other("disk full"));
+        }
+        self.writes.push(buf.len());
+        self.bytes.extend_from_slice(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// The output is written as it is made (docs/output.md, "Streaming"): in buffer-sized writes,
+/// the same bytes as the whole text, in every form; a writer's error ends the write with that
+/// error instead of being swallowed.
+#[test]
+fn output_streams_in_bounded_writes_and_reports_write_errors() {
+    let (_, program, target) = cases().remove(0);
+    for format in [Format::Json, Format::Ros, Format::RosYaml, Format::Csv] {
+        let output = lowered(&program, target, format);
+        let text = output.text();
+        let mut sink = Recorder {
+            bytes: Vec::new(),
+            writes: Vec::new(),
+            fail_after: usize::MAX,
+        };
+        output.write_to(&mut sink).expect("writes");
+        assert!(
+            sink.bytes == text.as_bytes(),
+            "{format:?}: streamed bytes differ"
+        );
+        let largest = sink.writes.iter().copied().max().unwrap_or(0);
+        assert!(
+            text.len() > 200_000 && sink.writes.len() >= text.len() / 65_536 && largest <= 65_536,
+            "{format:?}: {} bytes in {} writes, the largest {largest}",
+            text.len(),
+            sink.writes.len()
+        );
+        let mut full = Recorder {
+            bytes: Vec::new(),
+            writes: Vec::new(),
+            fail_after: 100_000,
+        };
+        let error = output.write_to(&mut full).expect_err("the disk fills");
+        assert_eq!(error.to_string(), "disk full", "{format:?}");
+        assert!(full.bytes.len() < text.len(), "{format:?}");
+    }
+}
+
 #[test]
 fn two_runs_are_byte_identical() {
     for (_, program, target) in cases() {
         for format in [Format::Json, Format::Ros, Format::RosYaml, Format::Csv] {
-            let a = lowered(&program, target, format).text;
-            let b = lowered(&program, target, format).text;
+            let a = lowered(&program, target, format).text();
+            let b = lowered(&program, target, format).text();
             assert!(a == b, "{target} {format:?} differs between runs");
         }
     }
@@ -499,8 +558,8 @@ fn two_runs_are_byte_identical() {
 
 #[test]
 fn csv_has_the_documented_columns() {
-    let out = lowered(&place_on_plate(), "fetch", Format::Csv);
-    let header = out.text.lines().next().unwrap();
+    let out = lowered(&place_on_plate(), "fetch", Format::Csv).text();
+    let header = out.lines().next().unwrap();
     let t = Target::load(&DiskWorld, "fetch").unwrap();
     let mut names: Vec<String> = t.joint_names().iter().map(|s| s.to_string()).collect();
     names.extend(t.hand.joint_names().iter().map(|s| s.to_string()));
@@ -510,7 +569,7 @@ fn csv_has_the_documented_columns() {
     }
     expected.push("segment".to_string());
     assert_eq!(header, expected.join(","));
-    let rows: Vec<&str> = out.text.lines().skip(1).collect();
+    let rows: Vec<&str> = out.lines().skip(1).collect();
     assert!(rows.iter().all(|r| r.split(',').count() == expected.len()));
     assert!(rows[0].starts_with("0.000000000,"));
     assert!(rows[0].ends_with(",0:grasp/approach"));
@@ -836,7 +895,7 @@ fn ros_groups_are_one_message_per_controller_on_one_time_base() {
             };
             lower(&program, &mut retargeter(target), &options)
                 .unwrap()
-                .text
+                .text()
         };
         let groups: serde_json::Value = serde_json::from_str(&text(Joints::Groups)).unwrap();
         let keys: Vec<&String> = groups.as_object().unwrap().keys().collect();

@@ -62,7 +62,7 @@ fn every_example_compiles_on_every_bundled_target() {
             let source = std::fs::read_to_string(file).expect("example readable");
             match compile_with(&source, &mut retargeter, &Options::default()) {
                 Ok(output) => assert!(
-                    output.trajectory.is_some() && !output.text.is_empty(),
+                    output.trajectory.is_some() && !output.text().is_empty(),
                     "{name} {}: no trajectory emitted",
                     file.display()
                 ),

@@ -82,7 +82,7 @@ fn assert_in_cells(out: &Output, what: &str) {
         }
     }
     assert!(path.laban_respected, "{what}");
-    let json: serde_json::Value = serde_json::from_str(&out.text).expect("JSON output");
+    let json: serde_json::Value = serde_json::from_str(&out.text()).expect("JSON output");
     assert_eq!(json["summary"]["laban_respected"], true, "{what}");
     assert_eq!(json["laban"][0]["upper_arm"]["in_cell"], true, "{what}");
     assert!(json["laban"][0]["note"].is_null(), "{what}");
@@ -166,7 +166,7 @@ fn nextage_has_one_arm_at_the_grasp_and_says_how_far_it_is() {
     );
     let path = up.path.as_ref().expect("path");
     assert!(!path.laban_respected);
-    let json: serde_json::Value = serde_json::from_str(&up.text).expect("JSON");
+    let json: serde_json::Value = serde_json::from_str(&up.text()).expect("JSON");
     let note = json["laban"][0]["note"].as_str().expect("a note");
     assert!(
         note.contains("upper arm is") && note.contains("right_forward_high") && note.contains('°'),
@@ -215,7 +215,7 @@ fn the_seed_demonstrations_report_their_labanotation() {
             );
         }
         assert_eq!(got, cells, "{name} {file}");
-        let json: serde_json::Value = serde_json::from_str(&out.text).expect("JSON");
+        let json: serde_json::Value = serde_json::from_str(&out.text()).expect("JSON");
         for (k, entry) in json["laban"].as_array().expect("laban").iter().enumerate() {
             assert_eq!(entry["note"].is_null(), cells[k], "{name} {file}: {entry}");
         }

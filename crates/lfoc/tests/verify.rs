@@ -44,7 +44,7 @@ fn compiled(example: &str, robot: &str, format: Format) -> (Target, String) {
     };
     let output = compile_with(&source(example), &mut retargeter, &options)
         .unwrap_or_else(|d| panic!("{example} on {robot}: {d:?}"));
-    (target, output.text)
+    (target, output.text())
 }
 
 fn codes(violations: &[Violation]) -> Vec<&'static str> {

@@ -4,7 +4,6 @@ use super::model::*;
 use super::{motion_kind, segment_times, Lowered};
 use crate::collision::Clearance;
 use crate::plan::Motion;
-use crate::trajectory::Knot;
 use lfoc_core::geometry::Pose;
 
 fn limb_out(r: &lfoc_robot::laban::LimbReading) -> LimbOut {
@@ -54,18 +53,14 @@ fn pose_out(p: &Pose) -> PoseOut {
     }
 }
 
-pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
+/// The document of `lowered`, its points at `times` (sampled as they are serialised).
+pub fn document<'a>(lowered: &Lowered<'a>, times: &'a [f64]) -> Document<'a> {
     let path = lowered.path;
     let plan = lowered.plan;
-    let points = knots
-        .iter()
-        .map(|k| Point {
-            time: r9(k.time),
-            positions: r9s(&k.positions),
-            velocities: r9s(&k.velocities),
-            accelerations: r9s(&k.accelerations),
-        })
-        .collect();
+    let points = Points {
+        trajectory: lowered.trajectory,
+        times,
+    };
     let mut segments = Vec::with_capacity(plan.segments.len());
     let mut hand_postures = Vec::new();
     for (i, seg) in plan.segments.iter().enumerate() {
@@ -221,7 +216,7 @@ pub fn document(lowered: &Lowered, knots: &[Knot]) -> Document {
             .collect(),
         summary: Summary {
             duration: r9(lowered.trajectory.duration()),
-            points: knots.len(),
+            points: times.len(),
             waypoints: path.points.len(),
             max_cartesian_deviation: Deviation {
                 position: r6(lowered.deviation.0),

@@ -36,6 +36,8 @@ mod model;
 mod ros;
 mod text;
 
+use std::io::{self, Write as _};
+
 use crate::collision::ClearanceReport;
 use crate::plan::{HandPlan, JointPath, Motion};
 use crate::trajectory::Trajectory;
@@ -87,53 +89,59 @@ pub enum Joints {
 /// The controller groups of [`Joints::Groups`], in output order.
 pub const GROUPS: [(&str, Joints); 2] = [("arm", Joints::Arm), ("hand", Joints::Hand)];
 
-/// The output text in `format`.
+/// The output text in `format`, in memory ([`write`] into a buffer): for tests, the preview
+/// page and `--verify`; a compile's output goes through [`write`].
 pub fn emit(lowered: &Lowered, format: Format, joints: Joints) -> String {
-    let knots = lowered.trajectory.knots(SAMPLE_DT);
+    let mut buffer = Vec::new();
+    // Writing to memory cannot fail, and every form is UTF-8.
+    let _ = write(lowered, format, joints, &mut buffer);
+    String::from_utf8(buffer).unwrap_or_default()
+}
+
+/// Write the output in `format` to `out` as it is made: the points are sampled from the
+/// trajectory one at a time while they are written, so the output text is never whole in
+/// memory (docs/output.md, "Streaming"). Buffered here; an error of `out` ends the write.
+pub fn write(
+    lowered: &Lowered,
+    format: Format,
+    joints: Joints,
+    out: &mut dyn io::Write,
+) -> io::Result<()> {
+    let times = lowered.trajectory.knot_times(SAMPLE_DT);
     let columns = columns_of(lowered.path, joints);
+    let mut out = io::BufWriter::with_capacity(1 << 16, out);
     match format {
         Format::Json => {
-            let doc = document::document(lowered, &knots);
-            let mut text = serde_json::to_string(&doc).unwrap_or_default();
-            text.push('\n');
-            text
+            let doc = document::document(lowered, &times);
+            serde_json::to_writer(&mut out, &doc)?;
+            writeln!(out)?;
         }
         Format::Ros if joints == Joints::Groups => {
-            let groups: serde_json::Map<String, serde_json::Value> = GROUPS
-                .iter()
-                .map(|&(name, group)| {
-                    let msg = ros::ros(lowered, &knots, &columns_of(lowered.path, group));
-                    let value = serde_json::to_value(&msg).unwrap_or_default();
-                    (name.to_string(), value)
-                })
-                .collect();
-            let mut text = serde_json::to_string(&groups).unwrap_or_default();
-            text.push('\n');
-            text
+            // `{"arm": JointTrajectory, "hand": JointTrajectory}`, keys in GROUPS order.
+            for (i, &(name, group)) in GROUPS.iter().enumerate() {
+                let msg = ros::ros(lowered, &times, &columns_of(lowered.path, group));
+                write!(out, "{}", if i == 0 { '{' } else { ',' })?;
+                serde_json::to_writer(&mut out, name)?;
+                write!(out, ":")?;
+                serde_json::to_writer(&mut out, &msg)?;
+            }
+            writeln!(out, "}}")?;
         }
         Format::RosYaml if joints == Joints::Groups => {
-            let mut text = String::new();
             for &(name, group) in &GROUPS {
-                let msg = ros::ros(lowered, &knots, &columns_of(lowered.path, group));
-                text.push_str(name);
-                text.push_str(":\n");
-                for line in text::ros_yaml(&msg).lines() {
-                    text.push_str("  ");
-                    text.push_str(line);
-                    text.push('\n');
-                }
+                let msg = ros::ros(lowered, &times, &columns_of(lowered.path, group));
+                writeln!(out, "{name}:")?;
+                text::ros_yaml(&msg, "  ", &mut out)?;
             }
-            text
         }
         Format::Ros => {
-            let msg = ros::ros(lowered, &knots, &columns);
-            let mut text = serde_json::to_string(&msg).unwrap_or_default();
-            text.push('\n');
-            text
+            serde_json::to_writer(&mut out, &ros::ros(lowered, &times, &columns))?;
+            writeln!(out)?;
         }
-        Format::RosYaml => text::ros_yaml(&ros::ros(lowered, &knots, &columns)),
-        Format::Csv => text::csv(lowered, &knots, &columns),
+        Format::RosYaml => text::ros_yaml(&ros::ros(lowered, &times, &columns), "", &mut out)?,
+        Format::Csv => text::csv(lowered, &times, &columns, &mut out)?,
     }
+    out.flush()
 }
 
 /// Indices into the joint vector of the selected joints.

@@ -2,7 +2,9 @@
 //! from the IRs; `ros.rs` has the ROS message). These modules (with `text.rs`) are the only
 //! ones that name `serde` for output.
 
-use serde::Serialize;
+use serde::{Serialize, Serializer};
+
+use crate::trajectory::Trajectory;
 
 /// The format tag of the JSON document.
 pub const FORMAT: &str = "lfoc.trajectory/1";
@@ -35,7 +37,7 @@ pub(super) fn r6(x: f64) -> f64 {
 }
 
 #[derive(Serialize)]
-pub struct Document {
+pub struct Document<'a> {
     pub format: &'static str,
     pub target: String,
     pub hand: String,
@@ -43,7 +45,7 @@ pub struct Document {
     pub joint_names: Vec<String>,
     pub arm_joints: Vec<String>,
     pub hand_joints: Vec<String>,
-    pub points: Vec<Point>,
+    pub points: Points<'a>,
     pub segments: Vec<SegmentOut>,
     pub hand_postures: Vec<PostureEvent>,
     pub guarded: Vec<GuardedOut>,
@@ -158,6 +160,28 @@ pub struct Point {
     pub positions: Vec<f64>,
     pub velocities: Vec<f64>,
     pub accelerations: Vec<f64>,
+}
+
+/// The document's points, each sampled from the trajectory as it is serialised: written to a
+/// file, the points are never in memory together (the text of a point is about 500 bytes, its
+/// instant here 8).
+pub struct Points<'a> {
+    pub trajectory: &'a Trajectory,
+    pub times: &'a [f64],
+}
+
+impl Serialize for Points<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.times.iter().map(|&t| {
+            let k = self.trajectory.knot(t);
+            Point {
+                time: r9(k.time),
+                positions: r9s(&k.positions),
+                velocities: r9s(&k.velocities),
+                accelerations: r9s(&k.accelerations),
+            }
+        }))
+    }
 }
 
 #[derive(Serialize)]

@@ -1,16 +1,52 @@
 //! ROS 2 `trajectory_msgs/JointTrajectory`: the mirror types and their construction.
 
-use serde::Serialize;
+use serde::{Serialize, Serializer};
 
 use super::model::r9s;
 use super::{pick, Lowered};
-use crate::trajectory::Knot;
+use crate::trajectory::Trajectory;
 
 #[derive(Serialize)]
-pub struct RosTrajectory {
+pub struct RosTrajectory<'a> {
     pub header: RosHeader,
     pub joint_names: Vec<String>,
-    pub points: Vec<RosPoint>,
+    pub points: RosPoints<'a>,
+}
+
+/// The message's points, each sampled from the trajectory as it is written (the same lazy
+/// sequence as the document's `points`).
+pub struct RosPoints<'a> {
+    trajectory: &'a Trajectory,
+    times: &'a [f64],
+    columns: Vec<usize>,
+}
+
+impl RosPoints<'_> {
+    /// The points in order; the last one's velocities are exactly zero.
+    pub fn iter(&self) -> impl Iterator<Item = RosPoint> + '_ {
+        let last = self.times.len().saturating_sub(1);
+        self.times.iter().enumerate().map(move |(i, &t)| {
+            let k = self.trajectory.knot(t);
+            let mut velocities = r9s(&pick(&k.velocities, &self.columns));
+            if i == last {
+                // The trajectory ends at rest exactly; say so in the message.
+                velocities.iter_mut().for_each(|v| *v = 0.0);
+            }
+            RosPoint {
+                positions: r9s(&pick(&k.positions, &self.columns)),
+                velocities,
+                accelerations: r9s(&pick(&k.accelerations, &self.columns)),
+                effort: Vec::new(),
+                time_from_start: ros_time(k.time),
+            }
+        })
+    }
+}
+
+impl Serialize for RosPoints<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(self.iter())
+    }
 }
 
 #[derive(Serialize)]
@@ -44,29 +80,11 @@ pub fn ros_time(t: f64) -> RosTime {
     }
 }
 
-pub fn ros(lowered: &Lowered, knots: &[Knot], columns: &[usize]) -> RosTrajectory {
+/// The message of `lowered` for the joints at `columns`, its points at `times`.
+pub fn ros<'a>(lowered: &Lowered<'a>, times: &'a [f64], columns: &[usize]) -> RosTrajectory<'a> {
     let names = columns
         .iter()
         .map(|&c| lowered.path.joint_names[c].clone())
-        .collect();
-    let last = knots.len().saturating_sub(1);
-    let points = knots
-        .iter()
-        .enumerate()
-        .map(|(i, k)| {
-            let mut velocities = r9s(&pick(&k.velocities, columns));
-            if i == last {
-                // The trajectory ends at rest exactly; say so in the message.
-                velocities.iter_mut().for_each(|v| *v = 0.0);
-            }
-            RosPoint {
-                positions: r9s(&pick(&k.positions, columns)),
-                velocities,
-                accelerations: r9s(&pick(&k.accelerations, columns)),
-                effort: Vec::new(),
-                time_from_start: ros_time(k.time),
-            }
-        })
         .collect();
     RosTrajectory {
         header: RosHeader {
@@ -74,6 +92,10 @@ pub fn ros(lowered: &Lowered, knots: &[Knot], columns: &[usize]) -> RosTrajector
             frame_id: lowered.base_frame.to_string(),
         },
         joint_names: names,
-        points,
+        points: RosPoints {
+            trajectory: lowered.trajectory,
+            times,
+            columns: columns.to_vec(),
+        },
     }
 }

@@ -1,11 +1,10 @@
 //! The hand-written text forms: ROS YAML (no YAML crate: the message shape is fixed) and CSV.
 
-use std::fmt::Write as _;
+use std::io::{self, Write};
 
 use super::model::round;
 use super::ros::{RosTime, RosTrajectory};
 use super::{pick, segment_at, segment_label, Lowered};
-use crate::trajectory::Knot;
 
 /// Decimal places of every CSV number (ns for time).
 const CSV_DIGITS: usize = 9;
@@ -35,42 +34,52 @@ fn quoted(s: &str) -> String {
     format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 
-/// `trajectory_msgs/JointTrajectory` in the YAML that `ros2 topic pub` and launch files read.
-pub fn ros_yaml(msg: &RosTrajectory) -> String {
-    let mut out = String::new();
-    let _ = writeln!(out, "header:");
-    let _ = writeln!(out, "  stamp: {}", time(&msg.header.stamp));
-    let _ = writeln!(out, "  frame_id: {}", quoted(&msg.header.frame_id));
+/// `trajectory_msgs/JointTrajectory` in the YAML that `ros2 topic pub` and launch files read,
+/// every line after `indent` (the groups form nests each message under its group's key).
+pub fn ros_yaml(msg: &RosTrajectory, indent: &str, out: &mut dyn Write) -> io::Result<()> {
+    writeln!(out, "{indent}header:")?;
+    writeln!(out, "{indent}  stamp: {}", time(&msg.header.stamp))?;
+    writeln!(out, "{indent}  frame_id: {}", quoted(&msg.header.frame_id))?;
     let names: Vec<String> = msg.joint_names.iter().map(|n| quoted(n)).collect();
-    let _ = writeln!(out, "joint_names: [{}]", names.join(", "));
-    let _ = writeln!(out, "points:");
-    for p in &msg.points {
-        let _ = writeln!(out, "  - positions: {}", list(&p.positions));
-        let _ = writeln!(out, "    velocities: {}", list(&p.velocities));
-        let _ = writeln!(out, "    accelerations: {}", list(&p.accelerations));
-        let _ = writeln!(out, "    effort: []");
-        let _ = writeln!(out, "    time_from_start: {}", time(&p.time_from_start));
+    writeln!(out, "{indent}joint_names: [{}]", names.join(", "))?;
+    writeln!(out, "{indent}points:")?;
+    for p in msg.points.iter() {
+        writeln!(out, "{indent}  - positions: {}", list(&p.positions))?;
+        writeln!(out, "{indent}    velocities: {}", list(&p.velocities))?;
+        writeln!(out, "{indent}    accelerations: {}", list(&p.accelerations))?;
+        writeln!(out, "{indent}    effort: []")?;
+        writeln!(
+            out,
+            "{indent}    time_from_start: {}",
+            time(&p.time_from_start)
+        )?;
     }
-    out
+    Ok(())
 }
 
-/// `time,<j>…,<j>.vel…,<j>.acc…,segment`, fixed 9 decimals, `\n` line ends.
-pub fn csv(lowered: &Lowered, knots: &[Knot], columns: &[usize]) -> String {
+/// `time,<j>…,<j>.vel…,<j>.acc…,segment`, fixed 9 decimals, `\n` line ends; a row per
+/// instant of `times`, each sampled as it is written.
+pub fn csv(
+    lowered: &Lowered,
+    times: &[f64],
+    columns: &[usize],
+    out: &mut dyn Write,
+) -> io::Result<()> {
     let names: Vec<&str> = columns
         .iter()
         .map(|&c| lowered.path.joint_names[c].as_str())
         .collect();
-    let mut out = String::with_capacity(knots.len() * columns.len() * 36);
-    out.push_str("time");
+    write!(out, "time")?;
     for suffix in ["", ".vel", ".acc"] {
         for n in &names {
-            let _ = write!(out, ",{n}{suffix}");
+            write!(out, ",{n}{suffix}")?;
         }
     }
-    out.push_str(",segment\n");
-    let last = knots.len().saturating_sub(1);
-    for (i, k) in knots.iter().enumerate() {
-        out.push_str(&fixed(k.time));
+    writeln!(out, ",segment")?;
+    let last = times.len().saturating_sub(1);
+    for (i, &t) in times.iter().enumerate() {
+        let k = lowered.trajectory.knot(t);
+        write!(out, "{}", fixed(k.time))?;
         let mut velocities = pick(&k.velocities, columns);
         if i == last {
             velocities.iter_mut().for_each(|v| *v = 0.0);
@@ -81,13 +90,14 @@ pub fn csv(lowered: &Lowered, knots: &[Knot], columns: &[usize]) -> String {
             pick(&k.accelerations, columns),
         ] {
             for v in values {
-                out.push(',');
-                out.push_str(&fixed(v));
+                write!(out, ",{}", fixed(v))?;
             }
         }
-        out.push(',');
-        out.push_str(&segment_label(lowered.plan, segment_at(lowered, k.time)));
-        out.push('\n');
+        writeln!(
+            out,
+            ",{}",
+            segment_label(lowered.plan, segment_at(lowered, k.time))
+        )?;
     }
-    out
+    Ok(())
 }

@@ -81,7 +81,6 @@ pub struct Request<'a> {
 /// The result of lowering one program.
 #[derive(Clone, Debug)]
 pub struct Output {
-    pub text: String,
     pub plan: HandPlan,
     /// `None` with `--emit hand-plan`.
     pub path: Option<JointPath>,
@@ -96,6 +95,61 @@ pub struct Output {
     /// Warnings of a successful lowering (the target carries another hand than the program
     /// names).
     pub notes: Vec<Diagnostic>,
+    /// What [`Output::write_to`] prints.
+    render: Render,
+}
+
+/// How an [`Output`] is printed: the hand plan's text is made whole (it is small); the
+/// trajectory forms are written from the lowered IRs as they are made (`emit::write`).
+#[derive(Clone, Debug)]
+enum Render {
+    HandPlan(String),
+    Trajectory {
+        format: Format,
+        joints: Joints,
+        contact_joints: Vec<String>,
+        base_frame: String,
+    },
+}
+
+impl Output {
+    /// Write the output (the `--emit` form in the `--format`) to `out`, streaming: a
+    /// trajectory's points are sampled while they are written, never all in memory.
+    pub fn write_to(&self, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+        match &self.render {
+            Render::HandPlan(text) => out.write_all(text.as_bytes()),
+            Render::Trajectory {
+                format,
+                joints,
+                contact_joints,
+                base_frame,
+            } => {
+                let (Some(path), Some(trajectory), Some(clearance)) =
+                    (&self.path, &self.trajectory, &self.clearance)
+                else {
+                    return Ok(()); // not made: a trajectory output always carries all three
+                };
+                let lowered = crate::emit::Lowered {
+                    plan: &self.plan,
+                    path,
+                    trajectory,
+                    deviation: self.deviation,
+                    clearance,
+                    contact_joints,
+                    base_frame,
+                };
+                crate::emit::write(&lowered, *format, *joints, out)
+            }
+        }
+    }
+
+    /// The output's whole text, in memory ([`Output::write_to`] into a buffer).
+    pub fn text(&self) -> String {
+        let mut buffer = Vec::new();
+        // Writing to memory cannot fail, and every form is UTF-8.
+        let _ = self.write_to(&mut buffer);
+        String::from_utf8(buffer).unwrap_or_default()
+    }
 }
 
 /// Load the request's target through `world`, then [`compile_with`].
@@ -169,7 +223,7 @@ pub fn lower(
     if options.emit == EmitKind::HandPlan {
         let text = plan.to_text() + &allowed_contacts_text(program, &plan)?;
         return Ok(Output {
-            text,
+            render: Render::HandPlan(text),
             plan,
             path: None,
             trajectory: None,
@@ -180,17 +234,15 @@ pub fn lower(
         });
     }
     let lowered = choose(program, retargeter, &plan)?;
-    let text = emit_stage(
-        retargeter.target(),
-        &lowered.plan,
-        &lowered.path,
-        &lowered.trajectory,
-        lowered.deviation,
-        &lowered.clearance,
-        options,
-    );
+    let target = retargeter.target();
+    let render = Render::Trajectory {
+        format: options.format,
+        joints: options.joints,
+        contact_joints: stages::contact_joint_names(target),
+        base_frame: target.chain.base_link.clone(),
+    };
     Ok(Output {
-        text,
+        render,
         plan: lowered.plan,
         path: Some(lowered.path),
         trajectory: Some(lowered.trajectory),

@@ -500,6 +500,16 @@ pub fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
     )
 }
 
+/// The hand's contact-sensing finger joints (the guarded stop condition of the output).
+pub(crate) fn contact_joint_names(target: &Target) -> Vec<String> {
+    target
+        .hand
+        .contact_joints()
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+}
+
 #[allow(clippy::too_many_arguments)]
 pub fn emit_stage(
     target: &Target,
@@ -510,12 +520,7 @@ pub fn emit_stage(
     clearance: &ClearanceReport,
     options: &Options,
 ) -> String {
-    let contact: Vec<String> = target
-        .hand
-        .contact_joints()
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let contact = contact_joint_names(target);
     let lowered = Lowered {
         plan,
         path,

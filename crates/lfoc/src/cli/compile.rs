@@ -9,7 +9,7 @@
 //! checker and every later stage see the estimated scene.
 
 use super::input::{self, Source};
-use super::out::{self, err, errln, out, outln};
+use super::out::{self, err, errln, outln};
 use std::path::{Path, PathBuf};
 
 use super::check::no_tasks;
@@ -277,8 +277,11 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
             DiagFormat::Json => errln!("{}", render::document(&args.file, &source, &output.notes)),
         }
     }
-    if args.verify {
-        let verdict = verify_output(args, &source, &request.options, &output.text, format);
+    // The output is written as it is made (`Output::write_to`); only `--verify`, which reads
+    // the document whole, has its text in memory first.
+    let text = args.verify.then(|| output.text());
+    if let Some(text) = &text {
+        let verdict = verify_output(args, &source, &request.options, text, format);
         if verdict != super::Outcome::Ok {
             return verdict;
         }
@@ -302,12 +305,16 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     };
     let mut inputs = vec![args.file.as_path()];
     inputs.extend(args.scene.as_deref());
+    let write = |w: &mut dyn std::io::Write| match &text {
+        Some(text) => w.write_all(text.as_bytes()),
+        None => output.write_to(w),
+    };
     let written = match &args.output {
         None => {
-            out!("{}", output.text);
+            out::print_with(write);
             Outcome::Ok
         }
-        Some(path) => match out::write_file(path, &inputs, &output.text) {
+        Some(path) => match out::write_file_with(path, &inputs, write) {
             Ok(()) => Outcome::Ok,
             Err(message) => {
                 errln!("error: {message}");
@@ -394,7 +401,7 @@ fn verify_output(
                 load: &super::packages::options(),
             };
             json = match lower::compile(&DiskWorld, &request) {
-                Ok(o) => o.text,
+                Ok(o) => o.text(),
                 Err(_) => return Outcome::Diagnostics,
             };
             &json

@@ -28,6 +28,18 @@ pub fn print(args: fmt::Arguments) {
     }
 }
 
+/// Write to standard output through `write` (a streaming writer, such as a compile's
+/// trajectory); its error is kept for [`finish`] like [`print`]'s.
+pub fn print_with(write: impl FnOnce(&mut dyn io::Write) -> io::Result<()>) {
+    let mut error = STDOUT_ERROR.lock().unwrap_or_else(|e| e.into_inner());
+    if error.is_some() {
+        return;
+    }
+    if let Err(e) = write(&mut io::stdout().lock()) {
+        *error = Some(e);
+    }
+}
+
 /// Write to standard error; an error there has nowhere to be reported and is ignored.
 pub fn eprint(args: fmt::Arguments) {
     let _ = io::stderr().lock().write_fmt(args);
@@ -85,8 +97,18 @@ pub fn finish(outcome: Outcome) -> Outcome {
 /// regular file; through a temporary file beside it and a rename. The message names the path
 /// and says what to do.
 pub fn write_file(path: &Path, inputs: &[&Path], text: &str) -> Result<(), String> {
+    write_file_with(path, inputs, |w| w.write_all(text.as_bytes()))
+}
+
+/// [`write_file`] with the contents written by `write` (a streaming writer) into the
+/// temporary file: the target is replaced only once all of it is written and synced.
+pub fn write_file_with(
+    path: &Path,
+    inputs: &[&Path],
+    write: impl FnOnce(&mut dyn io::Write) -> io::Result<()>,
+) -> Result<(), String> {
     refuse_unsafe_target(path, inputs)?;
-    replace(path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))
+    replace(path, write).map_err(|e| format!("{}: cannot write: {e}", path.display()))
 }
 
 /// Rewrite `path` in place (`fmt --write`): the file a link points at is rewritten, the link
@@ -95,7 +117,8 @@ pub fn rewrite_file(path: &Path, text: &str) -> Result<(), String> {
     #[allow(clippy::disallowed_methods)] // the CLI may touch the file system
     let resolved = std::fs::canonicalize(path).map_err(|e| format!("{}: {e}", path.display()))?;
     refuse_unsafe_target(&resolved, &[])?;
-    replace(&resolved, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))
+    replace(&resolved, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| format!("{}: cannot write: {e}", path.display()))
 }
 
 /// Why `path` must not be written: it is an input (the same file, however it is named, through
@@ -157,17 +180,20 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Write a temporary file beside `path`, keep the old file's permissions, rename it over `path`;
+/// Write a temporary file beside `path` through `write`, keep the old file's permissions, rename it over `path`;
 /// the temporary is removed on any failure.
 #[allow(clippy::disallowed_methods)] // the CLI may touch the file system
-fn replace(path: &Path, text: &str) -> io::Result<()> {
+fn replace(
+    path: &Path,
+    write: impl FnOnce(&mut dyn io::Write) -> io::Result<()>,
+) -> io::Result<()> {
     let temp = temporary_beside(path)?;
     let result = (|| {
         let mut file = std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
             .open(&temp)?;
-        file.write_all(text.as_bytes())?;
+        write(&mut file)?;
         file.sync_all()?;
         if let Ok(meta) = std::fs::metadata(path) {
             std::fs::set_permissions(&temp, meta.permissions())?;
