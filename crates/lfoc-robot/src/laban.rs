@@ -40,6 +40,12 @@ pub struct LabanRule {
     pub forearm: (String, String),
 }
 
+/// How far (m) a limb's end link may lie off the axis of a joint between the limb's two
+/// links: the end point is then taken to the nearest point on the axis (docs/targets.md).
+/// A vendor arm's elbow or wrist link often sits a few mm off its roll axis (a user's 7-DOF
+/// arm: 6 mm and 0.2 mm); 1 cm turns a 0.3 m limb's direction by at most 1.9°.
+pub const LIMB_AXIS_TOLERANCE: f64 = 0.01;
+
 /// Why a Labanotation rule does not fit a chain.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LabanError {
@@ -55,8 +61,9 @@ pub enum LabanError {
     ZeroLength { limb: &'static str, length: f64 },
     #[error(
         "laban rule: joint \"{joint}\" moves the {limb}'s end point relative to its start link \
-         (it is {distance} m off the joint's axis); choose end links whose origins lie on the axes \
-         of the joints between them"
+         (it is {distance:.4} m off the joint's axis, more than the {LIMB_AXIS_TOLERANCE} m lfoc \
+         moves it onto the axis); choose end links whose origins lie on the axes of the joints \
+         between them"
     )]
     NotRigid {
         limb: &'static str,
@@ -125,33 +132,59 @@ impl ArmModel {
                 }
                 let q0 = vec![0.0; chain.dof()];
                 let frames = frame_poses(chain, &q0);
-                let end_base = (frames[end.frame] * end.offset).translation.vector;
                 let start_base = (frames[start.frame] * start.offset).translation.vector;
-                let length = (end_base - start_base).norm();
-                if length < 1e-6 {
-                    return Err(LabanError::ZeroLength { limb: name, length });
-                }
-                // Joints between the limb's two frames must leave its end point where it is.
-                for (joint, frame) in chain.joints[start.frame..end.frame]
+                let named_end = (frames[end.frame] * end.offset).translation.vector;
+                // Joints between the limb's two frames must leave its end point where it is: a
+                // point within LIMB_AXIS_TOLERANCE of their axes is taken to the nearest point
+                // on them (a vendor arm's links often sit a few mm off the roll axis).
+                let between: Vec<_> = chain.joints[start.frame..end.frame]
                     .iter()
                     .zip(&frames[start.frame..])
-                {
+                    .collect();
+                let off_axis = |point: &Vec3, joint: &crate::chain::ChainJoint, frame: &Pose| {
                     let origin = frame * joint.parent_from_origin;
-                    let distance = match joint.kind {
-                        JointKind::Prismatic => f64::INFINITY,
+                    match joint.kind {
+                        JointKind::Prismatic => (f64::INFINITY, *point),
                         _ => {
                             let axis = origin.rotation * joint.axis.into_inner();
-                            let r = end_base - origin.translation.vector;
-                            (r - axis * axis.dot(&r)).norm()
+                            let r = point - origin.translation.vector;
+                            let along = origin.translation.vector + axis * axis.dot(&r);
+                            ((point - along).norm(), along)
                         }
-                    };
-                    if distance > 1e-9 {
+                    }
+                };
+                let mut end_base = named_end;
+                for _ in 0..8 {
+                    let mut moved = false;
+                    for (joint, frame) in &between {
+                        let (distance, nearest) = off_axis(&end_base, joint, frame);
+                        if distance > 1e-12 && distance <= LIMB_AXIS_TOLERANCE {
+                            end_base = nearest;
+                            moved = true;
+                        }
+                    }
+                    if !moved {
+                        break;
+                    }
+                }
+                for (joint, frame) in &between {
+                    let distance = off_axis(&named_end, joint, frame).0;
+                    if off_axis(&end_base, joint, frame).0 > 1e-9
+                        || (end_base - named_end).norm() > LIMB_AXIS_TOLERANCE
+                    {
                         return Err(LabanError::NotRigid {
                             limb: name,
                             joint: joint.name.clone(),
                             distance,
                         });
                     }
+                }
+                let mut end = end;
+                let at = frames[end.frame].inverse_transform_point(&end_base.into());
+                end.offset.translation.vector = at.coords;
+                let length = (end_base - start_base).norm();
+                if length < 1e-6 {
+                    return Err(LabanError::ZeroLength { limb: name, length });
                 }
                 let turning = (body.frame..start.frame)
                     .filter(|&j| chain.joints[j].kind != JointKind::Prismatic)

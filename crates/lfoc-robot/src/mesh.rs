@@ -79,6 +79,11 @@ pub enum MeshProblem {
     )]
     Scale { scale: [f64; 3], extent: f64 },
     #[error(
+        "the mesh cannot be made convex pieces ({reason}); check that it is a solid, or give \
+         primitives"
+    )]
+    Unapproximable { reason: String },
+    #[error(
         "every vertex lies within {thickness:.2e} m of one plane: a flat mesh has no volume to \
          collide with; give it thickness or use a <box>"
     )]
@@ -154,8 +159,8 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<TriMesh, MeshProblem> {
             format!("{}: not read (materials are not needed)", p.display()),
         ))
     };
-    let scene = loader
-        .load_from_slice_with_reader(bytes, path, no_files)
+    let scene = contained(|| loader.load_from_slice_with_reader(bytes, path, no_files))
+        .map_err(|panic| unreadable(format!("the reader gave up ({panic})")))?
         .map_err(|e| unreadable(e.to_string()))?;
     let mut mesh = TriMesh::default();
     for m in &scene.meshes {
@@ -193,6 +198,39 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<TriMesh, MeshProblem> {
     Ok(mesh)
 }
 
+thread_local! {
+    /// Set while [`contained`] runs a third-party reader on this thread: its panics are
+    /// results, not crashes, and print nothing.
+    static CONTAINING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f`, a third-party reader given untrusted bytes, with its panics turned into `Err` with
+/// the panic's message. mesh-loader's Collada reader indexes by the ids a file names and
+/// asserts its counts (a mutated `.dae` panics it, `crates/lfoc/tests/no_panic.rs`); a user's
+/// bad mesh must be a diagnostic, never a crash. The process's panic hook stays silent for
+/// panics contained here (installed once, it defers to the previous hook otherwise).
+fn contained<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    static QUIET_HOOK: std::sync::Once = std::sync::Once::new();
+    QUIET_HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !CONTAINING.with(|c| c.get()) {
+                previous(info);
+            }
+        }));
+    });
+    let was = CONTAINING.with(|c| c.replace(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    CONTAINING.with(|c| c.set(was));
+    result.map_err(|payload| {
+        payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a malformed file".to_string())
+    })
+}
+
 /// The triangle count a binary STL declares in its header, before it is parsed.
 fn binary_stl_count(bytes: &[u8], path: &Path) -> Option<usize> {
     let stl = path
@@ -206,6 +244,16 @@ fn binary_stl_count(bytes: &[u8], path: &Path) -> Option<usize> {
 
 /// The mesh scaled, checked for size, and approximated by convex pieces.
 pub fn approximate(
+    mesh: &TriMesh,
+    scale: [f64; 3],
+    params: &HullParams,
+) -> Result<Approximation, MeshProblem> {
+    contained(|| approximate_within(mesh, scale, params))
+        .unwrap_or_else(|reason| Err(MeshProblem::Unapproximable { reason }))
+}
+
+/// [`approximate`], parry's hull and decomposition run directly.
+fn approximate_within(
     mesh: &TriMesh,
     scale: [f64; 3],
     params: &HullParams,

@@ -337,7 +337,9 @@ fn the_shelf_plan_checks_clean_and_compiles_on_both_robots() {
         let trajectory = output.trajectory.as_ref().expect("a trajectory is emitted");
         assert!(trajectory.waypoint_times().len() > 1 && trajectory.duration() > 0.0);
         assert!(trajectory.joint_names().iter().any(|j| j == first_joint));
-        assert!(output.text().starts_with("{\"format\":\"lfoc.trajectory/1\""));
+        assert!(output
+            .text()
+            .starts_with("{\"format\":\"lfoc.trajectory/1\""));
         // Collision-free: the clearance summary is there and positive.
         let clearance = output.clearance.as_ref().expect("checked");
         let minimum = clearance

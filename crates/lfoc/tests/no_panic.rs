@@ -222,3 +222,138 @@ fn mutated_recordings_read_or_fail_without_panicking() {
     }
     println!("{runs} mutated recordings read");
 }
+
+/// A unit tetrahedron (0.1 m) in each mesh format lfoc reads: ASCII and binary STL, OBJ, and
+/// Collada, each with its file name (the extension picks the reader).
+fn meshes() -> Vec<(&'static str, Vec<u8>)> {
+    let v = [
+        [0.0, 0.0, 0.0],
+        [0.1, 0.0, 0.0],
+        [0.0, 0.1, 0.0],
+        [0.0, 0.0, 0.1],
+    ];
+    let faces = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+    let mut ascii = String::from("solid t\n");
+    let mut binary = vec![0u8; 80];
+    binary.extend_from_slice(&(faces.len() as u32).to_le_bytes());
+    for f in faces {
+        ascii.push_str(" facet normal 0 0 0\n  outer loop\n");
+        binary.extend_from_slice(&[0u8; 12]);
+        for k in f {
+            let p: [f64; 3] = v[k];
+            ascii.push_str(&format!("   vertex {} {} {}\n", p[0], p[1], p[2]));
+            for x in p {
+                binary.extend_from_slice(&(x as f32).to_le_bytes());
+            }
+        }
+        ascii.push_str("  endloop\n endfacet\n");
+        binary.extend_from_slice(&[0u8; 2]);
+    }
+    ascii.push_str("endsolid t\n");
+    let mut obj = String::new();
+    for p in v {
+        obj.push_str(&format!("v {} {} {}\n", p[0], p[1], p[2]));
+    }
+    for f in faces {
+        obj.push_str(&format!("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1));
+    }
+    let dae = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries>
+    <geometry id="g"><mesh>
+      <source id="p"><float_array id="pa" count="12">0 0 0 0.1 0 0 0 0.1 0 0 0 0.1</float_array>
+        <technique_common><accessor source="#pa" count="4" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>
+      </source>
+      <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+      <triangles count="4"><input semantic="VERTEX" source="#v" offset="0"/><p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+"##;
+    vec![
+        ("t.stl", ascii.into_bytes()),
+        ("b.stl", binary),
+        ("t.obj", obj.into_bytes()),
+        ("t.dae", dae.as_bytes().to_vec()),
+    ]
+}
+
+/// Byte pieces that have broken mesh readers: counts and indices at their limits, non-finite
+/// and huge numbers, a truncated tag, NUL and non-UTF-8 bytes.
+const MESH_PIECES: [&[u8]; 12] = [
+    b"\xff\xff\xff\xff",
+    b"\x00",
+    b"\xc3(",
+    b"nan",
+    b"1e308",
+    b"-1",
+    b"4294967295",
+    b"<",
+    b"</mesh>",
+    b"f 1 1 9999999\n",
+    b"vertex 1e30 0 0\n",
+    b"solid",
+];
+
+/// One to three byte edits of `bytes`: cut a run, insert a piece, duplicate a run, or
+/// overwrite one byte.
+fn mutate_bytes(bytes: &[u8], rng: &mut SplitMix64) -> Vec<u8> {
+    let mut out = bytes.to_vec();
+    for _ in 0..1 + rng.below(3) {
+        let at = rng.below(out.len().max(1)).min(out.len());
+        match rng.below(4) {
+            0 if !out.is_empty() => {
+                let end = (at + 1 + rng.below(16)).min(out.len());
+                out.drain(at..end);
+            }
+            1 | 0 => {
+                let piece = MESH_PIECES[rng.below(MESH_PIECES.len())];
+                out.splice(at..at, piece.iter().copied());
+            }
+            2 => {
+                let end = (at + 1 + rng.below(60)).min(out.len());
+                let copy = out[at..end].to_vec();
+                out.splice(end..end, copy);
+            }
+            _ if at < out.len() => out[at] = rng.below(256) as u8,
+            _ => out.push(rng.below(256) as u8),
+        }
+    }
+    out
+}
+
+/// The mesh readers' boundary (issue 14's fuzz target `fuzz/fuzz_targets/mesh_read.rs`, on the
+/// stable toolchain): every mutated mesh is a mesh, whose approximation is pieces or a problem,
+/// or a problem with a message; never a panic.
+#[test]
+fn mutated_meshes_read_or_fail_without_panicking() {
+    use lfoc::robot::mesh::{self, HullParams};
+    let mut rng = SplitMix64::new(14);
+    let mut runs = 0;
+    let mut read = 0;
+    for (name, bytes) in meshes() {
+        let m = mesh::read(&bytes, Path::new(name))
+            .unwrap_or_else(|e| panic!("{name}: the unmutated mesh does not read: {e}"));
+        mesh::approximate(&m, [1.0; 3], &HullParams::default())
+            .unwrap_or_else(|e| panic!("{name}: the unmutated mesh does not approximate: {e}"));
+        let budget = mutations(500);
+        for i in (0..).take_while(|&i| budget.more(i)) {
+            let mutated = mutate_bytes(&bytes, &mut rng);
+            match mesh::read(&mutated, Path::new(name)) {
+                Ok(m) => {
+                    read += 1;
+                    if m.triangles.len() <= 200 {
+                        if let Err(e) = mesh::approximate(&m, [1.0; 3], &HullParams::default()) {
+                            assert!(!e.to_string().is_empty(), "{name} mutation {i}");
+                        }
+                    }
+                }
+                Err(e) => assert!(!e.to_string().is_empty(), "{name} mutation {i}"),
+            }
+            runs += 1;
+        }
+    }
+    println!("{runs} mutated meshes, {read} read as meshes");
+}

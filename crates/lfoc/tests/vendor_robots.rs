@@ -364,9 +364,19 @@ fn seed_demonstrations_compile_on_the_vendor_robots() {
     assert!(unexpected.is_empty(), "{}", unexpected.join("\n\n"));
 }
 
-/// `lfoc robot check DIR` on a copy of the toy robot whose base mesh is `mesh`: the exit code,
-/// stderr and stdout, and the cache directory's entries afterwards.
+/// `lfoc robot check DIR` on a copy of the toy robot whose base mesh is `mesh`, a file named
+/// `base.stl`: the exit code, stderr and stdout, and the cache directory's entries afterwards.
 fn check_with_mesh(tag: &str, mesh: &[u8], runs: usize) -> (i32, String, String, usize) {
+    check_with_mesh_file(tag, "base.stl", mesh, runs)
+}
+
+/// [`check_with_mesh`] with the mesh file named `name` (its extension picks the reader).
+fn check_with_mesh_file(
+    tag: &str,
+    name: &str,
+    mesh: &[u8],
+    runs: usize,
+) -> (i32, String, String, usize) {
     let dir = std::env::temp_dir().join(format!("lfoc-mesh-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -374,9 +384,9 @@ fn check_with_mesh(tag: &str, mesh: &[u8], runs: usize) -> (i32, String, String,
     let urdf = DiskWorld
         .read(&toy.join("robot.urdf"))
         .unwrap()
-        .replace("package://toy_description/meshes/base.stl", "base.stl");
+        .replace("package://toy_description/meshes/base.stl", name);
     std::fs::write(dir.join("robot.urdf"), urdf).unwrap();
-    std::fs::write(dir.join("base.stl"), mesh).unwrap();
+    std::fs::write(dir.join(name), mesh).unwrap();
     let manifest = DiskWorld.read(&toy.join("manifest.toml")).unwrap();
     std::fs::write(dir.join("manifest.toml"), manifest).unwrap();
     let cache = dir.join("cache");
@@ -423,6 +433,40 @@ fn a_bad_mesh_is_one_diagnostic_naming_file_and_link_exit_1_and_nothing_written(
     }
 }
 
+/// A Collada file whose vertices name a source it does not have: mesh-loader's reader panics
+/// on it (an index by a missing id); lfoc contains the panic at its boundary and reports the
+/// file as unreadable, one diagnostic, exit 1, no panic message.
+#[test]
+fn a_collada_mesh_naming_a_missing_source_is_a_diagnostic_not_a_crash() {
+    let dae = br##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <library_geometries><geometry id="g"><mesh>
+    <source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 1 0</float_array>
+      <technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>
+    </source>
+    <vertices id="v"><input semantic="POSITION" source="#nothere"/></vertices>
+    <triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node><instance_geometry url="#g"/></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+"##;
+    let (code, stderr, _, entries) = check_with_mesh_file("dangling", "base.dae", dae, 1);
+    assert_eq!(code, 1, "{stderr}");
+    assert_eq!(stderr.matches("error[").count(), 1, "{stderr}");
+    for part in [
+        "lfoc::target::mesh",
+        "link \"base\"",
+        "base.dae",
+        "not a readable",
+        "the reader gave up",
+    ] {
+        assert!(stderr.contains(part), "{part} in {stderr}");
+    }
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(entries, 0, "nothing is written to the cache");
+}
+
 #[test]
 fn robot_check_reports_the_mesh_and_a_second_run_reads_the_cache() {
     let toy = repo().join("tests/data/robot/user_robot/pkgs/toy_description/meshes/base.stl");
@@ -439,5 +483,101 @@ fn robot_check_reports_the_mesh_and_a_second_run_reads_the_cache() {
         "proposed [self_collision] ignore",
     ] {
         assert!(stdout.contains(part), "{part} in {stdout}");
+    }
+}
+
+/// A user's arm whose forearm ends at a link a few mm off the wrist's roll axis (vendor arms
+/// often have one: a user's 7-DOF arm had 6 mm and 0.2 mm) loads: the limb's end is taken to
+/// the nearest point on the axis (`laban::LIMB_AXIS_TOLERANCE`, 1 cm), so the forearm points
+/// along the axis exactly as with an on-axis link. 2 cm off is still an error naming the joint,
+/// the distance and the tolerance.
+#[test]
+fn an_arm_whose_limb_link_sits_a_few_mm_off_its_roll_axis_loads() {
+    use lfoc::world::MemoryWorld;
+    let toy = repo().join("tests/data/robot/user_robot");
+    let urdf = DiskWorld.read(&toy.join("robot.urdf")).unwrap().replace(
+        r#"<mesh filename="package://toy_description/meshes/base.stl" scale="0.001 0.001 0.001"/>"#,
+        r#"<box size="0.2 0.2 0.08"/>"#,
+    );
+    let manifest = DiskWorld.read(&toy.join("manifest.toml")).unwrap();
+    let load = |urdf: String, manifest: String| {
+        let world = MemoryWorld {
+            files: vec![
+                (PathBuf::from("toy/manifest.toml"), manifest),
+                (PathBuf::from("toy/robot.urdf"), urdf),
+            ],
+        };
+        Target::load(&world, "toy")
+    };
+    let on_axis = load(urdf.clone(), manifest.clone()).expect("the toy loads");
+    let q = vec![0.0; on_axis.dof()];
+    let (_, reference) = on_axis.arm.limb_vectors(&on_axis.chain, &q);
+    let forearm_to_tool = manifest.replacen(
+        r#"forearm = ["lower", "flange"]"#,
+        r#"forearm = ["lower", "tool"]"#,
+        1,
+    );
+    assert_ne!(forearm_to_tool, manifest);
+    for (off, loads) in [(0.006, true), (0.0002, true), (0.02, false)] {
+        let with_tool = urdf.replace(
+            "</robot>",
+            &format!(
+                r#"<joint name="tool_mount" type="fixed"><origin xyz="0.05 {off} 0" rpy="0 0 0"/><parent link="flange"/><child link="tool"/></joint><link name="tool"/></robot>"#
+            ),
+        );
+        match load(with_tool, forearm_to_tool.clone()) {
+            Ok(t) => {
+                assert!(loads, "{off} m off the axis loaded");
+                let (_, forearm) = t.arm.limb_vectors(&t.chain, &q);
+                let angle = forearm.angle(&reference);
+                assert!(angle < 1e-9, "{off} m: the forearm turned {angle} rad");
+                // Along the arm, the wrist's roll turns the tool point but not the forearm.
+                let mut rolled = q.clone();
+                rolled[3] = 1.0;
+                let (_, after) = t.arm.limb_vectors(&t.chain, &rolled);
+                assert!(after.angle(&forearm) < 1e-9, "{off} m: the roll moves it");
+            }
+            Err(e) => {
+                assert!(!loads, "{off} m off the axis: {e}");
+                let message = e.to_string();
+                for part in ["\"roll\"", "0.0200 m off", "0.01 m"] {
+                    assert!(message.contains(part), "{part} in {message}");
+                }
+            }
+        }
+    }
+}
+
+/// `lfoc robot check` gives a user the reach test the bundled robots get in the suite: the
+/// example workspace's 27 points from above and from the side, by the compiler's IK. Both
+/// bundled robots reach all of them; the toy 4-DOF arm (which cannot take an arbitrary tool
+/// orientation) is told which points it misses, without failing the check.
+#[test]
+fn robot_check_reports_the_reach_of_the_example_workspace() {
+    let toy = repo().join("tests/data/robot/user_robot");
+    for (target, expected) in [
+        ("fetch", ["top-down: 27 of 27", "from the side: 27 of 27"]),
+        ("nextage", ["top-down: 27 of 27", "from the side: 27 of 27"]),
+        (
+            toy.to_str().unwrap(),
+            [
+                "top-down: 0 of 27; missed (-0.100, -0.250, 0.000)",
+                "and 21 more",
+            ],
+        ),
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_lfoc"))
+            .args(["robot", "check", "--samples", "20", target])
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{target}: {stdout}");
+        assert!(
+            stdout.contains("reach of the example workspace"),
+            "{target}: {stdout}"
+        );
+        for part in expected {
+            assert!(stdout.contains(part), "{target}: {part} in {stdout}");
+        }
     }
 }

@@ -2,7 +2,8 @@
 //! chain with its joints and limits, the hand and its mount, what each collision mesh became,
 //! and a self-collision survey (overlaps at the middle of the joint ranges, which must be none,
 //! and the checked pairs that never overlapped in a sample of configurations, the candidates
-//! for `[self_collision] ignore` once their distances are confirmed).
+//! for `[self_collision] ignore` once their distances are confirmed), and the reach of the
+//! example workspace from above and from the side with the compiler's own IK.
 
 use std::collections::BTreeMap;
 
@@ -165,9 +166,88 @@ pub fn run(args: &RobotArgs) -> Outcome {
         outln!("  [\"{a}\", \"{b}\"],");
     }
     outln!("]");
+    report_reach(&target);
     if at_middle.is_empty() {
         Outcome::Ok
     } else {
         Outcome::Diagnostics
+    }
+}
+
+/// The example workspace of the bundled robots' reach test (`crates/lfoc/tests/robot.rs`,
+/// `placement_reaches_the_workspace`): x, y and z ranges (m, world frame: z above the table
+/// top), three values each (ends and middle).
+const WORKSPACE: [[f64; 2]; 3] = [[-0.10, 0.15], [-0.25, 0.20], [0.0, 0.35]];
+
+/// Rolls about the approach tried per point: a grasp's roll is the lowering's to choose.
+const REACH_ROLLS: usize = 12;
+
+/// Which of the workspace's 27 points the tool reaches with each approach (top-down: tool +z =
+/// world −z; from the side: tool +z = world +x, away from the robot), by the compiler's IK
+/// within the joint limits from the middle of the ranges, any roll about the approach. Printed
+/// as a count and the first points missed; a user's robot whose workspace is elsewhere (or an
+/// arm of fewer than six joints, which reaches few full poses) may miss them and still be
+/// right, so this is information, not a failure.
+fn report_reach(target: &lfoc_robot::target::Target) {
+    use crate::geometry::{Pose, Quat, Vec3};
+    use lfoc_robot::ik::{solve, IkRequest};
+    let axis = |[lo, hi]: [f64; 2]| [lo, 0.5 * (lo + hi), hi];
+    let base_from_world = target.world_from_base().inverse();
+    let tool_from_tip = target.tip_from_tool().inverse();
+    let seed = target.chain.mid_range();
+    let approaches = [
+        (
+            "top-down",
+            Quat::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI),
+        ),
+        (
+            "from the side",
+            Quat::from_axis_angle(&Vec3::y_axis(), std::f64::consts::FRAC_PI_2),
+        ),
+    ];
+    let [xr, yr, zr] = WORKSPACE;
+    outln!(
+        "reach of the example workspace (x {:.2}..{:.2}, y {:.2}..{:.2}, z {:.2}..{:.2} m in the \
+         world frame, 27 points; the compiler's IK, any roll about the approach):",
+        xr[0],
+        xr[1],
+        yr[0],
+        yr[1],
+        zr[0],
+        zr[1]
+    );
+    for (label, facing) in approaches {
+        let mut missed = Vec::new();
+        for x in axis(xr) {
+            for y in axis(yr) {
+                for z in axis(zr) {
+                    let reached = (0..REACH_ROLLS).any(|k| {
+                        let roll = Quat::from_axis_angle(
+                            &Vec3::z_axis(),
+                            k as f64 * std::f64::consts::TAU / REACH_ROLLS as f64,
+                        );
+                        let world_from_tool =
+                            Pose::from_parts(Vec3::new(x, y, z).into(), facing * roll);
+                        let goal = base_from_world * world_from_tool * tool_from_tip;
+                        solve(&target.chain, &IkRequest::new(goal, &seed))
+                            .is_ok_and(|s| target.chain.within_limits(&s.q, 1e-9))
+                    });
+                    if !reached {
+                        missed.push(format!("({x:.3}, {y:.3}, {z:.3})"));
+                    }
+                }
+            }
+        }
+        let shown = missed.len().min(6);
+        let more = match missed.len() - shown {
+            0 => String::new(),
+            k => format!(" and {k} more"),
+        };
+        outln!(
+            "  {label}: {} of 27{}{}{more}",
+            27 - missed.len(),
+            if missed.is_empty() { "" } else { "; missed " },
+            missed[..shown].join(", ")
+        );
     }
 }
