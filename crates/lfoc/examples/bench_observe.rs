@@ -103,6 +103,16 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// This thread's CPU time (ms) from Linux's `/proc/thread-self/schedstat` (nanoseconds on the
+/// CPU): on a shared, loaded machine the wall time measures the other processes, this the work
+/// done; `None` elsewhere.
+#[allow(clippy::disallowed_methods)] // a kernel counter, not a user's file
+fn cpu_ms() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-6)
+}
+
 fn main() {
     let runs = 15;
     for bystander in [None, Some(2)] {
@@ -116,16 +126,21 @@ fn main() {
         let texts = demo.texts;
         let seconds = demo.motions.last().map_or(0.0, |m| m.end) + 1.35;
         let (mut parse, mut total) = (Vec::new(), Vec::new());
+        let (mut parse_cpu, mut total_cpu) = (Vec::new(), Vec::new());
         let mut tasks = 0;
         for _ in 0..runs {
+            let cpu = cpu_ms();
             let t = Instant::now();
             let recording = observe::recording::parse(&texts.body).expect("synthetic JSON parses");
             parse.push(t.elapsed().as_secs_f64() * 1e3);
+            parse_cpu.extend(cpu.zip(cpu_ms()).map(|(a, b)| b - a));
             std::hint::black_box(recording);
+            let cpu = cpu_ms();
             let t = Instant::now();
             let observation = observe::observe(&texts).expect("synthetic demonstration observes");
             let text = observe::write::program_text(&observation).expect("observed program parses");
             total.push(t.elapsed().as_secs_f64() * 1e3);
+            total_cpu.extend(cpu.zip(cpu_ms()).map(|(a, b)| b - a));
             tasks = observation.tasks.len();
             std::hint::black_box(text);
         }
@@ -137,5 +152,13 @@ fn main() {
             texts.body.len() as f64 / 1e6,
             all - p,
         );
+        if !parse_cpu.is_empty() && !total_cpu.is_empty() {
+            let (p, all) = (median(parse_cpu), median(total_cpu));
+            println!(
+                "  CPU time of this thread: parse {p:.1} ms, rest {:.1} ms, total {all:.1} ms \
+                 (median of {runs})",
+                all - p
+            );
+        }
     }
 }

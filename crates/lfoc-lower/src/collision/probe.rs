@@ -78,8 +78,13 @@ impl<'a> Probe<'a> {
         let link = |i: usize| Side::Link(robot.elements[i].body);
         let mut best: std::collections::BTreeMap<(Side, Side), f64> = Default::default();
         let mut keep = |a: Side, b: Side, pa: &Pose, ea: &Element, pb: &Pose, eb: &Element| {
+            // A pair of elements whose lower bound is no nearer than the range, or than another
+            // pair of the same two bodies already measured, cannot change the bodies' smallest
+            // distance: skip its exact query (most of a hand's finger shapes, once one of them or
+            // the palm is measured against what the hand touches).
             let bound = ea.distance_bound(pa, eb, pb);
-            if bound >= range {
+            let nearest = best.get(&(a, b)).copied().unwrap_or(f64::INFINITY);
+            if bound >= range.min(nearest) {
                 return;
             }
             let d = signed_distance(pa, &ea.geometry, pb, &eb.geometry).unwrap_or(bound);
