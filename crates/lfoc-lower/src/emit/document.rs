@@ -193,6 +193,7 @@ pub fn document<'a>(lowered: &Lowered<'a>, times: &'a [f64]) -> Document<'a> {
                         equivalent: tilt == 0.0 && k < grasp.equivalent,
                         lift: r6(plan.applied_lifts.get(g).copied().unwrap_or(0.0)),
                         tilt: r9(tilt),
+                        standoff: r6(plan.applied_standoffs.get(g).copied().unwrap_or(0.0)),
                     }
                 })
                 .collect(),

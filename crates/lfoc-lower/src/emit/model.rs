@@ -101,6 +101,9 @@ pub struct GraspChoiceOut {
     pub lift: f64,
     /// Tilt (rad) of the hand about the grasp point toward coming from above (0: as planned).
     pub tilt: f64,
+    /// How far (m) the grasp backs off along its approach so that the open hand stays on the
+    /// object's surface, not in it (0 when the plan's grasp point already does).
+    pub standoff: f64,
 }
 
 /// The collision check's result on a collision-free trajectory.
