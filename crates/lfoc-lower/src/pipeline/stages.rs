@@ -327,6 +327,8 @@ fn refine_timed(
     };
     let mut round = 0;
     loop {
+        // The grasp postures close on what they grasp, not past it (issue 20, item 2).
+        super::closing::close_grasps(program, retargeter.target(), plan, &mut path);
         let trajectory =
             time_stage(retargeter.target(), plan, &path).map_err(|diagnostics| Failure {
                 diagnostics,
@@ -543,6 +545,16 @@ pub fn arm_trajectory(trajectory: &Trajectory, dof: usize) -> Trajectory {
     )
 }
 
+/// The hand's contact-sensing finger joints (the guarded stop condition of the output).
+pub(crate) fn contact_joint_names(target: &Target) -> Vec<String> {
+    target
+        .hand
+        .contact_joints()
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+}
+
 #[allow(clippy::too_many_arguments)]
 pub fn emit_stage(
     target: &Target,
@@ -553,12 +565,7 @@ pub fn emit_stage(
     clearance: &ClearanceReport,
     options: &Options,
 ) -> String {
-    let contact: Vec<String> = target
-        .hand
-        .contact_joints()
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let contact = contact_joint_names(target);
     let lowered = Lowered {
         plan,
         path,
