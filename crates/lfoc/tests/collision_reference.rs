@@ -8,8 +8,10 @@
 //! a small scene.
 #![allow(clippy::disallowed_methods)] // reads the examples
 
+#[path = "common/examples.rs"]
+mod examples;
+
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 
 use lfoc::checked::{Grasped, Object, ObjectId, Scene, Shape, Support, Surface, SurfaceId};
 use lfoc::collision::{
@@ -105,17 +107,6 @@ fn compare(case: &str, fast: &Checked, reference: &Checked) -> Vec<String> {
     out
 }
 
-fn examples() -> Vec<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.expect("directory entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "lfo"))
-        .collect();
-    files.sort();
-    files
-}
-
 #[test]
 fn the_check_agrees_with_the_exhaustive_reference_on_every_compiled_example() {
     let library = Library::standard();
@@ -125,7 +116,7 @@ fn the_check_agrees_with_the_exhaustive_reference_on_every_compiled_example() {
         let target = Target::bundled(name).expect("bundled").expect("loads");
         let model = RobotModel::new(&target).expect("robot model");
         let mut retargeter = Retargeter::new(target).expect("bundled chain");
-        for file in examples() {
+        for file in examples::paths() {
             let source = std::fs::read_to_string(&file).expect("example readable");
             let (ast, _) = lfoc::syntax::parse(&source, &library);
             let checked = lfoc::check::check(&source, &ast, &library, Default::default());

@@ -3,23 +3,14 @@
 //! Tests read the examples directly; the core reads through `World`.
 #![allow(clippy::disallowed_methods)]
 
+#[path = "common/examples.rs"]
+mod examples;
+
 use lfoc::lower::pipeline::{compile_with, Options};
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
 use std::path::PathBuf;
-
-/// `examples/*.lfo`, sorted by name.
-fn examples() -> Vec<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.expect("directory entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "lfo"))
-        .collect();
-    files.sort();
-    files
-}
 
 /// (target, example) pairs known not to compile (out of reach, or colliding: `lfoc compile`
 /// checks collisions). The test fails when a pair listed here starts compiling (remove it) and
@@ -49,7 +40,7 @@ const KNOWN_UNREACHABLE: &[(&str, &str)] = &[("fetch", "drawer"), ("nextage", "d
 
 #[test]
 fn every_example_compiles_on_every_bundled_target() {
-    let files = examples();
+    let files = examples::paths();
     assert!(
         files.len() >= 5,
         "expected the five examples, found {files:?}"
@@ -131,7 +122,7 @@ const KNOWN_GRIPPER_FAILURES: &[(&str, &str)] = &[
 fn the_targets_hand_runs_when_the_program_names_another() {
     use lfoc::robot::target::BUNDLED;
     use lfoc::world::MemoryWorld;
-    let files = examples();
+    let files = examples::paths();
     let mut failures = Vec::new();
     for (name, manifest, urdf) in BUNDLED {
         let switched =

@@ -7,37 +7,17 @@
 //! Tests read the examples directly; the core reads through `World`.
 #![allow(clippy::disallowed_methods)]
 
+#[path = "common/examples.rs"]
+mod examples;
+
 use lfoc::collision::CONTACT_TOLERANCE;
 use lfoc::lower::pipeline::{compile_with, Options};
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
 use std::collections::BTreeSet;
-use std::path::PathBuf;
 
 const GRASP_TYPES: [&str; 3] = ["passive", "active", "lazy"];
-
-/// `examples/*.lfo`, sorted by name, with their text.
-fn examples() -> Vec<(String, String)> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.expect("directory entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "lfo"))
-        .collect();
-    files.sort();
-    files
-        .iter()
-        .map(|f| {
-            let stem = f
-                .file_stem()
-                .expect("file name")
-                .to_string_lossy()
-                .into_owned();
-            (stem, std::fs::read_to_string(f).expect("example readable"))
-        })
-        .collect()
-}
 
 /// `source` with the grasp type of every `grasp OBJECT TYPE` task replaced by `to`; `None` when
 /// the program has no grasp task.
@@ -88,7 +68,7 @@ const KNOWN_COLLIDING: &[(&str, &str, &str)] = &[
 
 #[test]
 fn every_grasp_type_compiles_with_every_task_kind_on_every_bundled_target() {
-    let examples = examples();
+    let examples = examples::texts();
     let used: BTreeSet<String> = examples.iter().flat_map(|(_, s)| task_kinds(s)).collect();
     for kind in [
         "grasp", "ptg11", "stg12", "ptg13", "release", "ptg3", "ptg5", "wipe",

@@ -1,0 +1,35 @@
+//! The bundled example programs, for the tests that compile every one of them.
+
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+/// `examples/*.lfo`, sorted by name.
+pub fn paths() -> Vec<PathBuf> {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
+    #[allow(clippy::disallowed_methods)] // tests read the examples directly
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| entry.expect("directory entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "lfo"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// `examples/*.lfo`, sorted by name, as (file stem, text).
+pub fn texts() -> Vec<(String, String)> {
+    paths()
+        .iter()
+        .map(|f| {
+            let stem = f
+                .file_stem()
+                .expect("file name")
+                .to_string_lossy()
+                .into_owned();
+            #[allow(clippy::disallowed_methods)]
+            let text = std::fs::read_to_string(f).expect("example readable");
+            (stem, text)
+        })
+        .collect()
+}
