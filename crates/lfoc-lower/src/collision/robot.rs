@@ -214,7 +214,13 @@ impl RobotModel {
     /// `frame`: for a revolute joint the largest distance of such a point from the joint axis
     /// (bounded by its distance from the joint origin), for a prismatic joint 1.
     pub fn levers(&self, frame: usize, frame_from_centre: &Pose, radius: f64) -> Vec<f64> {
-        let offset = frame_from_centre.translation.vector.norm() + radius;
+        self.chain_levers(frame, frame_from_centre.translation.vector.norm() + radius)
+    }
+
+    /// Per chain joint, the speed bound of any point within `offset` (m) of `frame`'s origin:
+    /// 0 for joints after the frame, 1 for a prismatic joint, the frame's reach from a revolute
+    /// joint's origin plus `offset`.
+    fn chain_levers(&self, frame: usize, offset: f64) -> Vec<f64> {
         (0..self.dof())
             .map(|j| {
                 if j >= frame {
@@ -234,17 +240,7 @@ impl RobotModel {
     fn finger_levers(&self, frame: usize, link: usize, offset: f64) -> Vec<f64> {
         let (reach, fingers) = self.hand.link_reach(link, offset);
         let offset = self.last_from_mount.translation.vector.norm() + reach;
-        let mut levers: Vec<f64> = (0..self.dof())
-            .map(|j| {
-                if j >= frame {
-                    0.0
-                } else if self.kinds[j] == JointKind::Prismatic {
-                    1.0
-                } else {
-                    self.reach[j][frame] + offset
-                }
-            })
-            .collect();
+        let mut levers = self.chain_levers(frame, offset);
         levers.extend(fingers);
         levers
     }
