@@ -45,7 +45,10 @@ pub struct Manifest {
     /// `tip_from_mount` for each hand this robot can carry, keyed by hand name.
     pub mount: BTreeMap<String, PoseSpec>,
     pub roles: Roles,
-    pub laban: LabanSpec,
+    /// `[laban]`: how the arm's limbs are read as Labanotation; a robot without it compiles
+    /// programs with a clause with one warning (the posture is not followed).
+    #[serde(default)]
+    pub laban: Option<LabanSpec>,
     #[serde(default)]
     pub self_collision: SelfCollision,
 }

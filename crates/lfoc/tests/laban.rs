@@ -1,8 +1,9 @@
 //! Labanotation shapes the arm (issue 16): two programs that differ only in their
 //! Labanotation compile to different arm configurations, each with its limbs in the
-//! demonstrated cells, where the robot has the freedom; where it has none (Nextage's one
-//! in-limit branch at these grasps) the compile still succeeds and its report says how far the
-//! arm is from the demonstration and which symbol it reaches instead.
+//! demonstrated cells: on Fetch by the arm's redundancy, on Nextage (6 DOF, one in-limit
+//! configuration per grasp pose) by the grasp candidate the Labanotation ranks first; where no
+//! candidate reaches the cells the compile still succeeds and its report says how far the arm
+//! is from the demonstration and which symbol it reaches instead.
 //!
 //! The threshold is the issue's target, "every limb in its demonstrated cell": a limb in its
 //! cell is at most [`CELL_RADIUS_DEG`] from the symbol's direction (the farthest point of a
@@ -56,7 +57,7 @@ fn limbs(retargeter: &Retargeter, out: &Output) -> (lfoc::geometry::Vec3, lfoc::
     let a = &path.laban[0];
     let t = retargeter.target();
     let q = &path.points[a.point].q[..path.arm_dof];
-    let (u, f) = t.arm.limb_vectors(&t.chain, q);
+    let (u, f) = t.arm.as_ref().expect("[laban]").limb_vectors(&t.chain, q);
     (u.normalize(), f.normalize())
 }
 
@@ -88,14 +89,26 @@ fn assert_in_cells(out: &Output, what: &str) {
     assert!(json["laban"][0]["note"].is_null(), "{what}");
 }
 
-/// Two Labanotations for the same top-down grasp (place_on_plate) on `retargeter`'s robot:
-/// each compiles with its limbs in its cells, and the arms differ by at least `apart` degrees
-/// in their upper arms.
-fn two_postures(retargeter: &mut Retargeter, a: (&str, &str), b: (&str, &str), apart: f64) {
-    let plate = example("place_on_plate.lfo");
+/// The program of tests/data/laban: grasp a box from above, lift it, set it down, let go.
+fn lift_and_set_down() -> String {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/laban/lift_and_set_down.lfo");
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Two Labanotations for the same top-down grasp of `source` on `retargeter`'s robot: each
+/// compiles with its limbs in its cells, and the arms differ by at least `apart` degrees in
+/// their upper arms. Returns both outputs.
+fn two_postures_of(
+    retargeter: &mut Retargeter,
+    source: &str,
+    a: (&str, &str),
+    b: (&str, &str),
+    apart: f64,
+) -> (Output, Output) {
     let name = retargeter.target().name.clone();
-    let out_a = compile(retargeter, &with_laban(&plate, a.0, a.1));
-    let out_b = compile(retargeter, &with_laban(&plate, b.0, b.1));
+    let out_a = compile(retargeter, &with_laban(source, a.0, a.1));
+    let out_b = compile(retargeter, &with_laban(source, b.0, b.1));
     assert_in_cells(&out_a, &format!("{name} {a:?}"));
     assert_in_cells(&out_b, &format!("{name} {b:?}"));
     let (ua, _) = limbs(retargeter, &out_a);
@@ -105,6 +118,12 @@ fn two_postures(retargeter: &mut Retargeter, a: (&str, &str), b: (&str, &str), a
         between >= apart,
         "{name}: the upper arms of {a:?} and {b:?} are only {between:.1}° apart"
     );
+    (out_a, out_b)
+}
+
+/// [`two_postures_of`] place_on_plate.
+fn two_postures(retargeter: &mut Retargeter, a: (&str, &str), b: (&str, &str), apart: f64) {
+    two_postures_of(retargeter, &example("place_on_plate.lfo"), a, b, apart);
 }
 
 #[test]
@@ -135,34 +154,58 @@ fn fetch_from_a_directory_follows_the_labanotation_too() {
     );
 }
 
-/// Nextage's right arm (6 DOF) has one configuration within its limits at place_on_plate's
-/// grasp: the elbow bends one way only (RARM_JOINT2 ∈ [−2.76, 0]), the shoulder yaw cannot
-/// turn it back (±1.54), and its wrist flip turns the hand, not the limbs. So a Labanotation
-/// cannot change the arm there: it is reported. The demonstrated-like pair lands in its cells;
-/// an elbow-up pair compiles to the same arm, not in its cells, with a note giving the angles
-/// and the symbols reached. When lfoc learns to change the arm here (another roll of an
-/// equivalent grasp, say), this test fails and must be rewritten to ask for the difference.
+/// The JSON `choice.grasps[0]` of an output: its roll and its place in the posture ranking.
+fn chosen_grasp(out: &Output) -> serde_json::Value {
+    let json: serde_json::Value = serde_json::from_str(&out.text()).expect("JSON output");
+    json["choice"]["grasps"][0].clone()
+}
+
+/// Nextage's right arm (6 DOF) has one configuration within its limits at a grasp pose, so
+/// the Labanotation chooses among the grasp's candidates instead (`pipeline::posture_rank`):
+/// the hand turned 90° about the approach puts the elbow down, turned 45° puts it out to the
+/// right. Both arms are in their cells, their upper arms 25° or more apart (28° here), and the output's choice says the
+/// candidate ranked first lowered.
+fn nextage_follows_elbow_down_and_elbow_out(target: Target) {
+    let mut r = Retargeter::new(target).expect("chain");
+    let (down, out) = two_postures_of(
+        &mut r,
+        &lift_and_set_down(),
+        ("place_low", "forward_normal"),
+        ("right_forward_low", "right_forward_normal"),
+        25.0,
+    );
+    let (gd, go) = (chosen_grasp(&down), chosen_grasp(&out));
+    assert_ne!(gd["roll"], go["roll"], "{gd} {go}");
+    for g in [&gd, &go] {
+        assert_eq!(g["laban"]["rank"], 0, "{g}");
+        assert_eq!(g["laban"]["outside"], 0, "{g}");
+    }
+}
+
 #[test]
-fn nextage_has_one_arm_at_the_grasp_and_says_how_far_it_is() {
+fn nextage_follows_elbow_down_and_elbow_out_by_the_grasp_roll() {
+    nextage_follows_elbow_down_and_elbow_out(Target::load(&DiskWorld, "nextage").expect("nextage"));
+}
+
+#[test]
+fn nextage_from_a_directory_follows_the_labanotation_too() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../robots/nextage");
+    let target = Target::load(&DiskWorld, dir.to_str().expect("utf-8")).expect("nextage dir");
+    nextage_follows_elbow_down_and_elbow_out(target);
+}
+
+/// Where no candidate puts the arm in the cells (elbow up for place_on_plate's grasp on
+/// Nextage: the 90° roll that puts the elbow down collides with the waist on the bring, and
+/// no roll lifts the upper arm), the compile still succeeds and its report says how far the
+/// arm is from the demonstration and which symbol it reaches instead.
+#[test]
+fn nextage_says_how_far_an_unreachable_posture_is() {
     let target = Target::load(&DiskWorld, "nextage").expect("nextage");
     let mut r = Retargeter::new(target).expect("chain");
     let plate = example("place_on_plate.lfo");
-    let reachable = compile(
-        &mut r,
-        &with_laban(&plate, "right_forward_low", "right_forward_normal"),
-    );
-    assert_in_cells(&reachable, "nextage reachable pair");
     let up = compile(
         &mut r,
         &with_laban(&plate, "right_forward_high", "forward_low"),
-    );
-    let (ua, fa) = limbs(&r, &reachable);
-    let (ub, fb) = limbs(&r, &up);
-    assert!(
-        angle_deg(&ua, &ub) < 1.0 && angle_deg(&fa, &fb) < 1.0,
-        "nextage now moves its arm with the Labanotation: upper arms {:.1}°, forearms {:.1}° apart",
-        angle_deg(&ua, &ub),
-        angle_deg(&fa, &fb)
     );
     let path = up.path.as_ref().expect("path");
     assert!(!path.laban_respected);
@@ -181,9 +224,10 @@ fn nextage_has_one_arm_at_the_grasp_and_says_how_far_it_is() {
 
 /// Both seed demonstrations on both robots compile and report every task that carries a
 /// Labanotation, with the angles; which of them are in their cells is listed here (and the
-/// test fails when that changes, so the list stays true). Why the others are not: the grasp
-/// pose leaves Nextage one arm (see above) whose forearm points right forward, 35–37° from
-/// forward; on shelf, Fetch's hand must come from the side of the cup with the hand rolled
+/// test fails when that changes, so the list stays true). Why the others are not: on Nextage
+/// the candidates ranked above the one that lowers collide (the 90° roll that would turn the
+/// forearm forward puts the elbow through the waist on the bring), and the one that lowers
+/// leaves the forearm pointing right forward, 37–39° from forward; on shelf, Fetch's hand must come from the side of the cup with the hand rolled
 /// −45° and tilted 20° to clear the table (the first candidates collide), which turns its
 /// wrist and upper arm away from the demonstration; shelf's second clause (both limbs forward
 /// at the bring's end, over the board) asks for an arm straight ahead at shoulder height while

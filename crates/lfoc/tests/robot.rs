@@ -720,7 +720,7 @@ fn laban_ranges_keep_the_arm_in_its_cells() {
     let mut rng = SplitMix64::new(5);
     for name in ["fetch", "nextage"] {
         let t = target(name);
-        let ranges = t.laban_ranges();
+        let ranges = t.laban_ranges().expect("[laban]");
         println!(
             "{name}: {} (upper arm, forearm) pairs with ranges",
             ranges.boxes.len()
@@ -740,7 +740,7 @@ fn laban_ranges_keep_the_arm_in_its_cells() {
                 let q: Vec<f64> = bounds.iter().map(|&(lo, hi)| rng.uniform(lo, hi)).collect();
                 assert!(b.contains(&q));
                 assert_eq!(
-                    t.arm.classify(&t.chain, &q),
+                    t.arm.as_ref().expect("[laban]").classify(&t.chain, &q),
                     Some((upper, fore)),
                     "{name} at {q:?}"
                 );
@@ -750,7 +750,12 @@ fn laban_ranges_keep_the_arm_in_its_cells() {
         let mut seen = BTreeMap::new();
         for _ in 0..2000 {
             let q = configuration(&mut rng, &t.chain);
-            let pair = t.arm.classify(&t.chain, &q).unwrap();
+            let pair = t
+                .arm
+                .as_ref()
+                .expect("[laban]")
+                .classify(&t.chain, &q)
+                .unwrap();
             *seen
                 .entry(ranges.get(pair.0, pair.1).is_some())
                 .or_insert(0) += 1;
@@ -766,10 +771,18 @@ fn laban_ranges_keep_the_arm_in_its_cells() {
     let fetch = target("fetch");
     let fwd = LabanDirection::parse("forward_normal").unwrap();
     assert_eq!(
-        fetch.arm.classify(&fetch.chain, &[0.0; 8]),
+        fetch
+            .arm
+            .as_ref()
+            .expect("[laban]")
+            .classify(&fetch.chain, &[0.0; 8]),
         Some((fwd, fwd))
     );
-    assert!(fetch.laban_ranges().get(fwd, fwd).is_some());
+    assert!(fetch
+        .laban_ranges()
+        .expect("[laban]")
+        .get(fwd, fwd)
+        .is_some());
 }
 
 // ---------------------------------------------------------------------------------------------

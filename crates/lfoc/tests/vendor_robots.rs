@@ -511,7 +511,11 @@ fn an_arm_whose_limb_link_sits_a_few_mm_off_its_roll_axis_loads() {
     };
     let on_axis = load(urdf.clone(), manifest.clone()).expect("the toy loads");
     let q = vec![0.0; on_axis.dof()];
-    let (_, reference) = on_axis.arm.limb_vectors(&on_axis.chain, &q);
+    let (_, reference) = on_axis
+        .arm
+        .as_ref()
+        .expect("[laban]")
+        .limb_vectors(&on_axis.chain, &q);
     let forearm_to_tool = manifest.replacen(
         r#"forearm = ["lower", "flange"]"#,
         r#"forearm = ["lower", "tool"]"#,
@@ -528,13 +532,17 @@ fn an_arm_whose_limb_link_sits_a_few_mm_off_its_roll_axis_loads() {
         match load(with_tool, forearm_to_tool.clone()) {
             Ok(t) => {
                 assert!(loads, "{off} m off the axis loaded");
-                let (_, forearm) = t.arm.limb_vectors(&t.chain, &q);
+                let (_, forearm) = t.arm.as_ref().expect("[laban]").limb_vectors(&t.chain, &q);
                 let angle = forearm.angle(&reference);
                 assert!(angle < 1e-9, "{off} m: the forearm turned {angle} rad");
                 // Along the arm, the wrist's roll turns the tool point but not the forearm.
                 let mut rolled = q.clone();
                 rolled[3] = 1.0;
-                let (_, after) = t.arm.limb_vectors(&t.chain, &rolled);
+                let (_, after) = t
+                    .arm
+                    .as_ref()
+                    .expect("[laban]")
+                    .limb_vectors(&t.chain, &rolled);
                 assert!(after.angle(&forearm) < 1e-9, "{off} m: the roll moves it");
             }
             Err(e) => {

@@ -198,6 +198,14 @@ pub fn document<'a>(lowered: &Lowered<'a>, times: &'a [f64]) -> Document<'a> {
                         lift: r6(plan.applied_lifts.get(g).copied().unwrap_or(0.0)),
                         tilt: r9(tilt),
                         standoff: r6(plan.applied_standoffs.get(g).copied().unwrap_or(0.0)),
+                        laban: path.grasp_postures.get(g).map(|p| GraspLabanOut {
+                            rank: p.rank,
+                            of: p.of,
+                            outside: p.score.map(|s| s.outside),
+                            angles: p.score.map(|s| {
+                                [r6(s.angles.0.to_degrees()), r6(s.angles.1.to_degrees())]
+                            }),
+                        }),
                     }
                 })
                 .collect(),

@@ -119,6 +119,25 @@ pub struct GraspChoiceOut {
     /// How far (m) the grasp backs off along its approach so that the open hand stays on the
     /// object's surface, not in it (0 when the plan's grasp point already does).
     pub standoff: f64,
+    /// With a Labanotation: where this candidate stood when the grasp's candidates were ranked
+    /// by the demonstrated posture (absent without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub laban: Option<GraspLabanOut>,
+}
+
+/// A grasp candidate's place in the ranking by the demonstrated Labanotation.
+#[derive(Serialize)]
+pub struct GraspLabanOut {
+    /// 0: the candidate whose solve at the measured poses came closest to the demonstration.
+    pub rank: usize,
+    /// How many candidates the grasp has.
+    pub of: usize,
+    /// In that solve: limbs outside their cells, summed over the grasp's measured tasks
+    /// (`null` when a solve did not reach a measured pose).
+    pub outside: Option<usize>,
+    /// The upper arm's and the forearm's angles (degrees) from their symbols there, at the
+    /// first measured task.
+    pub angles: Option<[f64; 2]>,
 }
 
 /// The collision check's result on a collision-free trajectory.

@@ -4,11 +4,12 @@
 use lfoc_check::checked;
 use lfoc_core::diag::Diagnostic;
 
+use super::posture_rank::{rank_grasps, GraspRank};
 use super::stages::{collision_stage, refine_and_time, start_shift, Failure};
 use super::start::Ends;
 use super::transits::Corners;
 use crate::collision::ClearanceReport;
-use crate::plan::{HandPlan, JointPath, TransitKind};
+use crate::plan::{GraspPosture, HandPlan, JointPath, TransitKind};
 use crate::retarget::Retargeter;
 use crate::trajectory::Trajectory;
 
@@ -133,8 +134,25 @@ pub fn choose_within(
     ends: &Ends,
     max_attempts: usize,
 ) -> Result<Chosen, Vec<Diagnostic>> {
+    // With a Labanotation, each grasp's candidates best posture first (`posture_rank`).
+    let ranks = rank_grasps(retargeter, plan);
+    search(program, retargeter, plan, ends, max_attempts, &ranks)
+}
+
+/// The search of [`choose_within`] over each grasp's candidates in the order `ranks` gives
+/// (the expansion's order where it gives none: `&[]` is the search without the ranking, which
+/// the agreement benchmark compares against).
+pub fn search(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    ends: &Ends,
+    max_attempts: usize,
+    ranks: &[GraspRank],
+) -> Result<Chosen, Vec<Diagnostic>> {
     let counts: Vec<usize> = plan.grasps.iter().map(|g| g.angles.len().max(1)).collect();
-    let mut choice = Choice {
+    // The odometer runs over positions in each grasp's order; `choice` is what they select.
+    let mut at = Choice {
         rolls: vec![0; counts.len()],
         start: 0,
     };
@@ -146,6 +164,12 @@ pub fn choose_within(
     let mut same: (Option<super::tried::CauseKey>, usize) = (None, 0);
     loop {
         attempts += 1;
+        let choice = Choice {
+            rolls: (at.rolls.iter().enumerate())
+                .map(|(g, &p)| ranks.get(g).map_or(p, |r| r.order[p]))
+                .collect(),
+            start: at.start,
+        };
         let (angles, lifts, tilts) = (choice.angles(plan), choice.lifts(plan), choice.tilts(plan));
         let rolled = plan.adjusted(&angles, &lifts, &tilts);
         // The open hand on the surface of what it grasps, not in it (issue 20, item 2).
@@ -156,7 +180,8 @@ pub fn choose_within(
             rolled
         };
         match attempt(program, retargeter, &rolled, choice.start, ends) {
-            Ok((executed, path, trajectory, deviation, clearance)) => {
+            Ok((executed, mut path, trajectory, deviation, clearance)) => {
+                path.grasp_postures = grasp_postures(ranks, &choice);
                 return Ok(Chosen {
                     plan: executed,
                     choice,
@@ -164,7 +189,7 @@ pub fn choose_within(
                     trajectory,
                     deviation,
                     clearance,
-                })
+                });
             }
             Err(failure) => {
                 let blamed = blamed_grasp(plan, failure.segment);
@@ -183,7 +208,7 @@ pub fn choose_within(
                 }
                 if attempts >= max_attempts
                     || same.1 >= SAME_CAUSE_LIMIT
-                    || !advance(&mut choice, &counts, blamed)
+                    || !advance(&mut at, &counts, blamed)
                 {
                     break;
                 }
@@ -194,7 +219,7 @@ pub fn choose_within(
     // lowers with it, the same search runs without it (the first configuration still follows
     // the posture, and the output's `laban` report says how close the arm came).
     if !plan.demonstrated.is_empty() && retargeter.set_posture_pull(false) {
-        let without = choose_within(program, retargeter, plan, ends, max_attempts);
+        let without = search(program, retargeter, plan, ends, max_attempts, ranks);
         retargeter.set_posture_pull(true);
         if without.is_ok() {
             return without;
@@ -216,6 +241,20 @@ pub fn choose_within(
         }
     }
     Err(diagnostics)
+}
+
+/// Per grasp, where the chosen candidate stood in the posture ranking and its score (empty
+/// without a Labanotation).
+fn grasp_postures(ranks: &[GraspRank], choice: &Choice) -> Vec<GraspPosture> {
+    ranks
+        .iter()
+        .zip(&choice.rolls)
+        .map(|(r, &k)| GraspPosture {
+            rank: r.rank_of(k),
+            of: r.order.len(),
+            score: r.scores.get(k).copied().flatten(),
+        })
+        .collect()
 }
 
 /// The grasp whose segments hold segment `f` (a transit counts for the grasp it leads to), or

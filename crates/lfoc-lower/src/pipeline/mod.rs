@@ -11,15 +11,17 @@
 mod choose;
 mod closing;
 mod estimates;
+mod posture_rank;
 mod stages;
 mod start;
 mod transits;
 mod tried;
 
 pub use choose::{
-    choose, choose_with, choose_within, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS,
+    choose, choose_with, choose_within, search, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS,
 };
 pub use estimates::SceneEstimates;
+pub use posture_rank::{rank_grasps, GraspRank};
 pub use stages::{
     allowed_contacts_text, arm_stage, arm_trajectory, collision_stage, emit_stage, expand_stage,
     hand_spec, interval_deviations, joint_limits, retarget_stage, time_stage,
@@ -246,6 +248,11 @@ pub fn lower(
             notes,
         });
     }
+    let mut plan = plan;
+    let mut notes = notes;
+    if let Some(note) = laban_unread(&mut plan, retargeter.target()) {
+        notes.push(note);
+    }
     let ends = Ends::resolve(retargeter.target(), options.start.as_ref(), options.end)
         .map_err(|d| vec![d])?;
     transits::check_start(program, retargeter.target(), &plan, &ends)?;
@@ -267,6 +274,41 @@ pub fn lower(
         choice: lowered.choice,
         notes,
     })
+}
+
+/// A target without a `[laban]` rule cannot read an arm as Labanotation: the plan's clauses
+/// are dropped (not followed, not measured) with one warning for the whole program, naming
+/// the lines; `None` when there is nothing to drop.
+fn laban_unread(plan: &mut HandPlan, target: &Target) -> Option<Diagnostic> {
+    if plan.demonstrated.is_empty() || target.arm.is_some() {
+        return None;
+    }
+    let lines: Vec<String> = plan
+        .demonstrated
+        .iter()
+        .map(|d| d.origin.line.to_string())
+        .collect();
+    let n = lines.len();
+    plan.demonstrated.clear();
+    Some(
+        Diagnostic::warning(
+            "lfoc::lower::laban-unread",
+            format!(
+                "target `{}` has no [laban] section in its manifest, so the Labanotation of {n} \
+                 task{} (line{} {}) is neither followed nor measured: the arm takes the \
+                 configurations it would take without it",
+                target.name,
+                if n == 1 { "" } else { "s" },
+                if n == 1 { "" } else { "s" },
+                lines.join(", ")
+            ),
+        )
+        .with_help(
+            "add a [laban] section to the target's manifest (body_link, upper_arm, forearm: \
+             docs/targets.md) for lfoc to follow the demonstrated arm, or remove the laban(...) \
+             clauses to silence this",
+        ),
+    )
 }
 
 /// The hand is the target's: a program's `hand right MODEL;` names the side and a preferred

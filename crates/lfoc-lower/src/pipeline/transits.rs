@@ -234,6 +234,9 @@ fn with_start(
     for t in &mut path.transits {
         t.segment += 1;
     }
+    for a in &mut path.laban {
+        a.point += 1;
+    }
     path.transits.insert(
         0,
         TransitPath {
@@ -427,6 +430,11 @@ fn replace_points(path: &mut JointPath, segment: usize, waypoints: &[Vec<f64>], 
     for s in &mut path.segments[segment + 1..] {
         s.first = s.first + n - old;
         s.last = s.last + n - old;
+    }
+    for a in &mut path.laban {
+        if a.point > span.last {
+            a.point = a.point + n - old;
+        }
     }
 }
 

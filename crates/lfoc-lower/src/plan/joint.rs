@@ -52,6 +52,21 @@ pub struct JointPath {
     /// The plan's transits (the start and each one into a grasp) and how each was lowered, in
     /// segment order.
     pub transits: Vec<TransitPath>,
+    /// Per grasp, where the lowered candidate stood when the candidates were ranked by the
+    /// demonstrated Labanotation (`pipeline::posture_rank`); empty without one.
+    pub grasp_postures: Vec<GraspPosture>,
+}
+
+/// Where one grasp's lowered candidate stood in the ranking by the demonstrated posture.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GraspPosture {
+    /// 0: the candidate whose solve came closest to the demonstration.
+    pub rank: usize,
+    /// How many candidates were ranked.
+    pub of: usize,
+    /// Its score (`Retargeter::posture_score`, summed over the grasp's measured tasks);
+    /// `None` when a solve did not reach a measured pose.
+    pub score: Option<crate::retarget::PostureScore>,
 }
 
 /// How one transit (a motion no task fixes: from the home configuration to the first

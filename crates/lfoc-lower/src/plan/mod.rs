@@ -20,7 +20,8 @@ mod text;
 
 pub use adjust::{END_STEP, START_STEP};
 pub use joint::{
-    GuardedJoints, JointPath, JointPoint, JointSegment, LabanAgreement, TransitKind, TransitPath,
+    GraspPosture, GuardedJoints, JointPath, JointPoint, JointSegment, LabanAgreement, TransitKind,
+    TransitPath,
 };
 pub use text::{num, pose_text};
 

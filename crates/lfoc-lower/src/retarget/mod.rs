@@ -68,6 +68,7 @@ mod transit;
 
 pub use error::{RetargetError, RetargetErrorKind};
 pub use path::path_pose;
+pub use posture::PostureScore;
 
 use crate::plan::{
     GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment, TransitPath,
@@ -157,6 +158,9 @@ pub struct Retargeter {
     /// Every tool pose solved in the current run with its arm configuration, the first solution
     /// of a pose first: a pose visited again starts from it (step 8 of the module doc).
     seen: Vec<(Pose, Vec<f64>)>,
+    /// Per demonstrated symbol pair, the configuration that best matches it whatever the tool
+    /// does (`PostureGoal::posture_only`), kept for `posture_score`.
+    posture_seeds: Vec<((LabanDirection, LabanDirection), Vec<f64>)>,
 }
 
 /// Two tool poses closer than this (m, and rad) are the same pose to `Retargeter::recall`.
@@ -216,6 +220,7 @@ impl Retargeter {
             chain,
             solver,
             seen: Vec::new(),
+            posture_seeds: Vec::new(),
         })
     }
 
@@ -373,6 +378,7 @@ impl Retargeter {
             laban_respected: !laban.is_empty() && laban.iter().all(|a| a.in_cells()),
             laban,
             transits,
+            grasp_postures: Vec::new(),
         })
     }
 

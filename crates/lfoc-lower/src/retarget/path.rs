@@ -6,7 +6,7 @@ use super::{
     MAX_DEVIATION_ORIENTATION, MAX_DEVIATION_POSITION, MAX_JOINT_STEP, MAX_PRISMATIC_STEP,
     PATH_RESTARTS, PLANNING_FRACTION, PULL_STEP,
 };
-use crate::plan::{HandPlan, JointPath, JointPoint, JointSegment, Motion};
+use crate::plan::{HandPlan, JointPath, JointPoint, JointSegment, LabanAgreement, Motion};
 use lfoc_core::geometry::{Pose, Translation3};
 use lfoc_robot::chain::JointKind;
 use lfoc_robot::ik::{self, IkBudget, IkError, IkRequest};
@@ -183,9 +183,18 @@ impl Retargeter {
                 last: new_index[s.last],
             })
             .collect();
+        let laban = path
+            .laban
+            .iter()
+            .map(|a| LabanAgreement {
+                point: new_index[a.point],
+                ..*a
+            })
+            .collect();
         Ok(JointPath {
             points,
             segments,
+            laban,
             ..path.clone()
         })
     }

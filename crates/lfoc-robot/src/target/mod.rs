@@ -81,8 +81,10 @@ pub struct Target {
     pub hand: Hand,
     pub tip_from_mount: Pose,
     pub roles: BodyRoles,
-    pub laban_rule: LabanRule,
-    pub arm: ArmModel,
+    /// The manifest's `[laban]` rule and the arm model it resolves to; `None` without one (a
+    /// Labanotation is then not followed, with one warning).
+    pub laban_rule: Option<LabanRule>,
+    pub arm: Option<ArmModel>,
     /// Every link of the URDF connected to the chain, placed on a chain frame.
     pub bodies: Vec<Body>,
     /// Link pairs excluded from self-collision checks, each sorted.
@@ -343,18 +345,21 @@ impl Target {
             ))
         })?;
         let tip_from_mount = pose(mount, &format!("[mount.{}]", hand.name)).map_err(&bad)?;
-        let laban_rule = LabanRule {
-            body_link: m.laban.body_link.clone(),
-            link_from_body: pose(
-                &PoseSpec {
-                    xyz: [0.0; 3],
-                    rpy: m.laban.body_rpy,
-                },
-                "[laban] body_rpy",
-            )
-            .map_err(&bad)?,
-            upper_arm: (m.laban.upper_arm[0].clone(), m.laban.upper_arm[1].clone()),
-            forearm: (m.laban.forearm[0].clone(), m.laban.forearm[1].clone()),
+        let laban_rule = match &m.laban {
+            None => None,
+            Some(spec) => Some(LabanRule {
+                body_link: spec.body_link.clone(),
+                link_from_body: pose(
+                    &PoseSpec {
+                        xyz: [0.0; 3],
+                        rpy: spec.body_rpy,
+                    },
+                    "[laban] body_rpy",
+                )
+                .map_err(&bad)?,
+                upper_arm: (spec.upper_arm[0].clone(), spec.upper_arm[1].clone()),
+                forearm: (spec.forearm[0].clone(), spec.forearm[1].clone()),
+            }),
         };
         let frame_of = |link: &str| {
             bodies
@@ -362,11 +367,15 @@ impl Target {
                 .find(|b| b.link == link)
                 .map(|b| (b.frame, b.frame_from_link))
         };
-        let arm =
-            ArmModel::new(&chain, &laban_rule, &frame_of).map_err(|error| TargetError::Laban {
-                file: file.clone(),
-                error,
-            })?;
+        let arm = match &laban_rule {
+            None => None,
+            Some(rule) => Some(ArmModel::new(&chain, rule, &frame_of).map_err(|error| {
+                TargetError::Laban {
+                    file: file.clone(),
+                    error,
+                }
+            })?),
+        };
         let placement_search = PlacementRange::from_manifest(&m.placement_search).map_err(&bad)?;
         let mut ignored_pairs = BTreeSet::new();
         for [a, b] in &m.self_collision.ignore {
@@ -495,8 +504,9 @@ impl Target {
     /// Derive the Labanotation joint ranges (see `laban`; `lfoc compile` no longer uses them, it
     /// steers toward the symbols with `laban::PostureGoal`). Tens of milliseconds: call once per
     /// target and keep the result.
-    pub fn laban_ranges(&self) -> LabanRanges {
-        laban::derive_ranges(&self.chain, &self.arm)
+    /// `None` without a `[laban]` section.
+    pub fn laban_ranges(&self) -> Option<LabanRanges> {
+        Some(laban::derive_ranges(&self.chain, self.arm.as_ref()?))
     }
 
     /// Chain frame poses in the base frame: frame 0 the base, frame k the child of joint k−1.

@@ -92,7 +92,10 @@ pub fn fk(args: &FkArgs, format: Format) -> Outcome {
     let base_from_tool = target.base_from_tool(q);
     let world_from_tool = target.world_from_base() * base_from_tool;
     let links = target.link_poses(q);
-    let laban = target.arm.classify(&target.chain, q);
+    let laban = target
+        .arm
+        .as_ref()
+        .and_then(|arm| arm.classify(&target.chain, q));
     match format {
         Format::Json => {
             let links: Vec<Value> = links
