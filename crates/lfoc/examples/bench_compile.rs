@@ -15,7 +15,8 @@
 //! through the program and back home (the start and end transits are in `search`). Loading a target and preparing its retargeter happen
 //! once per target, outside the runs, and are reported separately. `CPU` is the median of this
 //! thread's CPU time per whole run (all stages, the collision check's timing included). Each demonstration also
-//! runs without its `laban(...)` clauses, which is what the clause costs.
+//! runs without its `laban(...)` clauses, which is what the clause costs (`[RUNS] --demos`: only
+//! those, not the generated programs).
 //!
 
 use std::time::{Duration, Instant};
@@ -170,6 +171,9 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(50);
+    // `--demos`: the demonstrations with and without their clauses only (what the clause
+    // costs), not the generated programs.
+    let demos_only = std::env::args().any(|a| a == "--demos");
     let library = Library::standard();
     let read = |name: &str| {
         #[allow(clippy::disallowed_methods)]
@@ -211,8 +215,10 @@ fn main() {
             ("shelf", shelf.as_str()),
             ("shelf, no laban", shelf_plain.as_str()),
         ];
-        cases.push(("generated 20 cycles", twenty.as_str()));
-        if target_name == "fetch" {
+        if !demos_only {
+            cases.push(("generated 20 cycles", twenty.as_str()));
+        }
+        if target_name == "fetch" && !demos_only {
             cases.push(("generated 200 tasks", big.as_str()));
         }
         for (name, source) in cases {

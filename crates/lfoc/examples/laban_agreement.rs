@@ -10,7 +10,8 @@
 //! demonstrated one and whether it is in the cell, and the grasp candidates lowered. With
 //! `--scores`, each grasp's candidates and their scores are listed too; `--laban UPPER,FORE`
 //! replaces the first clause by another pair (symbol names as `lfoc robot` prints them), and
-//! `--only NAME` keeps one robot or one example.
+//! `--only NAME` keeps one robot or one example. `--time N` instead times N whole compiles of
+//! each with and without its clauses (median CPU time of this thread; use a release build).
 
 use lfoc::check;
 use lfoc::library::Library;
@@ -20,8 +21,83 @@ use lfoc::robot::target::Target;
 use lfoc::syntax;
 use lfoc::world::DiskWorld;
 
+/// CPU time of this thread so far (`/proc/thread-self/schedstat`); zero off Linux.
+fn cpu() -> std::time::Duration {
+    #[allow(clippy::disallowed_methods)] // a benchmark reads the kernel's clock, not a program
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    let ns: u64 = text
+        .split_whitespace()
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(0);
+    std::time::Duration::from_nanos(ns)
+}
+
+/// `source` with every ` laban(...)` clause removed.
+fn without_laban(source: &str) -> String {
+    let mut out = String::new();
+    let mut rest = source;
+    while let Some(k) = rest.find(" laban(") {
+        out.push_str(&rest[..k]);
+        rest = &rest[k + rest[k..].find(')').expect("closed") + 1..];
+    }
+    out + rest
+}
+
+/// `--time N`: the median CPU time of N whole compiles (`compile_with`, JSON written) of each
+/// demonstration with and without its clauses, per robot.
+fn time(runs: usize) {
+    use lfoc::lower::pipeline::{compile_with, Options};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    println!("median CPU ms of {runs} compiles: with clauses, without, ratio");
+    for robot in ["fetch", "nextage"] {
+        let target = Target::load(&DiskWorld, robot).expect("target");
+        let mut r = Retargeter::new(target).expect("chain");
+        for example in ["place_on_plate", "shelf"] {
+            #[allow(clippy::disallowed_methods)] // a benchmark reads the repository's examples
+            let source =
+                std::fs::read_to_string(root.join(format!("examples/{example}.lfo"))).unwrap();
+            let mut medians = Vec::new();
+            for text in [source.clone(), without_laban(&source)] {
+                let mut cpus = Vec::new();
+                for _ in 0..runs {
+                    let before = cpu();
+                    match compile_with(&text, &mut r, &Options::default()) {
+                        Ok(out) => {
+                            let _ = out.text();
+                            cpus.push(cpu().saturating_sub(before));
+                        }
+                        Err(_) => break,
+                    }
+                }
+                cpus.sort();
+                medians.push(cpus.get(runs / 2).map(|d| d.as_secs_f64() * 1e3));
+            }
+            let show =
+                |m: Option<f64>| m.map_or("does not lower".to_string(), |m| format!("{m:.1} ms"));
+            let ratio = match (medians[0], medians[1]) {
+                (Some(a), Some(b)) => format!("{:+.0}%", (a / b - 1.0) * 100.0),
+                _ => "-".to_string(),
+            };
+            println!(
+                "{robot} {example}: {}, {}, {ratio}",
+                show(medians[0]),
+                show(medians[1])
+            );
+        }
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if let Some(n) = args
+        .iter()
+        .position(|a| a == "--time")
+        .and_then(|i| args.get(i + 1))
+    {
+        time(n.parse().expect("--time N"));
+        return;
+    }
     let scores = args.iter().any(|a| a == "--scores");
     // `--laban UPPER,FORE` (symbol names): the first clause replaced, to try another posture.
     let laban = args
@@ -66,7 +142,12 @@ fn main() {
             let program = substituted.as_ref().unwrap_or(&program);
             let plan = expand_stage(program, retargeter.target()).expect("expands");
             let ends = Ends::home(retargeter.target());
+            let before = cpu();
             let ranks = rank_grasps(&mut retargeter, &plan);
+            println!(
+                "{robot} {example}: ranking the grasp candidates {:.1} ms CPU",
+                cpu().saturating_sub(before).as_secs_f64() * 1e3
+            );
             if scores {
                 for (g, r) in ranks.iter().enumerate() {
                     for &k in &r.order {
@@ -90,9 +171,9 @@ fn main() {
                 }
             }
             for (how, order) in [("expansion order", &[][..]), ("posture ranked", &ranks[..])] {
-                let t0 = std::time::Instant::now();
+                let t0 = cpu();
                 let chosen = search(program, &mut retargeter, &plan, &ends, 96, order);
-                let elapsed = t0.elapsed();
+                let elapsed = cpu().saturating_sub(t0);
                 let Ok(chosen) = chosen else {
                     println!("{robot} {example} {how}: does not compile");
                     continue;
@@ -119,7 +200,7 @@ fn main() {
                     })
                     .collect();
                 println!(
-                    "{robot} {example} {how} ({}, {:.0} ms): {}",
+                    "{robot} {example} {how} ({}, search {:.0} ms CPU): {}",
                     chosen.choice.describe(&plan),
                     elapsed.as_secs_f64() * 1e3,
                     readings.join("; ")
