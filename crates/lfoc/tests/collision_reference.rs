@@ -45,8 +45,9 @@ fn compare(case: &str, fast: &Checked, reference: &Checked) -> Vec<String> {
                 {
                     if (da - db).abs() > REPORT_TOLERANCE + 1e-9 {
                         out.push(format!(
-                            "{case} segment {}: clearance {da:.6} m, reference {db:.6} m",
-                            a.segment
+                            "{case} segment {}: clearance {da:.6} m at {:.4} s ({}), reference {db:.6} m at {:.4} s ({})",
+                            a.segment, a.time, a.pair.as_ref().map_or(String::new(), |(x, y)| format!("{} / {}", x.name, y.name)),
+                            b.time, b.pair.as_ref().map_or(String::new(), |(x, y)| format!("{} / {}", x.name, y.name)),
                         ));
                     }
                 }

@@ -38,7 +38,10 @@
 //! [`REPORT_TOLERANCE`], not only the smallest sampled value: with `best` the smallest exact
 //! distance of the segment so far, a pair at `d` is next checked no later than the instant at
 //! which it could have come within `best − REPORT_TOLERANCE`, so no pair goes below the final
-//! `best` by more than the tolerance between its checks. Pairs far from the closest one keep
+//! `best` by more than the tolerance between its checks. A pair scheduled before the segment
+//! had any exact distance (only its collision limit bounded its step) is scheduled again, from
+//! the instant it was measured, as soon as the segment has one, and the check goes back in time
+//! to it when that instant has passed. Pairs far from the closest one keep
 //! their long steps; only the closest pairs are sampled densely. Allowed contacts (the
 //! timeline's [`Allowance`]s) are measured the same way: their deepest overlap is found within
 //! the tolerance, and an overlap deeper than the allowance is a collision.
@@ -90,6 +93,10 @@ pub(super) struct Pair {
     pub(super) allowance: Option<Allowance>,
     /// The deepest overlap (m, ≥ 0) of an allowed pair found so far.
     pub(super) deepest: f64,
+    /// Set when the pair's next check was scheduled while the segment had no exact clearance
+    /// yet (so only against its collision limit): the instant, distance and distance-change
+    /// speed of that measurement, to schedule it again once the segment has one.
+    pub(super) blind: Option<(f64, f64, f64)>,
 }
 
 /// Everything placed at one instant.
@@ -298,6 +305,8 @@ impl Checker<'_> {
         let mut found: BTreeMap<(Body, Body), Collision> = BTreeMap::new();
         let mut touched: BTreeMap<(Body, Body), AllowedContact> = BTreeMap::new();
         let mut t = iv.start;
+        // Whether some pair's schedule was set before the segment had an exact clearance.
+        let mut blind = false;
         loop {
             let placed = self.place(t, &last_from_held, held_elements);
             for pair in pairs.iter_mut().filter(|p| p.next <= t) {
@@ -354,6 +363,7 @@ impl Checker<'_> {
                             label: iv.label.clone(),
                             origin: iv.origin,
                         });
+                    entry.time = entry.time.min(t);
                     if -d > entry.depth {
                         entry.depth = -d;
                         entry.deepest_time = t;
@@ -381,13 +391,33 @@ impl Checker<'_> {
                     }
                 };
                 let m = &pair.motion;
-                let step = safe_step(gap, m.speed(&placed.qd), m.accel, m.top);
+                let speed = m.speed(&placed.qd);
+                let step = safe_step(gap, speed, m.accel, m.top);
                 pair.next = t + step.max(MIN_STEP);
+                pair.blind =
+                    (pair.allowance.is_none() && !clearance.exact).then_some((t, d, speed));
+                blind |= pair.blind.is_some();
             }
-            if t >= iv.end {
-                break;
+            // The first exact clearance of the segment: the pairs scheduled before it (only
+            // against their collision limit) could pass below it unseen, so each is due again
+            // where it could first come within the reporting tolerance of it; that instant may
+            // lie before `t`, and the loop goes back to it.
+            if let (true, true, Some(best)) = (blind, clearance.exact, clearance.distance) {
+                blind = false;
+                for pair in pairs.iter_mut() {
+                    if let Some((at, d, speed)) = pair.blind.take() {
+                        let gap = (d.max(0.0) + CONTACT_TOLERANCE)
+                            .min((d - best + REPORT_TOLERANCE).max(REPORT_TOLERANCE));
+                        let m = &pair.motion;
+                        let step = safe_step(gap, speed, m.accel, m.top);
+                        pair.next = pair.next.min(at + step.max(MIN_STEP));
+                    }
+                }
             }
             let next = pairs.iter().map(|p| p.next).fold(f64::INFINITY, f64::min);
+            if t >= iv.end && next >= iv.end {
+                break;
+            }
             t = next.min(iv.end);
         }
         (
@@ -423,6 +453,7 @@ impl Checker<'_> {
                 motion,
                 allowance,
                 deepest: 0.0,
+                blind: None,
             })
         };
         let held_body = held_index.map(|i| self.world.bodies[i].named.body.clone());

@@ -301,22 +301,22 @@ impl Element {
     }
 
     /// The material of surface `s` without the part behind `front`: the region below the plane
-    /// and `toward · p ≥ front` (`toward` a unit vector in the plane, world frame), as a box of
-    /// `SURFACE_EXTENT` m half-size. This is how a support surface, which the scene gives without
-    /// edges, is kept out of the space where the robot itself stands.
+    /// and `toward · p ≥ front` (`toward` a unit vector in the plane, world frame), a
+    /// quarter-space whose frame has x along `toward` and z along the normal, its origin on the
+    /// edge. This is how a support surface, which the scene gives without edges, is kept out of
+    /// the space where the robot itself stands.
     pub fn cut_surface(s: &checked::Surface, toward: Vec3, front: f64) -> Element {
         let n = s.normal.into_inner();
         let side = n.cross(&toward);
         let rotation = Quat::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
             Matrix3::from_columns(&[toward, side, n]),
         ));
-        let l = SURFACE_EXTENT;
-        let centre = n * s.offset + toward * front + toward * l - n * l;
+        let edge = n * s.offset + toward * front;
         Element {
-            body_from_shape: lfoc_core::geometry::pose(centre, rotation),
-            geometry: Geometry::cuboid(Vec3::new(2.0 * l, 2.0 * l, 2.0 * l)),
+            body_from_shape: lfoc_core::geometry::pose(edge, rotation),
+            geometry: Geometry::quarter_space(),
             radius: f64::INFINITY,
-            planes: vec![(Vec3::z(), l), (-Vec3::x(), l)],
+            planes: vec![(Vec3::z(), 0.0), (-Vec3::x(), 0.0)],
             extent: Extent::Unbounded,
         }
     }
@@ -354,9 +354,6 @@ impl Element {
         }
     }
 }
-
-/// Half-size (m) of the box that stands for a cut surface: far beyond any robot's reach.
-pub const SURFACE_EXTENT: f64 = 50.0;
 
 /// The largest signed distance of `point` (world) from the planes (in the frame `world_from_shape`):
 /// a lower bound on its distance from their intersection.

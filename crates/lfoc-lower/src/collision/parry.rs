@@ -16,12 +16,18 @@ use parry3d_f64::shape::SharedShape;
 
 use lfoc_core::geometry::{Pose, Quat, Translation3, Unit, Vec3};
 
-/// A convex primitive or a half-space, in its own frame (our axis conventions).
+/// A convex primitive, a half-space or a quarter-space, in its own frame (our axis
+/// conventions).
 #[derive(Clone)]
 pub struct Geometry {
     shape: SharedShape,
     /// The parry shape's frame in ours (identity except for cylinders).
     ours_from_parry: Option<Pose>,
+    /// The shape is the quarter-space `{p : p.x ≥ 0, p.z ≤ 0}` (`shape` unused): a support
+    /// surface cut by a plane across it. It is measured as the part of it near the other shape
+    /// ([`quarter_near`]), since GJK against a box far larger than the other shape (the earlier
+    /// stand-in of 100 m) loses its precision and returned metres for millimetres.
+    quarter: bool,
 }
 
 impl std::fmt::Debug for Geometry {
@@ -47,6 +53,7 @@ impl Geometry {
         Geometry {
             shape: SharedShape::cylinder(height / 2.0, radius),
             ours_from_parry: Some(Pose::from_parts(Translation3::identity(), turn)),
+            quarter: false,
         }
     }
 
@@ -75,6 +82,15 @@ impl Geometry {
         Geometry::plain(SharedShape::halfspace(n))
     }
 
+    /// The quarter-space `{p : p.x ≥ 0, p.z ≤ 0}`: the material below the plane `z = 0` in
+    /// front of the plane `x = 0`.
+    pub fn quarter_space() -> Geometry {
+        Geometry {
+            quarter: true,
+            ..Geometry::plain(SharedShape::ball(0.0))
+        }
+    }
+
     fn is_half_space(&self) -> bool {
         self.shape.as_halfspace().is_some()
     }
@@ -83,6 +99,7 @@ impl Geometry {
         Geometry {
             shape,
             ours_from_parry: None,
+            quarter: false,
         }
     }
 
@@ -113,6 +130,16 @@ pub fn signed_distance(
     world_from_b: &Pose,
     b: &Geometry,
 ) -> Result<f64, Unsupported> {
+    if b.quarter && !a.quarter {
+        return signed_distance(world_from_b, b, world_from_a, a);
+    }
+    if a.quarter {
+        if b.quarter || b.is_half_space() {
+            return Err(Unsupported);
+        }
+        let (box_pose, near) = quarter_near(world_from_a, b, world_from_b);
+        return signed_distance(&box_pose, &near, world_from_b, b);
+    }
     if b.is_half_space() && !a.is_half_space() {
         // parry 0.25.3's `contact_support_map_halfspace` passes the (shape, half-space) pose
         // unchanged to the (half-space, shape) routine, which gives a wrong depth; asking in the
@@ -128,6 +155,40 @@ pub fn signed_distance(
     let contact = query::contact(&pa, a.shape.as_ref(), &pb, b.shape.as_ref(), 0.0)
         .map_err(|_| Unsupported)?;
     Ok(contact.map_or(0.0, |c| c.dist.min(0.0)))
+}
+
+/// The part of the quarter-space at `world_from_q` near `other` (at `world_from_other`), as a
+/// box and its pose: the quarter-space cut by a cube about the centre `c` of `other`'s bounding
+/// sphere (radius `r`) of half-size `R = d(c, Q) + 2r + depth(c) + 5 cm`, `depth(c)` how far
+/// `c` lies inside (the nearer of the two planes, 0 outside). The point of the
+/// quarter-space nearest to `other` lies within `d(c, Q) + 2r` of `c`, so inside the cube, and
+/// the box's own faces (those not on the quarter-space's planes) lie farther from `other` than
+/// its way out through the quarter-space's faces: distance and penetration depth are the
+/// quarter-space's.
+fn quarter_near(
+    world_from_q: &Pose,
+    other: &Geometry,
+    world_from_other: &Pose,
+) -> (Pose, Geometry) {
+    let sphere = other.shape.compute_local_bounding_sphere();
+    let centre = sphere.center();
+    let local_centre = Vec3::new(centre.x, centre.y, centre.z);
+    let in_ours = match &other.ours_from_parry {
+        Some(local) => local * lfoc_core::geometry::Point3::from(local_centre),
+        None => lfoc_core::geometry::Point3::from(local_centre),
+    };
+    let c = world_from_q.inverse_transform_point(&(world_from_other * in_ours));
+    let r = sphere.radius();
+    let (behind, above) = ((-c.x).max(0.0), c.z.max(0.0));
+    let depth = (-c.z).min(c.x).max(0.0);
+    let half = (behind * behind + above * above).sqrt() + 2.0 * r + depth + 0.05;
+    let (x0, x1) = (0.0, c.x.max(0.0) + half);
+    let (z0, z1) = (c.z.min(0.0) - half, 0.0);
+    let (y0, y1) = (c.y - half, c.y + half);
+    let size = Vec3::new(x1 - x0, y1 - y0, z1 - z0);
+    let middle = Vec3::new((x0 + x1) / 2.0, (y0 + y1) / 2.0, (z0 + z1) / 2.0);
+    let pose = world_from_q * Pose::from_parts(Translation3::from(middle), Quat::identity());
+    (pose, Geometry::cuboid(size))
 }
 
 #[cfg(test)]
@@ -158,6 +219,49 @@ mod tests {
             assert!((d1 - expected).abs() < 1e-9, "box at {z}: {d1}");
             assert!((d2 - expected).abs() < 1e-9, "box at {z}: {d2}");
         }
+    }
+
+    /// The quarter-space against shapes near its edge, each compared with a 6 m box standing
+    /// for it there (GJK is precise at that scale), and a capsule beside the edge a millimetre
+    /// from it, as the arm folds beside a robot's base (the 100 m box gave 3.8 m there).
+    #[test]
+    fn quarter_space_is_the_material_below_and_in_front() {
+        let q = Geometry::quarter_space();
+        let stand_in = Geometry::cuboid(Vec3::new(6.0, 6.0, 6.0));
+        let stand_in_at = at(3.0, 0.0, -3.0);
+        let mut rng = lfoc_core::rng::SplitMix64::new(11);
+        let shapes = [
+            Geometry::capsule(0.06, 0.06),
+            Geometry::cuboid(Vec3::new(0.1, 0.3, 0.05)),
+            Geometry::cylinder(0.04, 0.2),
+            Geometry::ball(0.05),
+        ];
+        for k in 0..400 {
+            let shape = &shapes[k % shapes.len()];
+            let turn = Quat::from_euler_angles(
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(-3.0, 3.0),
+                rng.uniform(-3.0, 3.0),
+            );
+            let place = pose(
+                Vec3::new(
+                    rng.uniform(-0.4, 0.6),
+                    rng.uniform(-0.5, 0.5),
+                    rng.uniform(-0.2, 0.4),
+                ),
+                turn,
+            );
+            let d = signed_distance(&at(0.0, 0.0, 0.0), &q, &place, shape).unwrap();
+            let e = signed_distance(&stand_in_at, &stand_in, &place, shape).unwrap();
+            assert!((d - e).abs() < 1e-6, "{k}: {d} against {e}");
+            let swapped = signed_distance(&place, shape, &at(0.0, 0.0, 0.0), &q).unwrap();
+            assert!((d - swapped).abs() < 1e-9);
+        }
+        // A capsule behind the edge and above the top plane: the distance is to the edge.
+        let c = Geometry::capsule(0.06, 0.0);
+        let d = signed_distance(&at(0.0, 0.0, 0.0), &q, &at(-0.065, 0.4, 0.1), &c).unwrap();
+        let expected = (0.065f64.powi(2) + 0.1f64.powi(2)).sqrt() - 0.06;
+        assert!((d - expected).abs() < 1e-6, "{d} against {expected}");
     }
 
     #[test]
