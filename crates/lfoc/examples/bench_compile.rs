@@ -4,15 +4,13 @@
 //! For each demonstration (examples/place_on_plate.lfo, examples/shelf.lfo) on each bundled
 //! robot, and for a generated 200-task program (40 cycles of grasp, ptg11, stg12, ptg13,
 //! release shuttling a box between two spots) on Fetch and a 20-cycle (100-task) one on both
-//! robots, it reports the median over `RUNS`
-//! (default 50) of every stage: parse, check, expand, IK (retargeting, with the refinements
-//! the deviation check asks for), timing (every time parameterisation of the refinement loop)
-//! and the deviation check, the collision check (building the collision world, the timeline
-//! and checking the trajectory against the scene and the robot itself), and emit (JSON), all
-//! for the candidate `lfoc compile` chooses; `search` is the whole choice (`lfoc_lower::pipeline::choose`:
-//! every candidate tried, the chosen one included), and `total` is parse + check + expand +
-//! search + emit, what one compile costs: from the target's `[home]` to the first pre-grasp,
-//! through the program and back home (the start and end transits are in `search`). Loading a target and preparing its retargeter happen
+//! robots, it reports the median over `RUNS` (default 50) of every stage: parse, check,
+//! expand, `search` (the whole choice, `lfoc_lower::pipeline::choose`: every candidate tried,
+//! each retargeted with the refinements the deviation check asks for, timed, checked for
+//! collisions, with its planned start, end and between-task transits) and emit (JSON) of the
+//! chosen one; `total` is their sum, what one compile costs: from the target's `[home]` to the
+//! first pre-grasp, through the program and back home. Loading a target and preparing its
+//! retargeter happen
 //! once per target, outside the runs, and are reported separately. `CPU` is the median of this
 //! thread's CPU time per whole run (all stages, the collision check's timing included). Each demonstration also
 //! runs without its `laban(...)` clauses, which is what the clause costs.
@@ -22,26 +20,13 @@ use std::time::{Duration, Instant};
 
 use lfoc::check;
 use lfoc::library::Library;
-use lfoc::lower::pipeline::{
-    choose, collision_stage, emit_stage, expand_stage, interval_deviations, retarget_stage,
-    time_stage, Options, MAX_REFINEMENTS,
-};
-use lfoc::retarget::{Retargeter, MAX_DEVIATION_ORIENTATION, MAX_DEVIATION_POSITION};
+use lfoc::lower::pipeline::{choose, emit_stage, expand_stage, Options};
+use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::syntax;
 use lfoc::world::DiskWorld;
 
-const STAGES: [&str; 9] = [
-    "parse",
-    "check",
-    "expand",
-    "IK",
-    "timing",
-    "deviation",
-    "collision",
-    "emit",
-    "search",
-];
+const STAGES: [&str; 5] = ["parse", "check", "expand", "search", "emit"];
 
 /// CPU time of this thread so far (`/proc/thread-self/schedstat`), so that a figure taken on a
 /// loaded machine is not only its wall time; zero off Linux.
@@ -95,13 +80,16 @@ fn without_laban(source: &str) -> String {
     out
 }
 
-/// One compile with per-stage times; returns them and the output length.
+/// One compile with per-stage times (parse, check, expand, search, emit); returns them and
+/// the output length. The search is the pipeline's own (`choose`): every candidate it tries,
+/// each retargeted, timed, checked for deviation and collision, with its planned start, end
+/// and between-task transits; the chosen one is emitted from what the search kept.
 fn run_once(
     source: &str,
     library: &Library,
     r: &mut Retargeter,
-) -> Result<([Duration; 9], usize), String> {
-    let mut t = [Duration::ZERO; 9];
+) -> Result<([Duration; STAGES.len()], usize), String> {
+    let mut t = [Duration::ZERO; STAGES.len()];
     let clock = Instant::now();
     let (ast, diagnostics) = syntax::parse(source, library);
     t[0] = clock.elapsed();
@@ -113,55 +101,20 @@ fn run_once(
     let clock = Instant::now();
     let hand_plan = expand_stage(&program, r.target()).expect("expands");
     t[2] = clock.elapsed();
-    // The whole search (every candidate, the chosen one included), then the chosen candidate
-    // stage by stage.
     let clock = Instant::now();
     let chosen = choose(&program, r, &hand_plan).map_err(|d| d[0].message.clone())?;
-    t[8] = clock.elapsed();
-    let plan = chosen.plan;
-    let clock = Instant::now();
-    let mut path = retarget_stage(&program, r, &plan, chosen.choice.start)
-        .map_err(|d| d[0].message.clone())?;
-    t[3] += clock.elapsed();
-    let mut round = 0;
-    let (trajectory, deviation) = loop {
-        let clock = Instant::now();
-        let trajectory = time_stage(r.target(), &plan, &path).expect("times");
-        t[4] += clock.elapsed();
-        let clock = Instant::now();
-        let d = interval_deviations(r, &plan, &path, &trajectory);
-        t[5] += clock.elapsed();
-        let worst = d
-            .iter()
-            .fold((0.0f64, 0.0f64), |w, x| (w.0.max(x.1), w.1.max(x.2)));
-        let over: Vec<usize> = d
-            .iter()
-            .filter(|x| x.1 > MAX_DEVIATION_POSITION || x.2 > MAX_DEVIATION_ORIENTATION || x.3)
-            .map(|x| x.0)
-            .collect();
-        if over.is_empty() || round == MAX_REFINEMENTS {
-            break (trajectory, worst);
-        }
-        let clock = Instant::now();
-        path = r.refine(&plan, &path, &over).expect("refines");
-        t[3] += clock.elapsed();
-        round += 1;
-    };
-    let clock = Instant::now();
-    let clearance = collision_stage(&program, r.target(), &plan, &path, &trajectory)
-        .map_err(|(d, _)| d[0].message.clone())?;
-    t[6] = clock.elapsed();
+    t[3] = clock.elapsed();
     let clock = Instant::now();
     let text = emit_stage(
         r.target(),
-        &plan,
-        &path,
-        &trajectory,
-        deviation,
-        &clearance,
+        &chosen.plan,
+        &chosen.path,
+        &chosen.trajectory,
+        chosen.deviation,
+        &chosen.clearance,
         &Options::default(),
     );
-    t[7] = clock.elapsed();
+    t[4] = clock.elapsed();
     Ok((t, text.len()))
 }
 
@@ -216,7 +169,7 @@ fn main() {
             cases.push(("generated 200 tasks", big.as_str()));
         }
         for (name, source) in cases {
-            let mut per_stage: Vec<Vec<Duration>> = vec![Vec::new(); 9];
+            let mut per_stage: Vec<Vec<Duration>> = vec![Vec::new(); STAGES.len()];
             let mut totals = Vec::new();
             let mut cpus = Vec::new();
             let mut bytes = 0;
@@ -233,7 +186,7 @@ fn main() {
                 match result {
                     Ok((t, b)) => {
                         bytes = b;
-                        totals.push(t[0] + t[1] + t[2] + t[8] + t[7]);
+                        totals.push(t.iter().sum());
                         for (k, d) in t.iter().enumerate() {
                             per_stage[k].push(*d);
                         }

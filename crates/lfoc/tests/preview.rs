@@ -201,12 +201,12 @@ fn the_command_line_writes_the_page_and_embeds_the_compiled_trajectory() {
 /// a segment, the curve is no lower than the check's minimum less `REPORT_TOLERANCE` (the
 /// check's minimum is the true one within that tolerance, over the same pairs).
 /// (demo, robot) whose sampled clearance curve goes below what the collision check over time
-/// reported for the segment, with why. Shelf on Fetch: the planned start transit from the
-/// tucked home passes the hand 1.6 mm into the table at 5.42 s (the curve), while the check
-/// reports the segment's minimum as +0.75 mm; the check over time misses an overlap the
-/// sampling finds (a defect of `collision::check`'s motion bound, found by the new transits).
-/// The test fails when a listed case agrees again (remove it here).
-const KNOWN_DISAGREEING: &[(&str, &str)] = &[("shelf", "fetch")];
+/// reported for the segment, with why; the test fails when a listed case agrees again (remove it
+/// here). Empty since the surfaces cut at the robot's stand are measured as quarter-spaces
+/// (`collision/parry.rs`): against the 100 m box that stood for them, GJK returned metres for
+/// millimetres beside Fetch's base, and the check skipped past the hand 1.6 mm in the table on
+/// shelf's planned start transit.
+const KNOWN_DISAGREEING: &[(&str, &str)] = &[];
 
 #[test]
 fn the_clearance_curve_agrees_with_the_check() {

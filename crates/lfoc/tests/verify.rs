@@ -53,18 +53,15 @@ fn codes(violations: &[Violation]) -> Vec<&'static str> {
     codes
 }
 
-/// What verify finds in the compiled examples today, per (robot, example): the same in the
-/// lfoc and the ROS JSON forms, and nothing else may appear; the test fails when a listed
+/// What verify finds in the compiled examples today, per (robot, example, form): the same in
+/// the lfoc and the ROS JSON forms, and nothing else may appear; the test fails when a listed
 /// finding disappears (shorten the list) or a new one appears. Empty since the time law is C²
-/// (`timing/smooth.rs`): the controller's quintics through the points overshot the bang-bang
-/// law's acceleration switches by up to 73 % (Nextage place_on_plate, RARM_JOINT4). Per
-/// (robot, example, form): shelf on Fetch, lfoc JSON (the form that carries the scene): the
-/// planned start transit from the tucked home passes the hand about 1.6 mm into the table,
-/// which the compiler's collision check over time and the planner's motion check both accept
-/// (the planner's space places the fingers at the open posture; issue 13 notes, to be fixed
-/// in `collision/`).
-const KNOWN: &[(&str, &str, &str, &[&str])] =
-    &[("fetch", "shelf", "json", &["lfoc::verify::collision"])];
+/// (`timing/smooth.rs`: the controller's quintics through the points overshot the bang-bang
+/// law's acceleration switches by up to 73 %, Nextage place_on_plate, RARM_JOINT4), and since
+/// the surfaces cut at the robot's stand are quarter-spaces (`collision/parry.rs`: shelf's
+/// planned start transit on Fetch had the hand 1.6 mm in the table, which the check's GJK
+/// against a 100 m box measured as metres away).
+const KNOWN: &[(&str, &str, &str, &[&str])] = &[];
 
 fn sorted_codes(violations: &[Violation]) -> Vec<&'static str> {
     let mut codes: Vec<&str> = violations.iter().map(|v| v.code).collect();
