@@ -9,7 +9,7 @@
 //! holds, the cup with the table it leaves and lands on). The joint path is cut into ≤ 2 cm
 //! pieces solved by IK and timed by `timing::parameterise`, like lowering does. Prints the
 //! median check time over many runs and the CPU time per run (this thread's, from
-//! `/proc/thread-self/schedstat`, so that a figure on a shared machine is still the work done),
+//! `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`, so that a figure on a shared machine is still the work done),
 //! with the trajectory's duration, the number of distance queries and the smallest clearance;
 //! then the same for the exhaustive reference check (`collision::check_exhaustive`: every joint
 //! at its limit in every interval, what `check_model` did before its per-interval bounds).
@@ -21,6 +21,9 @@
 //! adds the hand's finger joints, as `lfoc compile` checks it: the hand closes on the cup until
 //! the fingers touch it (`RobotModel::close_on`) before the lift and opens after setting it
 //! down, with the arm still (two more intervals, the hand touching the cup).
+
+#[path = "common/cpu.rs"]
+mod cpu;
 
 use std::time::Instant;
 
@@ -62,13 +65,9 @@ const LEGS: [([f64; 3], bool, Option<bool>); 7] = [
     ([0.14, 0.0, 0.0], false, None),          // depart
 ];
 
-/// This thread's CPU time (s) from Linux's `/proc/thread-self/schedstat` (nanoseconds on the
-/// CPU); `None` elsewhere.
-#[allow(clippy::disallowed_methods)] // a kernel counter, not a user's file
+/// This thread's CPU time (s, [`cpu::thread_cpu_ns`]); `None` where the clock is missing.
 fn cpu_seconds() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
+    cpu::thread_cpu_ns().map(|ns| ns as f64 * 1e-9)
 }
 
 fn main() {

@@ -16,6 +16,9 @@
 //! runs without its `laban(...)` clauses, which is what the clause costs.
 //!
 
+#[path = "common/cpu.rs"]
+mod cpu;
+
 use std::time::{Duration, Instant};
 
 use lfoc::check;
@@ -28,17 +31,10 @@ use lfoc::world::DiskWorld;
 
 const STAGES: [&str; 5] = ["parse", "check", "expand", "search", "emit"];
 
-/// CPU time of this thread so far (`/proc/thread-self/schedstat`), so that a figure taken on a
-/// loaded machine is not only its wall time; zero off Linux.
+/// CPU time of this thread so far ([`cpu::thread_cpu_ns`]), so that a figure taken on a loaded
+/// machine is not only its wall time; zero where the clock is missing.
 fn cpu() -> Duration {
-    #[allow(clippy::disallowed_methods)] // a benchmark reads the kernel's clock, not a program
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
-    let ns: u64 = text
-        .split_whitespace()
-        .next()
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(0);
-    Duration::from_nanos(ns)
+    Duration::from_nanos(cpu::thread_cpu_ns().unwrap_or(0))
 }
 
 fn median(mut xs: Vec<Duration>) -> Duration {

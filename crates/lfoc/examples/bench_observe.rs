@@ -7,6 +7,9 @@
 //! runs: reading the body-tracking JSON (serde_json), and the whole pipeline (all four files,
 //! tracking, segmentation, recognition, parameters, writing the program). Prints medians.
 
+#[path = "common/cpu.rs"]
+mod cpu;
+
 use std::time::Instant;
 
 use lfoc::checked::{Laban, Laterality};
@@ -103,14 +106,10 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// This thread's CPU time (ms) from Linux's `/proc/thread-self/schedstat` (nanoseconds on the
-/// CPU): on a shared, loaded machine the wall time measures the other processes, this the work
-/// done; `None` elsewhere.
-#[allow(clippy::disallowed_methods)] // a kernel counter, not a user's file
+/// This thread's CPU time (ms, [`cpu::thread_cpu_ns`]): on a shared, loaded machine the wall
+/// time measures the other processes, this the work done; `None` where the clock is missing.
 fn cpu_ms() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-6)
+    cpu::thread_cpu_ns().map(|ns| ns as f64 * 1e-6)
 }
 
 fn main() {

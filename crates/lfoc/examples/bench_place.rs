@@ -7,18 +7,19 @@
 //! the full lowerings; the margins) and what the search looked at. One run each: the search is
 //! deterministic, and the brief forbids release benches in a loop on the shared machine.
 
+#[path = "common/cpu.rs"]
+mod cpu;
+
 use std::time::Instant;
 
 use lfoc::lower::placement::{self, PlaceOptions};
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
 
-/// CPU time of this thread so far (ns, `/proc/thread-self/schedstat`), so that a figure taken on
-/// a loaded machine is not only its wall time; `None` off Linux.
+/// CPU time of this thread so far (ns, [`cpu::thread_cpu_ns`]), so that a figure taken on a
+/// loaded machine is not only its wall time; `None` where the clock is missing.
 fn cpu_ns() -> Option<u64> {
-    #[allow(clippy::disallowed_methods)] // a benchmark reads the kernel's clock, not a program
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().next()?.parse().ok()
+    cpu::thread_cpu_ns()
 }
 
 fn main() {

@@ -12,9 +12,12 @@
 //! the waypoints, RRT samples and edge checks of a typical one. `from home` transits go from the
 //! target's `[home]` (Fetch's tucked arm) to the first `PAIRS` such configurations whose
 //! straight line from home is blocked: what a program's start and end transits are. Times are
-//! this thread's CPU time (`/proc/thread-self/schedstat`), so that a loaded machine does not
+//! this thread's CPU time (`clock_gettime(CLOCK_THREAD_CPUTIME_ID)`), so that a loaded machine does not
 //! inflate them; `failed` counts the transits with no path. Building the `ConfigurationSpace`
 //! (once per transit in a pipeline) is timed separately.
+
+#[path = "common/cpu.rs"]
+mod cpu;
 
 use std::time::Instant;
 
@@ -28,12 +31,10 @@ use lfoc::span::Span;
 
 const PAIRS: usize = 10;
 
-/// CPU time of this thread so far (s), from `/proc/thread-self/schedstat`; wall time elsewhere.
+/// CPU time of this thread so far (s, [`cpu::thread_cpu_ns`]); wall time where the clock is
+/// missing.
 fn cpu_seconds(wall: &Instant) -> f64 {
-    #[allow(clippy::disallowed_methods)] // a benchmark reads the kernel's clock, not a program
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok();
-    text.and_then(|t| t.split_whitespace().next()?.parse::<u64>().ok())
-        .map_or_else(|| wall.elapsed().as_secs_f64(), |ns| ns as f64 * 1e-9)
+    cpu::thread_cpu_ns().map_or_else(|| wall.elapsed().as_secs_f64(), |ns| ns as f64 * 1e-9)
 }
 
 /// The first `PAIRS` valid configurations with the tool in front whose straight line from

@@ -6,6 +6,9 @@
 //! cycles mixed in, so every rule and every contact analysis runs. Parse and check are timed
 //! separately; each figure is the median of 5 runs.
 
+#[path = "common/cpu.rs"]
+mod cpu;
+
 use std::time::Instant;
 
 use lfoc::check::{check, Options};
@@ -48,14 +51,10 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// This thread's CPU time (s) from Linux's `/proc/thread-self/schedstat` (nanoseconds on the
-/// CPU), so that a figure measured on a shared, loaded machine is still the work done; `None`
-/// elsewhere.
-#[allow(clippy::disallowed_methods)] // a kernel counter, not a user's file
+/// This thread's CPU time (s, [`cpu::thread_cpu_ns`]), so that a figure measured on a shared,
+/// loaded machine is still the work done; `None` where the clock is missing.
 fn cpu_seconds() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
+    cpu::thread_cpu_ns().map(|ns| ns as f64 * 1e-9)
 }
 
 fn main() {
