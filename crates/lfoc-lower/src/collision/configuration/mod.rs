@@ -26,6 +26,9 @@
 //! below `MIN_STEP` of the segment, or more than `MAX_PLACEMENTS` placements, is not trusted: the
 //! segment is rejected, never accepted unproven.
 
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
 use lfoc_check::checked::Program;
 use lfoc_core::geometry::Pose;
 use lfoc_robot::chain::JointKind;
@@ -222,6 +225,14 @@ impl<'a> ConfigurationSpace<'a> {
         Placed { robot, held }
     }
 
+    fn element(&self, side: Side) -> &Element {
+        match side {
+            Side::Robot(i) => &self.robot.elements[i].element,
+            Side::Held(h) => &self.held[h].1,
+            Side::Scene(k) => &self.scene[k].element,
+        }
+    }
+
     fn side<'s>(&'s self, side: Side, placed: &'s Placed) -> (&'s Pose, &'s Element) {
         match side {
             Side::Robot(i) => (&placed.robot[i], &self.robot.elements[i].element),
@@ -317,42 +328,50 @@ impl ConfigSpace for ConfigurationSpace<'_> {
             return false;
         }
         let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+        // Pairs by the instant they are due, earliest first; at each instant only the due pairs
+        // are measured and only their elements placed (`Lazy`).
+        let mut due: BinaryHeap<Due> = (0..self.pairs.len())
+            .map(|pair| Due { s: 0.0, pair })
+            .collect();
         let rates: Vec<f64> = self
             .pairs
             .iter()
             .map(|p| p.levers.iter().zip(&delta).map(|(l, d)| l * d.abs()).sum())
             .collect();
-        let mut next = vec![0.0_f64; self.pairs.len()];
         let mut q = a.to_vec();
-        let mut s = 0.0_f64;
+        let mut lazy = Lazy::new(self);
         for _ in 0..MAX_PLACEMENTS {
+            let Some(&Due { s, .. }) = due.peek() else {
+                return true;
+            };
+            if s > 1.0 {
+                return true;
+            }
             for ((x, a), d) in q.iter_mut().zip(a).zip(&delta) {
                 *x = a + s * d;
             }
-            let placed = self.place(&q);
-            let mut earliest = f64::INFINITY;
-            for ((p, rate), due) in self.pairs.iter().zip(&rates).zip(next.iter_mut()) {
-                if *due <= s {
-                    let d = self.distance(p, &placed, EXACT_RANGE);
-                    if d < -p.limit {
-                        return false;
-                    }
-                    let step = if *rate > 0.0 {
-                        (d + p.limit) / rate
-                    } else {
-                        f64::INFINITY
-                    };
-                    if step < MIN_STEP {
-                        return false;
-                    }
-                    *due = s + step;
+            lazy.at(self, &q);
+            while let Some(&Due { s: at, pair }) = due.peek() {
+                if at > s {
+                    break;
                 }
-                earliest = earliest.min(*due);
+                due.pop();
+                let p = &self.pairs[pair];
+                let d = lazy.distance(self, p, EXACT_RANGE);
+                if d < -p.limit {
+                    return false;
+                }
+                let rate = rates[pair];
+                let step = if rate > 0.0 {
+                    (d + p.limit) / rate
+                } else {
+                    f64::INFINITY
+                };
+                if step < MIN_STEP {
+                    return false;
+                }
+                due.push(Due { s: s + step, pair });
             }
-            if earliest > 1.0 {
-                return true;
-            }
-            s = earliest;
         }
         false
     }
@@ -370,5 +389,87 @@ impl ConfigSpace for ConfigurationSpace<'_> {
             b: self.named(pair.b).to_string(),
             depth: -d,
         })
+    }
+}
+
+/// A pair due for its next look at path parameter `s`; ordered so that a `BinaryHeap` pops the
+/// earliest first (ties by pair index, so the order is deterministic).
+#[derive(Clone, Copy, Debug)]
+struct Due {
+    s: f64,
+    pair: usize,
+}
+
+impl PartialEq for Due {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Due {}
+
+impl PartialOrd for Due {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Due {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .s
+            .total_cmp(&self.s)
+            .then_with(|| other.pair.cmp(&self.pair))
+    }
+}
+
+/// The robot and held elements placed at one configuration on demand: the chain's frames once
+/// per configuration, each element's pose the first time a pair asks for it.
+struct Lazy {
+    frames: Vec<Pose>,
+    robot: Vec<Option<Pose>>,
+    held: Vec<Option<Pose>>,
+}
+
+impl Lazy {
+    fn new(space: &ConfigurationSpace<'_>) -> Lazy {
+        Lazy {
+            frames: Vec::new(),
+            robot: vec![None; space.robot.elements.len()],
+            held: vec![None; space.held.len()],
+        }
+    }
+
+    /// Forget the placements and take the chain's frames at `q`.
+    fn at(&mut self, space: &ConfigurationSpace<'_>, q: &[f64]) {
+        self.frames = space.robot.frames(q);
+        self.robot.iter_mut().for_each(|p| *p = None);
+        self.held.iter_mut().for_each(|p| *p = None);
+    }
+
+    fn pose(&mut self, space: &ConfigurationSpace<'_>, side: Side) -> Pose {
+        let base = space.robot.world_from_base;
+        match side {
+            Side::Robot(i) => *self.robot[i].get_or_insert_with(|| {
+                let e = &space.robot.elements[i];
+                base * self.frames[e.frame] * e.frame_from_shape
+            }),
+            Side::Held(h) => *self.held[h]
+                .get_or_insert_with(|| base * self.frames[space.robot.dof()] * space.held[h].0),
+            Side::Scene(k) => space.scene[k].world_from_shape,
+        }
+    }
+
+    /// [`ConfigurationSpace::distance`] at the configuration of the last [`Lazy::at`].
+    fn distance(&mut self, space: &ConfigurationSpace<'_>, pair: &Pair, exact_below: f64) -> f64 {
+        let pa = self.pose(space, pair.a);
+        let pb = self.pose(space, pair.b);
+        let ea = space.element(pair.a);
+        let eb = space.element(pair.b);
+        let bound = ea.distance_bound(&pa, eb, &pb);
+        if bound >= exact_below {
+            return bound;
+        }
+        signed_distance(&pa, &ea.geometry, &pb, &eb.geometry).unwrap_or(bound)
     }
 }
