@@ -26,7 +26,6 @@
 //! below `MIN_STEP` of the segment, or more than `MAX_PLACEMENTS` placements, is not trusted: the
 //! segment is rejected, never accepted unproven.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use lfoc_check::checked::Program;
@@ -44,7 +43,10 @@ use super::EXACT_RANGE;
 use crate::plan::HandPlan;
 use crate::planner::{ConfigSpace, Conflict};
 
+mod lazy;
 mod pairs;
+
+use lazy::{Due, Lazy};
 
 /// Sampling range (rad) of a continuous joint: `[-CONTINUOUS_RANGE, CONTINUOUS_RANGE]`.
 pub const CONTINUOUS_RANGE: f64 = 2.0 * std::f64::consts::PI;
@@ -389,87 +391,5 @@ impl ConfigSpace for ConfigurationSpace<'_> {
             b: self.named(pair.b).to_string(),
             depth: -d,
         })
-    }
-}
-
-/// A pair due for its next look at path parameter `s`; ordered so that a `BinaryHeap` pops the
-/// earliest first (ties by pair index, so the order is deterministic).
-#[derive(Clone, Copy, Debug)]
-struct Due {
-    s: f64,
-    pair: usize,
-}
-
-impl PartialEq for Due {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-
-impl Eq for Due {}
-
-impl PartialOrd for Due {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Ord for Due {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .s
-            .total_cmp(&self.s)
-            .then_with(|| other.pair.cmp(&self.pair))
-    }
-}
-
-/// The robot and held elements placed at one configuration on demand: the chain's frames once
-/// per configuration, each element's pose the first time a pair asks for it.
-struct Lazy {
-    frames: Vec<Pose>,
-    robot: Vec<Option<Pose>>,
-    held: Vec<Option<Pose>>,
-}
-
-impl Lazy {
-    fn new(space: &ConfigurationSpace<'_>) -> Lazy {
-        Lazy {
-            frames: Vec::new(),
-            robot: vec![None; space.robot.elements.len()],
-            held: vec![None; space.held.len()],
-        }
-    }
-
-    /// Forget the placements and take the chain's frames at `q`.
-    fn at(&mut self, space: &ConfigurationSpace<'_>, q: &[f64]) {
-        self.frames = space.robot.frames(q);
-        self.robot.iter_mut().for_each(|p| *p = None);
-        self.held.iter_mut().for_each(|p| *p = None);
-    }
-
-    fn pose(&mut self, space: &ConfigurationSpace<'_>, side: Side) -> Pose {
-        let base = space.robot.world_from_base;
-        match side {
-            Side::Robot(i) => *self.robot[i].get_or_insert_with(|| {
-                let e = &space.robot.elements[i];
-                base * self.frames[e.frame] * e.frame_from_shape
-            }),
-            Side::Held(h) => *self.held[h]
-                .get_or_insert_with(|| base * self.frames[space.robot.dof()] * space.held[h].0),
-            Side::Scene(k) => space.scene[k].world_from_shape,
-        }
-    }
-
-    /// [`ConfigurationSpace::distance`] at the configuration of the last [`Lazy::at`].
-    fn distance(&mut self, space: &ConfigurationSpace<'_>, pair: &Pair, exact_below: f64) -> f64 {
-        let pa = self.pose(space, pair.a);
-        let pb = self.pose(space, pair.b);
-        let ea = space.element(pair.a);
-        let eb = space.element(pair.b);
-        let bound = ea.distance_bound(&pa, eb, &pb);
-        if bound >= exact_below {
-            return bound;
-        }
-        signed_distance(&pa, &ea.geometry, &pb, &eb.geometry).unwrap_or(bound)
     }
 }
