@@ -11,6 +11,7 @@
 //!   (the 26 symbols and their classification are `crate::laban`).
 
 pub mod chain;
+pub mod fit;
 pub mod hand;
 pub mod ik;
 pub mod laban;

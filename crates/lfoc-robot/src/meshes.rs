@@ -228,3 +228,96 @@ fn centred(mesh: &Collision, piece: Vec<[f64; 3]>) -> Collision {
         },
     }
 }
+
+/// One link's collision meshes merged into one triangle mesh in the link's frame (scaled and
+/// placed by each `<collision>`'s origin), for fitting primitives (`lfoc robot collision-model`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkMesh {
+    pub link: String,
+    /// The `<mesh filename>` of each merged mesh and the file it resolved to.
+    pub sources: Vec<(String, PathBuf)>,
+    pub mesh: mesh::TriMesh,
+    /// Collision elements of the link that are not meshes (kept as they are).
+    pub primitives: usize,
+    /// How the mesh was cut down after reading, for the record (`--keep` of the command).
+    pub kept: Vec<String>,
+}
+
+/// The collision meshes of every link of `robot` that has any, in link order; a mesh that is
+/// missing or unreadable is the same error as when the target loads.
+pub fn link_meshes(world: &dyn World, robot: &Robot) -> Result<Vec<LinkMesh>, Box<MeshError>> {
+    let mut out = Vec::new();
+    for link in &robot.links {
+        let mut merged = LinkMesh {
+            link: link.name.clone(),
+            sources: Vec::new(),
+            mesh: mesh::TriMesh::default(),
+            primitives: 0,
+            kept: Vec::new(),
+        };
+        for c in &link.collisions {
+            let Shape::Mesh { uri, path, scale } = &c.shape else {
+                merged.primitives += 1;
+                continue;
+            };
+            let fail = |problem| {
+                Box::new(MeshError {
+                    urdf: robot.file.clone(),
+                    link: link.name.clone(),
+                    uri: uri.clone(),
+                    problem,
+                })
+            };
+            let Some(path) = path else {
+                let searched = package::resolve(world, &SearchPath::default(), &robot.file, uri);
+                return Err(fail(MeshErrorKind::NotFound {
+                    searched: searched.searched,
+                }));
+            };
+            let bytes = world
+                .read_bytes(path, mesh::MAX_MESH_BYTES)
+                .map_err(|e| match e {
+                    FileError::NotFound { .. } => MeshErrorKind::NotFound {
+                        searched: vec![format!("{} (no such file)", path.display())],
+                    },
+                    e => MeshErrorKind::File(e),
+                })
+                .map_err(fail)?;
+            let problem = |problem| MeshErrorKind::Mesh {
+                file: path.clone(),
+                problem,
+            };
+            let m = mesh::read(&bytes, path).map_err(|p| fail(problem(p)))?;
+            // Checked for size as the load checks it (the approximation is not used).
+            mesh::approximate(
+                &m,
+                *scale,
+                &HullParams {
+                    max_excess: f64::INFINITY,
+                    ..HullParams::default()
+                },
+            )
+            .map_err(|p| fail(problem(p)))?;
+            let base = merged.mesh.vertices.len() as u32;
+            merged.mesh.vertices.extend(m.vertices.iter().map(|v| {
+                let p = c.body_from_shape
+                    * geometry::Point3::new(v[0] * scale[0], v[1] * scale[1], v[2] * scale[2]);
+                [p.x, p.y, p.z]
+            }));
+            let mirrored = scale.iter().filter(|s| **s < 0.0).count() % 2 == 1;
+            merged.mesh.triangles.extend(m.triangles.iter().map(|t| {
+                let [a, b, c] = t.map(|i| i + base);
+                if mirrored {
+                    [a, c, b]
+                } else {
+                    [a, b, c]
+                }
+            }));
+            merged.sources.push((uri.clone(), path.clone()));
+        }
+        if !merged.sources.is_empty() {
+            out.push(merged);
+        }
+    }
+    Ok(out)
+}

@@ -35,7 +35,7 @@ pub fn cache_key(bytes: &[u8], scale: [f64; 3], params: &HullParams) -> String {
 }
 
 /// The first line of a cached approximation; a change of algorithm changes it.
-const FORMAT: &str = "lfoc-hull 3";
+const FORMAT: &str = "lfoc-hull 4";
 
 /// The approximation as text, for the cache: exact (`f64` round-trips through `{:?}`).
 pub fn encode(a: &Approximation) -> String {

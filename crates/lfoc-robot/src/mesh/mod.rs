@@ -27,6 +27,7 @@ mod surface;
 
 pub use cache::{cache_key, decode, encode};
 use surface::{bounds, hull_of, Surface};
+pub use surface::{hull_volume, Distances};
 
 /// Mesh files larger than this are refused before they are read (a 1,000,000-triangle binary
 /// STL is 50 MB).
@@ -156,7 +157,11 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<TriMesh, MeshProblem> {
             )));
         }
     }
-    let loader = mesh_loader::Loader::default().merge_meshes(true);
+    // Each mesh of the file separately, merged below: mesh-loader 0.1.13's own merge offsets
+    // the faces of each next mesh by the last face's third index, not by the vertex count, so
+    // a Collada file of several indexed geometries (Nextage's waist: 4) came out with the
+    // faces of all but the first naming the wrong vertices.
+    let loader = mesh_loader::Loader::default().merge_meshes(false);
     // An OBJ may name .mtl material files; collision needs none, so nothing more is read.
     let no_files = |p: &Path| -> std::io::Result<Vec<u8>> {
         Err(std::io::Error::new(

@@ -123,3 +123,90 @@ const SAMPLES: [[f64; 3]; 7] = [
     [1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0],
     [1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0],
 ];
+
+/// A mesh's surface for measuring convex shapes against it: how far a shape lies outside the
+/// mesh (sampled as [`super::Approximation::excess`] is), the mesh's enclosed volume and the
+/// volume of a point set's hull. Vertices are merged by position first, so an STL's repeated
+/// vertices close its surface.
+pub struct Distances {
+    surface: Surface,
+    points: Vec<Point<f64>>,
+    closed: bool,
+}
+
+impl Distances {
+    pub fn new(vertices: &[[f64; 3]], triangles: &[[u32; 3]]) -> Distances {
+        let mut index: BTreeMap<[u64; 3], u32> = BTreeMap::new();
+        let mut points: Vec<Point<f64>> = Vec::new();
+        let renumber: Vec<u32> = vertices
+            .iter()
+            .map(|v| {
+                *index.entry(v.map(f64::to_bits)).or_insert_with(|| {
+                    points.push(Point::new(v[0], v[1], v[2]));
+                    points.len() as u32 - 1
+                })
+            })
+            .collect();
+        let triangles: Vec<[u32; 3]> = triangles
+            .iter()
+            .map(|t| t.map(|i| renumber[i as usize]))
+            .filter(|&[a, b, c]| a != b && b != c && a != c)
+            .collect();
+        let surface = Surface::new(&points, &triangles);
+        let closed = surface.edge_defects() == (0, 0);
+        Distances {
+            surface,
+            points,
+            closed,
+        }
+    }
+
+    /// True when every edge bounds exactly two triangles (inside and outside are defined).
+    pub fn closed(&self) -> bool {
+        self.closed
+    }
+
+    /// The volume (m³) the closed mesh encloses, `None` for an open mesh.
+    pub fn volume(&self) -> Option<f64> {
+        self.closed.then(|| {
+            let p = |i: u32| self.points[i as usize].coords;
+            let six: f64 = self
+                .surface
+                .triangles
+                .iter()
+                .map(|&[a, b, c]| p(a).dot(&p(b).cross(&p(c))))
+                .sum();
+            six.abs() / 6.0
+        })
+    }
+
+    /// The largest sampled distance (m) of the hull of `shape` outside the mesh (points inside
+    /// a closed mesh count 0); infinite when `shape` spans no volume.
+    pub fn excess(&self, shape: &[[f64; 3]]) -> f64 {
+        match hull_of(&to_points(shape)) {
+            Ok(hull) => self.surface.excess(&hull, self.closed),
+            Err(_) => f64::INFINITY,
+        }
+    }
+}
+
+/// The volume (m³) of the convex hull of `points`, 0 when they span none.
+pub fn hull_volume(points: &[[f64; 3]]) -> f64 {
+    let Ok((vertices, faces)) = hull_of(&to_points(points)) else {
+        return 0.0;
+    };
+    let v = |i: u32| nalgebra::Vector3::from(vertices[i as usize]);
+    let o = v(0);
+    let six: f64 = faces
+        .iter()
+        .map(|&[a, b, c]| (v(a) - o).dot(&(v(b) - o).cross(&(v(c) - o))))
+        .sum();
+    six.abs() / 6.0
+}
+
+fn to_points(points: &[[f64; 3]]) -> Vec<Point<f64>> {
+    points
+        .iter()
+        .map(|p| Point::new(p[0], p[1], p[2]))
+        .collect()
+}

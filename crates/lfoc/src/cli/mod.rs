@@ -23,6 +23,7 @@ pub mod render;
 use out::errln;
 mod robot;
 mod robot_check;
+mod robot_model;
 mod scene;
 pub mod verify;
 

@@ -22,6 +22,9 @@ pub struct RobotArgs {
 pub enum RobotCommand {
     /// Load a target (a bundled name or a directory holding manifest.toml) and report it.
     Check(CheckArgs),
+    /// Fit primitives (boxes, capsules) to a robot's collision meshes and write them as URDF
+    /// <collision> elements with each one's fit.
+    CollisionModel(super::robot_model::ModelArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -34,7 +37,10 @@ pub struct CheckArgs {
 }
 
 pub fn run(args: &RobotArgs) -> Outcome {
-    let RobotCommand::Check(args) = &args.command;
+    let args = match &args.command {
+        RobotCommand::Check(args) => args,
+        RobotCommand::CollisionModel(args) => return super::robot_model::run(args),
+    };
     let target = match super::packages::load(&args.target) {
         Ok(t) => t,
         Err(e) => {
