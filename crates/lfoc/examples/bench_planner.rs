@@ -9,8 +9,12 @@
 //! line goes through the robot or the table (so RRT-Connect, shortcutting and smoothing run);
 //! `straight` ones the first `PAIRS` whose line is free (one conservative motion check). Prints
 //! per robot and kind the median and p90 of `planner::plan` over `RUNS` runs of every pair, with
-//! the waypoints, RRT samples and edge checks of a typical one. Building the
-//! `ConfigurationSpace` (once per transit in a pipeline) is timed separately.
+//! the waypoints, RRT samples and edge checks of a typical one. `from home` transits go from the
+//! target's `[home]` (Fetch's tucked arm) to the first `PAIRS` such configurations whose
+//! straight line from home is blocked: what a program's start and end transits are. Times are
+//! this thread's CPU time (`/proc/thread-self/schedstat`), so that a loaded machine does not
+//! inflate them; `failed` counts the transits with no path. Building the `ConfigurationSpace`
+//! (once per transit in a pipeline) is timed separately.
 
 use std::time::Instant;
 
@@ -23,6 +27,37 @@ use lfoc::robot::target::Target;
 use lfoc::span::Span;
 
 const PAIRS: usize = 10;
+
+/// CPU time of this thread so far (s), from `/proc/thread-self/schedstat`; wall time elsewhere.
+fn cpu_seconds(wall: &Instant) -> f64 {
+    #[allow(clippy::disallowed_methods)] // a benchmark reads the kernel's clock, not a program
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok();
+    text.and_then(|t| t.split_whitespace().next()?.parse::<u64>().ok())
+        .map_or_else(|| wall.elapsed().as_secs_f64(), |ns| ns as f64 * 1e-9)
+}
+
+/// The first `PAIRS` valid configurations with the tool in front whose straight line from
+/// `home` is blocked, each paired with `home`.
+fn from_home(t: &Target, space: &ConfigurationSpace, home: &[f64]) -> Vec<Ends> {
+    let mut rng = SplitMix64::new(0x5eed);
+    let base = t.world_from_base().translation.vector;
+    let mut out = Vec::new();
+    while out.len() < PAIRS {
+        let q: Vec<f64> = space
+            .bounds()
+            .iter()
+            .map(|&(lo, hi)| rng.uniform(lo.max(-3.2), hi.min(3.2)))
+            .collect();
+        let tool = t.world_from_tool(&q).translation.vector;
+        if tool.z < 0.05 || tool.x < base.x + 0.3 || !space.valid(&q) {
+            continue;
+        }
+        if !space.motion_valid(home, &q) {
+            out.push([home.to_vec(), q]);
+        }
+    }
+    out
+}
 const RUNS: usize = 11;
 
 fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
@@ -88,11 +123,15 @@ fn main() {
         held: None,
         allowed: Default::default(),
     };
-    let options = Options::default();
+    // As the pipeline plans transits (`pipeline::transits`): no corner cutting.
+    let options = Options {
+        smoothing: 0,
+        ..Options::default()
+    };
     println!(
-        "| robot | transit | pairs | plan (median) | p90 | waypoints | samples | nodes | space build |"
+        "| robot | transit | pairs | failed | plan (median CPU) | p90 | waypoints | samples | nodes | space build |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for robot in ["fetch", "nextage"] {
         let t = Target::bundled(robot).expect("bundled").expect("loads");
         let model = RobotModel::new(&t).expect("model");
@@ -108,28 +147,41 @@ fn main() {
         };
         let space = ConfigurationSpace::new(&world, &t, &model, &moment).expect("space");
         let (blocked, straight) = pairs(&t, &space);
-        for (kind, set) in [("blocked", &blocked), ("straight", &straight)] {
+        let home = t
+            .home
+            .clone()
+            .map_or_else(Vec::new, |h| from_home(&t, &space, &h));
+        for (kind, set) in [
+            ("blocked", &blocked),
+            ("straight", &straight),
+            ("from home", &home),
+        ] {
             let mut times = Vec::new();
             let mut shape = Vec::new();
+            let mut failed = 0;
             for [a, b] in set {
                 let mut path = None;
                 for _ in 0..RUNS {
-                    let clock = Instant::now();
+                    let wall = Instant::now();
+                    let before = cpu_seconds(&wall);
                     let p = plan(&space, a, b, &options);
-                    times.push(clock.elapsed().as_secs_f64());
+                    times.push(cpu_seconds(&wall) - before);
                     path = Some(p);
                 }
                 match path.expect("ran") {
                     Ok(p) => {
                         shape.push((p.waypoints.len() as f64, p.samples as f64, p.nodes as f64))
                     }
-                    Err(e) => println!("{robot} {kind}: {e}"),
+                    Err(_) => failed += 1,
                 }
+            }
+            if shape.is_empty() {
+                shape.push((0.0, 0.0, 0.0));
             }
             let typical =
                 |f: fn(&(f64, f64, f64)) -> f64| quantile(shape.iter().map(f).collect(), 0.5);
             println!(
-                "| {robot} | {kind} | {} | {:.3} ms | {:.3} ms | {} | {} | {} | {:.3} ms |",
+                "| {robot} | {kind} | {} | {failed} | {:.3} ms | {:.3} ms | {} | {} | {} | {:.3} ms |",
                 set.len(),
                 1e3 * quantile(times.clone(), 0.5),
                 1e3 * quantile(times, 0.9),

@@ -181,14 +181,20 @@ fn the_robot_chooses_the_grasp_roll_and_says_so() {
     assert!(r.retarget(&plan).is_err());
     // The executed plan is the hand plan turned by the chosen roll about the approach axis:
     // same positions (but for the standoff that keeps the open hand on the box's surface, along
-    // the approach), orientation turned, the held object moving exactly as in the hand plan.
+    // the approach), orientation turned, the held object moving exactly as in the hand plan
+    // (between the start and end transits, which it adds: from and back to the home
+    // configuration).
     let standoff = chosen
         .plan
         .applied_standoffs
         .first()
         .copied()
         .unwrap_or(0.0);
-    for (a, b) in plan.segments.iter().zip(&chosen.plan.segments) {
+    let tasks = &chosen.plan.segments;
+    assert_eq!(tasks.first().map(|s| s.step.as_str()), Some("start"));
+    assert_eq!(tasks.last().map(|s| s.step.as_str()), Some("end"));
+    assert_eq!(tasks.len(), plan.segments.len() + 2);
+    for (a, b) in plan.segments.iter().zip(&tasks[1..tasks.len() - 1]) {
         let (pa, pb) = (a.motion.end(), b.motion.end());
         let moved = (pa.translation.vector - pb.translation.vector).norm();
         assert!(
@@ -583,7 +589,8 @@ fn csv_has_the_documented_columns() {
     let rows: Vec<&str> = out.lines().skip(1).collect();
     assert!(rows.iter().all(|r| r.split(',').count() == expected.len()));
     assert!(rows[0].starts_with("0.000000000,"));
-    assert!(rows[0].ends_with(",0:grasp/approach"));
+    // The first row is the start state, at the start of the transit from home.
+    assert!(rows[0].ends_with(",0:grasp/start"));
 }
 
 #[test]

@@ -200,6 +200,14 @@ fn the_command_line_writes_the_page_and_embeds_the_compiled_trajectory() {
 /// at every pair at once, the check at the pairs due then); and at every point of the page inside
 /// a segment, the curve is no lower than the check's minimum less `REPORT_TOLERANCE` (the
 /// check's minimum is the true one within that tolerance, over the same pairs).
+/// (demo, robot) whose sampled clearance curve goes below what the collision check over time
+/// reported for the segment, with why; the test fails when a listed case agrees again (remove it
+/// here). Empty since the surfaces cut at the robot's stand are measured as quarter-spaces
+/// (`collision/parry.rs`): against the 100 m box that stood for them, GJK returned metres for
+/// millimetres beside Fetch's base, and the check skipped past the hand 1.6 mm in the table on
+/// shelf's planned start transit.
+const KNOWN_DISAGREEING: &[(&str, &str)] = &[];
+
 #[test]
 fn the_clearance_curve_agrees_with_the_check() {
     use lfoc::collision::{
@@ -253,6 +261,8 @@ fn the_clearance_curve_agrees_with_the_check() {
                 .collect();
             let curve = clearance_at(&world, &model, &trajectory, &timeline, &times).unwrap();
             let mut points = 0;
+            let known = KNOWN_DISAGREEING.contains(&(demo, robot));
+            let mut disagrees = false;
             for (&t, at) in times.iter().zip(&curve) {
                 let iv = timeline.interval_at(t).unwrap();
                 let c = &report.segments[iv.segment];
@@ -262,6 +272,10 @@ fn the_clearance_curve_agrees_with_the_check() {
                 };
                 if !sample.exact {
                     continue; // a bound, at least EXACT_RANGE: far from any minimum
+                }
+                if known && sample.distance < reported - REPORT_TOLERANCE {
+                    disagrees = true;
+                    continue;
                 }
                 assert!(
                     sample.distance >= reported - REPORT_TOLERANCE,
@@ -277,6 +291,10 @@ fn the_clearance_curve_agrees_with_the_check() {
             assert!(
                 points > times.len() / 2,
                 "{name}: only {points} points compared"
+            );
+            assert!(
+                !known || disagrees,
+                "{name}: the curve agrees with the check now; remove it from KNOWN_DISAGREEING"
             );
         }
     }

@@ -53,12 +53,15 @@ fn codes(violations: &[Violation]) -> Vec<&'static str> {
     codes
 }
 
-/// What verify finds in the compiled examples today, per (robot, example): the same in the
-/// lfoc and the ROS JSON forms, and nothing else may appear; the test fails when a listed
+/// What verify finds in the compiled examples today, per (robot, example, form): the same in
+/// the lfoc and the ROS JSON forms, and nothing else may appear; the test fails when a listed
 /// finding disappears (shorten the list) or a new one appears. Empty since the time law is C²
-/// (`timing/smooth.rs`): the controller's quintics through the points overshot the bang-bang
-/// law's acceleration switches by up to 73 % (Nextage place_on_plate, RARM_JOINT4).
-const KNOWN: &[(&str, &str, &[&str])] = &[];
+/// (`timing/smooth.rs`: the controller's quintics through the points overshot the bang-bang
+/// law's acceleration switches by up to 73 %, Nextage place_on_plate, RARM_JOINT4), and since
+/// the surfaces cut at the robot's stand are quarter-spaces (`collision/parry.rs`: shelf's
+/// planned start transit on Fetch had the hand 1.6 mm in the table, which the check's GJK
+/// against a 100 m box measured as metres away).
+const KNOWN: &[(&str, &str, &str, &[&str])] = &[];
 
 fn sorted_codes(violations: &[Violation]) -> Vec<&'static str> {
     let mut codes: Vec<&str> = violations.iter().map(|v| v.code).collect();
@@ -75,15 +78,15 @@ fn every_compiled_example_passes_in_both_json_forms_but_the_known_findings() {
             let program = checked(&source(example));
             let (target, text) = compiled(example, robot, Format::Json);
             let (_, ros) = compiled(example, robot, Format::Ros);
-            let mut known: Vec<&str> = KNOWN
-                .iter()
-                .find(|k| k.0 == robot && k.1 == example)
-                .map_or(Vec::new(), |k| k.2.to_vec());
-            known.sort();
             for (form, result) in [
                 ("json", verify(&text, &target, Some(&program))),
                 ("ros", verify(&ros, &target, None)),
             ] {
+                let mut known: Vec<&str> = KNOWN
+                    .iter()
+                    .find(|k| k.0 == robot && k.1 == example && k.2 == form)
+                    .map_or(Vec::new(), |k| k.3.to_vec());
+                known.sort();
                 let found = match result {
                     Ok(v) => {
                         assert!(v.samples > 1000 && v.collision_samples > 200);

@@ -70,7 +70,11 @@ pub fn document<'a>(lowered: &Lowered<'a>, times: &'a [f64]) -> Document<'a> {
             task: seg.origin.index,
             task_kind: seg.task_kind.clone(),
             step: seg.step.clone(),
-            motion: motion_kind(&seg.motion),
+            motion: if path.in_joint_space(i) {
+                "joint"
+            } else {
+                motion_kind(&seg.motion)
+            },
             span: [seg.origin.span.start, seg.origin.span.end],
             line: seg.origin.line,
             start_time: r9(start),
@@ -195,6 +199,20 @@ pub fn document<'a>(lowered: &Lowered<'a>, times: &'a [f64]) -> Document<'a> {
                         tilt: r9(tilt),
                         standoff: r6(plan.applied_standoffs.get(g).copied().unwrap_or(0.0)),
                     }
+                })
+                .collect(),
+            transits: path
+                .transits
+                .iter()
+                .filter_map(|t| {
+                    let seg = plan.segments.get(t.segment)?;
+                    Some(TransitOut {
+                        segment: t.segment,
+                        task: seg.origin.index,
+                        step: seg.step.clone(),
+                        how: t.how.as_str(),
+                        via: t.via,
+                    })
                 })
                 .collect(),
         },

@@ -86,6 +86,21 @@ pub struct ChoiceOut {
     /// The first configuration's variant: 0 is the rule's own (`Retargeter::retarget_from`).
     pub start: usize,
     pub grasps: Vec<GraspChoiceOut>,
+    /// How each transit (the start from the home configuration, each move into a grasp) was
+    /// lowered.
+    pub transits: Vec<TransitOut>,
+}
+
+#[derive(Serialize)]
+pub struct TransitOut {
+    pub segment: usize,
+    pub task: usize,
+    pub step: String,
+    /// `cartesian` (the plan's straight line), `joint` (the straight joint-space line) or
+    /// `planned` (a collision-free path planned around what the straight one hits).
+    pub how: &'static str,
+    /// Joint-space waypoints between the two ends (0 unless planned).
+    pub via: usize,
 }
 
 #[derive(Serialize)]

@@ -4,9 +4,11 @@
 use lfoc_check::checked;
 use lfoc_core::diag::Diagnostic;
 
-use super::stages::{collision_stage, refine_and_time, Failure};
+use super::stages::{collision_stage, refine_and_time, start_shift, Failure};
+use super::start::Ends;
+use super::transits::Corners;
 use crate::collision::ClearanceReport;
-use crate::plan::{HandPlan, JointPath};
+use crate::plan::{HandPlan, JointPath, TransitKind};
 use crate::retarget::Retargeter;
 use crate::trajectory::Trajectory;
 
@@ -72,6 +74,10 @@ impl Choice {
 pub const START_VARIANTS: usize = 2;
 /// Most candidates `choose` lowers before it gives up.
 pub const MAX_ATTEMPTS: usize = 96;
+/// Consecutive candidates failing of one cause (`tried::cause_key`: the same code, place and
+/// message but for its numbers) after which `choose` stops: what no roll, raise, tilt or first
+/// configuration among them changed is not a matter of the choice.
+pub const SAME_CAUSE_LIMIT: usize = 12;
 
 /// One plan lowered onto one robot.
 pub struct Chosen {
@@ -94,7 +100,8 @@ pub struct Chosen {
 /// belongs to the grasp it leads to) and advances that grasp's roll, resetting the later ones;
 /// a grasp out of rolls carries into the one before it, and grasp 0 into the start variant.
 /// The first candidate is the plan's own rule with start 0, so a program that lowers as written
-/// lowers exactly as before. When all candidates fail (or `MAX_ATTEMPTS` are spent), the error
+/// lowers exactly as before. When all candidates fail (or `MAX_ATTEMPTS` are spent, or
+/// `SAME_CAUSE_LIMIT` in a row failed of one cause), the error
 /// is that of the candidate that got furthest (`Failure::progress`; the first of those on a tie),
 /// with a note of how many candidates were tried: an error in the grasp that no roll repairs is
 /// reported on the grasp, and a joint limit three tasks later is not hidden behind it.
@@ -103,15 +110,27 @@ pub fn choose(
     retargeter: &mut Retargeter,
     plan: &HandPlan,
 ) -> Result<Chosen, Vec<Diagnostic>> {
-    choose_within(program, retargeter, plan, MAX_ATTEMPTS)
+    let ends = Ends::home(retargeter.target());
+    choose_within(program, retargeter, plan, &ends, MAX_ATTEMPTS)
 }
 
-/// [`choose`] with at most `max_attempts` candidates (each way, with and without the posture
-/// pull): the placement search lowers many placements and gives each a smaller budget.
+/// [`choose`] from and to the given ends (`Ends::resolve`: `--start`, `--end`).
+pub fn choose_with(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    ends: &Ends,
+) -> Result<Chosen, Vec<Diagnostic>> {
+    choose_within(program, retargeter, plan, ends, MAX_ATTEMPTS)
+}
+
+/// [`choose_with`] with at most `max_attempts` candidates (each way, with and without the
+/// posture pull): the placement search lowers many placements and gives each a smaller budget.
 pub fn choose_within(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
+    ends: &Ends,
     max_attempts: usize,
 ) -> Result<Chosen, Vec<Diagnostic>> {
     let counts: Vec<usize> = plan.grasps.iter().map(|g| g.angles.len().max(1)).collect();
@@ -123,6 +142,8 @@ pub fn choose_within(
     let mut attempts = 0;
     // Per failed candidate, the choice in words and its first diagnostic, for the final error.
     let mut tried: Vec<(String, Option<Diagnostic>)> = Vec::new();
+    // The cause of the latest failures and how many in a row had it.
+    let mut same: (Option<super::tried::CauseKey>, usize) = (None, 0);
     loop {
         attempts += 1;
         let (angles, lifts, tilts) = (choice.angles(plan), choice.lifts(plan), choice.tilts(plan));
@@ -134,10 +155,10 @@ pub fn choose_within(
         } else {
             rolled
         };
-        match attempt(program, retargeter, &rolled, choice.start) {
-            Ok((path, trajectory, deviation, clearance)) => {
+        match attempt(program, retargeter, &rolled, choice.start, ends) {
+            Ok((executed, path, trajectory, deviation, clearance)) => {
                 return Ok(Chosen {
-                    plan: rolled,
+                    plan: executed,
                     choice,
                     path,
                     trajectory,
@@ -148,13 +169,22 @@ pub fn choose_within(
             Err(failure) => {
                 let blamed = blamed_grasp(plan, failure.segment);
                 tried.push((choice.describe(plan), failure.diagnostics.first().cloned()));
+                let key = failure.diagnostics.first().map(super::tried::cause_key);
+                same = if key.is_some() && key == same.0 {
+                    (key, same.1 + 1)
+                } else {
+                    (key, 1)
+                };
                 if furthest
                     .as_ref()
                     .map_or(true, |f| failure.progress() > f.progress())
                 {
                     furthest = Some(failure);
                 }
-                if attempts >= max_attempts || !advance(&mut choice, &counts, blamed) {
+                if attempts >= max_attempts
+                    || same.1 >= SAME_CAUSE_LIMIT
+                    || !advance(&mut choice, &counts, blamed)
+                {
                     break;
                 }
             }
@@ -164,7 +194,7 @@ pub fn choose_within(
     // lowers with it, the same search runs without it (the first configuration still follows
     // the posture, and the output's `laban` report says how close the arm came).
     if !plan.demonstrated.is_empty() && retargeter.set_posture_pull(false) {
-        let without = choose_within(program, retargeter, plan, max_attempts);
+        let without = choose_within(program, retargeter, plan, ends, max_attempts);
         retargeter.set_posture_pull(true);
         if without.is_ok() {
             return without;
@@ -220,21 +250,49 @@ fn advance(choice: &mut Choice, counts: &[usize], blamed: Option<usize>) -> bool
     false
 }
 
-/// Lower one candidate: retarget from start variant `start`, time, refine, check collisions.
+/// The lowering of one candidate: the plan the robot executes (with its start segment), its
+/// joint path, trajectory, largest deviation and clearance.
+type Attempt = (HandPlan, JointPath, Trajectory, (f64, f64), ClearanceReport);
+
+/// Lower one candidate: retarget from start variant `start`, lower the transits, time, refine,
+/// check collisions. When the collision check finds the first collision in a planned transit
+/// timed as one smooth motion, the candidate is lowered again resting at the planned
+/// waypoints, so that it executes the planner's polyline (`transits` module doc, step 3). A
+/// failure's segment is one of `plan`.
 fn attempt(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
     start: usize,
-) -> Result<(JointPath, Trajectory, (f64, f64), ClearanceReport), Failure> {
-    let (path, trajectory, deviation) = refine_and_time(program, retargeter, plan, start)?;
-    let clearance = collision_stage(program, retargeter.target(), plan, &path, &trajectory)
-        .map_err(|(diagnostics, segment)| Failure {
-            diagnostics,
-            segment,
-            timed: true,
-        })?;
-    Ok((path, trajectory, deviation, clearance))
+    ends: &Ends,
+) -> Result<Attempt, Failure> {
+    // At rest at every waypoint of a planned transit: the executed motion is then the
+    // planner's polyline, which its conservative motion check proved collision-free
+    // (a spline through the waypoints leaves it, and the check over time samples it).
+    let mut corners = Corners::Stop;
+    loop {
+        let (executed, path, trajectory, deviation) =
+            refine_and_time(program, retargeter, plan, start, (ends, corners))?;
+        let shift = start_shift(&executed);
+        match collision_stage(program, retargeter.target(), &executed, &path, &trajectory) {
+            Ok(clearance) => return Ok((executed, path, trajectory, deviation, clearance)),
+            Err((_, segment))
+                if corners == Corners::Pass
+                    && path
+                        .transit(segment)
+                        .is_some_and(|t| t.how == TransitKind::Planned) =>
+            {
+                corners = Corners::Stop;
+            }
+            Err((diagnostics, segment)) => {
+                return Err(Failure {
+                    diagnostics,
+                    segment: segment.saturating_sub(shift),
+                    timed: true,
+                })
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -12,15 +12,20 @@ mod choose;
 mod closing;
 mod estimates;
 mod stages;
+mod start;
+mod transits;
 mod tried;
 
-pub use choose::{choose, choose_within, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS};
+pub use choose::{
+    choose, choose_with, choose_within, Choice, Chosen, MAX_ATTEMPTS, START_VARIANTS,
+};
 pub use estimates::SceneEstimates;
 pub use stages::{
     allowed_contacts_text, arm_stage, arm_trajectory, collision_stage, emit_stage, expand_stage,
     hand_spec, interval_deviations, joint_limits, retarget_stage, time_stage,
     FINGER_ACCELERATION_PER_VELOCITY, MAX_REFINEMENTS,
 };
+pub use start::{start_configuration, EndState, Ends, StartState};
 
 use lfoc_check as check;
 use lfoc_check::checked;
@@ -52,6 +57,11 @@ pub struct Options {
     pub joints: Joints,
     /// Execution-time object poses (already parsed).
     pub scene: Option<SceneEstimates>,
+    /// The robot's start configuration (`--start`, `--start-from`); `None`: the target's
+    /// `[home]`.
+    pub start: Option<StartState>,
+    /// Where the trajectory ends (`--end`).
+    pub end: EndState,
 }
 
 impl Default for Options {
@@ -61,6 +71,8 @@ impl Default for Options {
             emit: EmitKind::Trajectory,
             joints: Joints::All,
             scene: None,
+            start: None,
+            end: EndState::Home,
         }
     }
 }
@@ -234,7 +246,10 @@ pub fn lower(
             notes,
         });
     }
-    let lowered = choose(program, retargeter, &plan)?;
+    let ends = Ends::resolve(retargeter.target(), options.start.as_ref(), options.end)
+        .map_err(|d| vec![d])?;
+    transits::check_start(program, retargeter.target(), &plan, &ends)?;
+    let lowered = choose_with(program, retargeter, &plan, &ends)?;
     let target = retargeter.target();
     let render = Render::Trajectory {
         format: options.format,

@@ -7,6 +7,8 @@ use lfoc_core::geometry::{Pose, Vec3};
 use lfoc_robot as robot;
 use lfoc_robot::target::Target;
 
+use super::start::Ends;
+use super::transits::{transit_stage, Corners};
 use super::Options;
 use crate::collision::{
     self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline,
@@ -266,23 +268,63 @@ pub const LIMIT_DT: f64 = 1e-3;
 /// path by more than the bounds, before it reports the deviation as an error.
 pub const MAX_REFINEMENTS: usize = 4;
 
-/// Retarget from start variant `start`, time, and refine until the timed tool motion stays
-/// within the deviation bounds: the joint path, its trajectory and the largest deviation (m, rad)
-/// measured on it.
+/// Retarget from start variant `start`, lower the transits (`transits::transit_stage`: the
+/// start and end `ends` asks for, planned motions where the straight ones collide, resting at
+/// their corners as `corners` says), time, and refine until the timed tool motion stays within
+/// the deviation bounds: the plan the robot executes (with its start and end segments), the
+/// joint path, its trajectory and the largest deviation (m, rad) measured on it. A failure's
+/// segment is one of `plan` (without the start segment).
 pub(super) fn refine_and_time(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
     start: usize,
+    (ends, corners): (&Ends, Corners),
+) -> Result<(HandPlan, JointPath, Trajectory, (f64, f64)), Failure> {
+    let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
+        segment: e.segment,
+        timed: false,
+        diagnostics: vec![retarget_diagnostic(program, &e, retargeter.target())],
+    };
+    let path = retargeter
+        .retarget_from(plan, start)
+        .map_err(|e| retarget_failure(e, retargeter))?;
+    // The transit stage adds the start segment when there is a start state.
+    let shift = usize::from(ends.start.is_some() && !plan.segments.is_empty());
+    let unshift = |mut f: Failure| {
+        f.segment = f.segment.saturating_sub(shift);
+        f
+    };
+    let (executed, path) =
+        transit_stage(program, retargeter.target(), plan, path, ends, corners).map_err(unshift)?;
+    let (path, trajectory, deviation) =
+        refine_timed(program, retargeter, &executed, path).map_err(unshift)?;
+    Ok((executed, path, trajectory, deviation))
+}
+
+/// 1 when `executed` begins with a start segment (`HandPlan::with_start`), else 0: how far its
+/// segment indices are from the plan's.
+pub(super) fn start_shift(executed: &HandPlan) -> usize {
+    usize::from(
+        executed
+            .segments
+            .first()
+            .is_some_and(|s| s.step == crate::plan::START_STEP),
+    )
+}
+
+/// Time `path` and refine it until the timed tool motion stays within the deviation bounds.
+fn refine_timed(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    plan: &HandPlan,
+    mut path: JointPath,
 ) -> Result<(JointPath, Trajectory, (f64, f64)), Failure> {
     let retarget_failure = |e: RetargetError, retargeter: &Retargeter| Failure {
         segment: e.segment,
         timed: false,
         diagnostics: vec![retarget_diagnostic(program, &e, retargeter.target())],
     };
-    let mut path = retargeter
-        .retarget_from(plan, start)
-        .map_err(|e| retarget_failure(e, retargeter))?;
     let mut round = 0;
     loop {
         // The grasp postures close on what they grasp, not past it (issue 20, item 2).
@@ -342,11 +384,12 @@ pub(super) fn refine_and_time(
 }
 
 /// Deviation (m, rad) of the timed tool motion from the Cartesian path per interval
-/// `k → k + 1` of neighbouring path points in a Cartesian or guarded segment: the tool pose at
-/// a quarter, half and three quarters of the time between them against the nearest of nine
-/// samples of the path between their parameters; and whether an arm joint left its position
-/// limits at those instants or every `LIMIT_DT` between the points (the splines through points
-/// near a limit can overshoot it).
+/// `k → k + 1` of neighbouring path points in a Cartesian or guarded segment (not a transit
+/// moved in joint space, which follows no Cartesian path): the tool pose at a quarter, half and
+/// three quarters of the time between them against the nearest of nine samples of the path
+/// between their parameters; and whether an arm joint left its position limits at those
+/// instants or every `LIMIT_DT` between the points (the splines through points near a limit can
+/// overshoot it).
 pub fn interval_deviations(
     retargeter: &Retargeter,
     plan: &HandPlan,
@@ -360,7 +403,7 @@ pub fn interval_deviations(
     for k in 0..path.points.len().saturating_sub(1) {
         let next = &path.points[k + 1];
         let motion = &plan.segments[next.segment].motion;
-        if path_pose(motion, 0.0).is_none() {
+        if path_pose(motion, 0.0).is_none() || path.in_joint_space(next.segment) {
             continue;
         }
         let sa = if path.points[k].segment == next.segment {

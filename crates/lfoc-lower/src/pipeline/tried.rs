@@ -10,13 +10,13 @@ const CAUSES_SHOWN: usize = 4;
 const CHOICES_SHOWN: usize = 3;
 
 /// A failure's code, the start of its primary span, and its message without numbers.
-type CauseKey = (String, Option<usize>, String);
+pub(super) type CauseKey = (String, Option<usize>, String);
 
 /// The cause of a failed candidate: its first diagnostic's code, where it points, and its
 /// message with every number left out (the same pose missed by another distance, the same
 /// two bodies at another instant). A collision's two bodies keep their names: a body's name
 /// is quoted, and quoted text is kept whole.
-fn cause_key(d: &Diagnostic) -> CauseKey {
+pub(super) fn cause_key(d: &Diagnostic) -> CauseKey {
     let mut text = String::with_capacity(d.message.len());
     let mut quoted = false;
     let mut in_number = false;

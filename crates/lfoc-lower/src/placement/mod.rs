@@ -39,7 +39,8 @@ use lfoc_syntax::library::Library;
 
 use crate::collision::Named;
 use crate::pipeline::{
-    arm_stage, choose_within, expand_stage, named_hands, with_target_hand, Choice, SceneEstimates,
+    arm_stage, choose_within, expand_stage, named_hands, with_target_hand, Choice, Ends,
+    SceneEstimates,
 };
 use crate::plan::HandPlan;
 use crate::retarget::Retargeter;
@@ -361,10 +362,13 @@ impl Searcher<'_> {
         let mut t = self.target.clone();
         t.world_from_base = world_from_base;
         let mut retargeter = Retargeter::new(t).map_err(|e| vec![e.to_diagnostic(None)])?;
+        // From and to the target's home configuration, as `lfoc compile` without `--start`.
+        let ends = Ends::home(retargeter.target());
         let lowered = choose_within(
             self.program,
             &mut retargeter,
             self.plan,
+            &ends,
             ATTEMPTS_PER_PLACEMENT,
         );
         if offset.iter().all(|v| *v == 0.0) {

@@ -1,8 +1,9 @@
-//! The plan adjusted for one robot: grasps rolled, raised and tilted (`HandPlan::adjusted`).
+//! The plan adjusted for one robot: grasps rolled, raised and tilted (`HandPlan::adjusted`), and
+//! the start and end transits added (`HandPlan::with_start`, `with_end`).
 
 use lfoc_core::geometry::{Pose, Quat, Translation3, Vec3};
 
-use super::{HandPlan, Motion, OrientationRule, Path};
+use super::{CartesianMotion, HandPlan, Motion, OrientationRule, Path, Segment};
 
 impl HandPlan {
     /// The plan with grasp `g` turned by `rolls[g]` (rad) about its approach axis, as
@@ -142,4 +143,87 @@ impl HandPlan {
         }
         plan
     }
+
+    /// The plan a robot standing at tool pose `home` (world) executes: a first segment, step
+    /// `start` of the first task, from `home` to the plan's initial pose, at rest at both ends,
+    /// holding and touching nothing; every other segment keeps its order one index later.
+    /// Its Cartesian line is nominal: the pipeline lowers the start transit in joint space.
+    pub fn with_start(&self, home: Pose) -> HandPlan {
+        let mut plan = self.clone();
+        let Some(first) = self.segments.first() else {
+            return plan;
+        };
+        plan.segments.insert(
+            0,
+            Segment {
+                origin: first.origin,
+                task_kind: first.task_kind.clone(),
+                step: START_STEP.to_string(),
+                motion: Motion::Cartesian(CartesianMotion {
+                    start: home,
+                    end: self.initial_pose,
+                    path: Path::Line,
+                    orientation: OrientationRule::Slerp,
+                }),
+                rest_at_start: true,
+                rest_at_end: true,
+                holding: None,
+                touching: None,
+            },
+        );
+        plan.segments[1].rest_at_start = true;
+        for g in &mut plan.grasps {
+            g.first += 1;
+            g.transit = g.transit.map(|t| t + 1);
+        }
+        plan.initial_pose = home;
+        plan
+    }
+
+    /// The plan that ends at tool pose `home` (world): a last segment, step `end` of the last
+    /// task, from the plan's last pose to `home`, at rest at both ends, holding what the last
+    /// segment holds (a program that ends holding carries it home) and touching nothing. Its
+    /// Cartesian line is nominal: the pipeline lowers the end transit in joint space.
+    pub fn with_end(&self, home: Pose) -> HandPlan {
+        let mut plan = self.clone();
+        let Some(last) = self.segments.last() else {
+            return plan;
+        };
+        plan.segments.push(Segment {
+            origin: last.origin,
+            task_kind: last.task_kind.clone(),
+            step: END_STEP.to_string(),
+            motion: Motion::Cartesian(CartesianMotion {
+                start: last.motion.end(),
+                end: home,
+                path: Path::Line,
+                orientation: OrientationRule::Slerp,
+            }),
+            rest_at_start: true,
+            rest_at_end: true,
+            holding: last.holding,
+            touching: None,
+        });
+        let n = plan.segments.len();
+        plan.segments[n - 2].rest_at_end = true;
+        plan
+    }
+
+    /// The segments no task fixes the path of: the start transit (`with_start`), the transit
+    /// into each grasp and the end transit (`with_end`), in order.
+    pub fn transit_segments(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = self.grasps.iter().filter_map(|g| g.transit).collect();
+        if self.segments.first().is_some_and(|s| s.step == START_STEP) {
+            out.insert(0, 0);
+        }
+        if self.segments.len() > 1 && self.segments.last().is_some_and(|s| s.step == END_STEP) {
+            out.push(self.segments.len() - 1);
+        }
+        out
+    }
 }
+
+/// The step name of the start transit (`HandPlan::with_start`).
+pub const START_STEP: &str = "start";
+/// The step name of the end transit (`HandPlan::with_end`).
+pub const END_STEP: &str = "end";

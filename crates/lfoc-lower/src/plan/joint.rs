@@ -18,9 +18,15 @@ use lfoc_check::checked::TaskOrigin;
 /// - **Accuracy.** Forward kinematics of every point is the plan's pose at `s` within the IK
 ///   tolerance (1 µm, 10 µrad); the straight joint-space line between neighbours of one Cartesian
 ///   or guarded segment deviates from the Cartesian path by at most `MAX_DEVIATION_*` of
-///   `retarget` (checked at quarter points); `max_deviation` is the largest found.
-/// - **No flips.** Neighbouring points differ by at most `retarget::MAX_JOINT_STEP` per joint;
-///   continuous joints are unwrapped (no jump of 2π between neighbours).
+///   `retarget` (checked at quarter points); `max_deviation` is the largest found. Transits in
+///   `transits` whose `how` is not `Cartesian` are exempt: only their two ends are the plan's
+///   poses (the first point of a start transit is the robot's start state, the last point of
+///   an end transit its end configuration), and their points are joint-space waypoints, at
+///   rest at the transit's two ends (and at every waypoint when a planned transit timed as one
+///   smooth motion collided: `pipeline` lowers it again resting at its corners).
+/// - **No flips.** Neighbouring points differ by at most `retarget::MAX_JOINT_STEP` per joint
+///   (outside joint-space transits); continuous joints are unwrapped (no jump of 2π between
+///   neighbours).
 /// - **Rest.** `points[k].stop` is set where the plan needs rest: both ends of the path, both
 ///   ends of every posture change and guarded descent, and every `rest_at_*` junction.
 /// - During a posture change the arm joints are constant; elsewhere the finger joints are.
@@ -43,6 +49,55 @@ pub struct JointPath {
     /// The achieved against the demonstrated Labanotation, one entry per task that carries one,
     /// measured at the task's last point.
     pub laban: Vec<LabanAgreement>,
+    /// The plan's transits (the start and each one into a grasp) and how each was lowered, in
+    /// segment order.
+    pub transits: Vec<TransitPath>,
+}
+
+/// How one transit (a motion no task fixes: from the home configuration to the first
+/// pre-grasp, or from a release to the next pre-grasp) was lowered.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TransitPath {
+    pub segment: usize,
+    pub how: TransitKind,
+    /// Joint-space waypoints between its two ends (0 unless planned).
+    pub via: usize,
+    /// RRT-Connect samples drawn (0 unless planned).
+    pub samples: usize,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TransitKind {
+    /// The plan's straight Cartesian line, retargeted like any segment (it was collision-free).
+    Cartesian,
+    /// The straight joint-space line between its two ends.
+    Joint,
+    /// A path planned around what the straight lines hit (`planner::plan`).
+    Planned,
+}
+
+impl TransitKind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TransitKind::Cartesian => "cartesian",
+            TransitKind::Joint => "joint",
+            TransitKind::Planned => "planned",
+        }
+    }
+}
+
+impl JointPath {
+    /// How plan segment `segment` was lowered, when it is a transit.
+    pub fn transit(&self, segment: usize) -> Option<&TransitPath> {
+        self.transits.iter().find(|t| t.segment == segment)
+    }
+
+    /// True when segment `segment` is a transit moved in joint space (not along the plan's
+    /// Cartesian line): its points are not the plan's poses.
+    pub fn in_joint_space(&self, segment: usize) -> bool {
+        self.transit(segment)
+            .is_some_and(|t| t.how != TransitKind::Cartesian)
+    }
 }
 
 /// The arm at the end of a task against the task's demonstrated Labanotation.

@@ -18,7 +18,10 @@ mod adjust;
 mod joint;
 mod text;
 
-pub use joint::{GuardedJoints, JointPath, JointPoint, JointSegment, LabanAgreement};
+pub use adjust::{END_STEP, START_STEP};
+pub use joint::{
+    GuardedJoints, JointPath, JointPoint, JointSegment, LabanAgreement, TransitKind, TransitPath,
+};
 pub use text::{num, pose_text};
 
 use lfoc_check::checked::{Grasped, Laban, Laterality, TaskOrigin};

@@ -45,6 +45,17 @@
 //!    read against it (`JointPath::laban`: per limb the symbol reached, the angle from the
 //!    demonstrated direction, whether it is in the cell); `JointPath::laban_respected` is true
 //!    when every limb is in its cell at every such task.
+//! 8. **Repeated poses.** Every tool pose solved in a run is remembered with its configuration
+//!    (the first solution of a pose wins). A pose met again (cycle k of a repeated program) is
+//!    first tried with that configuration, under the same step and deviation checks, and only
+//!    solved from its neighbour when they fail; so a repeated cycle repeats its configurations
+//!    instead of drifting along the null space of a redundant arm into a singularity.
+//! 9. **Transits** (the plan's moves into a grasp after a release, `GraspRolls::transit`) carry
+//!    nothing and no task fixes their path: when the transit's end pose was solved before, it
+//!    is the joint-space line to that configuration; otherwise the plan's Cartesian line as in
+//!    step 2, and where that cannot be followed, the joint-space line to the end pose solved
+//!    from the start (`JointPath::transits` says which). The pipeline's transit stage checks
+//!    them for collisions and plans the ones that collide.
 //!
 //! An unreachable point reports the best residual of the solver; when following the path from
 //! the previous point ends with a joint pinned at a limit, that joint is named (the program asks
@@ -53,11 +64,14 @@
 mod error;
 mod path;
 mod posture;
+mod transit;
 
 pub use error::{RetargetError, RetargetErrorKind};
 pub use path::path_pose;
 
-use crate::plan::{GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment};
+use crate::plan::{
+    GuardedJoints, HandPlan, JointPath, JointPoint, JointSegment, Motion, Segment, TransitPath,
+};
 use lfoc_check::checked::TaskOrigin;
 use lfoc_core::geometry::{Pose, Translation3};
 use lfoc_core::laban::LabanDirection;
@@ -140,6 +154,24 @@ pub struct Retargeter {
     /// Whether path points are pulled toward the demonstrated posture (on by default; the
     /// lowering search turns it off as its fallback, see `pipeline::choose`).
     pull_posture: bool,
+    /// Every tool pose solved in the current run with its arm configuration, the first solution
+    /// of a pose first: a pose visited again starts from it (step 8 of the module doc).
+    seen: Vec<(Pose, Vec<f64>)>,
+}
+
+/// Two tool poses closer than this (m, and rad) are the same pose to `Retargeter::recall`.
+pub const SAME_POSE: f64 = 1e-9;
+
+/// The outcome of the checks on one piece (`Retargeter::piece_check`).
+struct PieceCheck {
+    /// The joint that moves most relative to its bound, its step and the bound.
+    joint: usize,
+    step: f64,
+    bound: f64,
+    /// Deviation (m, rad) of the joint-space line from the Cartesian path.
+    position: f64,
+    orientation: f64,
+    ok: bool,
 }
 
 /// The state of one retargeting run.
@@ -183,6 +215,7 @@ impl Retargeter {
             target,
             chain,
             solver,
+            seen: Vec::new(),
         })
     }
 
@@ -226,6 +259,10 @@ impl Retargeter {
         let dof = self.chain.dof();
         let fingers = self.posture(plan, &plan.initial_posture, 0)?;
         let q0 = self.first_configuration(plan, variant)?;
+        self.seen.clear();
+        self.remember(&plan.initial_pose, &q0);
+        let transit_segments = plan.transit_segments();
+        let mut transits = Vec::new();
         let mut joint_names: Vec<String> = self
             .chain
             .joint_names()
@@ -257,14 +294,17 @@ impl Retargeter {
                 seg,
             };
             match &seg.motion {
+                Motion::Cartesian(m) if transit_segments.contains(&i) => {
+                    let how = self.transit(&mut run, m)?;
+                    transits.push(TransitPath {
+                        segment: i,
+                        how,
+                        via: 0,
+                        samples: 0,
+                    });
+                }
                 Motion::Cartesian(m) => {
-                    let turn = match &m.path {
-                        crate::plan::Path::Arc { angle, .. } => angle.abs(),
-                        _ => m.start.rotation.angle_to(&m.end.rotation),
-                    };
-                    let n = ((m.length() / MAX_PIECE_LENGTH).ceil())
-                        .max((turn / MAX_PIECE_ROTATION).ceil())
-                        .max(1.0) as usize;
+                    let n = self.pieces(m);
                     let pose_at = |s: f64| m.pose_at(s);
                     for k in 1..=n {
                         let sa = (k - 1) as f64 / n as f64;
@@ -332,6 +372,7 @@ impl Retargeter {
             max_deviation,
             laban_respected: !laban.is_empty() && laban.iter().all(|a| a.in_cells()),
             laban,
+            transits,
         })
     }
 

@@ -2,7 +2,7 @@
 //! neither flip nor deviate, and the measures that judge a piece.
 
 use super::{
-    unreachable_kind, RetargetError, RetargetErrorKind, Retargeter, Run, MAX_DEPTH,
+    unreachable_kind, PieceCheck, RetargetError, RetargetErrorKind, Retargeter, Run, MAX_DEPTH,
     MAX_DEVIATION_ORIENTATION, MAX_DEVIATION_POSITION, MAX_JOINT_STEP, MAX_PRISMATIC_STEP,
     PATH_RESTARTS, PLANNING_FRACTION, PULL_STEP,
 };
@@ -26,26 +26,44 @@ impl Retargeter {
         let previous = run.points[run.points.len() - 1].q.clone();
         let qa = &previous[..dof];
         let want = pose_at(sb);
-        let qb = self.solve_from(qa, &want).map_err(|e| {
-            let at_limit = self.limit_pinning(qa, &want);
-            self.error(run, unreachable_kind(e, &want, sb, at_limit))
-        })?;
-        let qb = match run.posture {
-            Some(pair) if self.pull_posture => {
-                self.pull_toward(pair, &want, qb, PULL_STEP * 0.5f64.powi(depth as i32))
+        // A pose seen before is first tried with the configuration it had then, so that a
+        // repeated cycle repeats its configurations instead of drifting along the null space
+        // (step 8 of the module doc; that configuration was pulled toward the posture already).
+        let recalled = self
+            .recall(&want)
+            .map(|q| self.unwrapped(qa, q))
+            .map(|q| {
+                let check = self.piece_check(qa, &q, pose_at, sa, sb);
+                (q, check)
+            })
+            .filter(|(_, check)| check.ok);
+        let (qb, check) = match recalled {
+            Some(found) => found,
+            None => {
+                let qb = self.solve_from(qa, &want).map_err(|e| {
+                    let at_limit = self.limit_pinning(qa, &want);
+                    self.error(run, unreachable_kind(e, &want, sb, at_limit))
+                })?;
+                let qb = match run.posture {
+                    Some(pair) if self.pull_posture => {
+                        self.pull_toward(pair, &want, qb, PULL_STEP * 0.5f64.powi(depth as i32))
+                    }
+                    _ => qb,
+                };
+                let check = self.piece_check(qa, &qb, pose_at, sa, sb);
+                (qb, check)
             }
-            _ => qb,
         };
-        let (joint, step, bound) = self.largest_step(qa, &qb);
-        let (position, orientation) = if step <= bound {
-            self.deviation(qa, &qb, pose_at, sa, sb)
-        } else {
-            (f64::INFINITY, f64::INFINITY)
-        };
-        let ok = step <= bound
-            && position <= PLANNING_FRACTION * MAX_DEVIATION_POSITION
-            && orientation <= PLANNING_FRACTION * MAX_DEVIATION_ORIENTATION;
+        let PieceCheck {
+            joint,
+            step,
+            bound,
+            position,
+            orientation,
+            ok,
+        } = check;
         if ok {
+            self.remember(&want, &qb);
             run.max_deviation.0 = run.max_deviation.0.max(position);
             run.max_deviation.1 = run.max_deviation.1.max(orientation);
             let mut q = qb;
@@ -78,6 +96,34 @@ impl Retargeter {
         let sm = 0.5 * (sa + sb);
         self.advance(run, pose_at, sa, sm, depth + 1)?;
         self.advance(run, pose_at, sm, sb, depth + 1)
+    }
+
+    /// The step and deviation checks of step 2 of the module doc on the piece `qa → qb`.
+    fn piece_check(
+        &self,
+        qa: &[f64],
+        qb: &[f64],
+        pose_at: &dyn Fn(f64) -> Pose,
+        sa: f64,
+        sb: f64,
+    ) -> PieceCheck {
+        let (joint, step, bound) = self.largest_step(qa, qb);
+        let (position, orientation) = if step <= bound {
+            self.deviation(qa, qb, pose_at, sa, sb)
+        } else {
+            (f64::INFINITY, f64::INFINITY)
+        };
+        let ok = step <= bound
+            && position <= PLANNING_FRACTION * MAX_DEVIATION_POSITION
+            && orientation <= PLANNING_FRACTION * MAX_DEVIATION_ORIENTATION;
+        PieceCheck {
+            joint,
+            step,
+            bound,
+            position,
+            orientation,
+            ok,
+        }
     }
 
     /// `path` with one more point in the middle (by path parameter) of each interval

@@ -1,5 +1,5 @@
-//! The manifest's tables checked against the chain: planner limits, body roles, poses, and the
-//! hand file a manifest names.
+//! The manifest's tables checked against the chain: planner limits, body roles, poses, the `[home]`
+//! configuration, and the hand file a manifest names.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -112,4 +112,37 @@ pub(super) fn roles(m: &Manifest, chain: &Chain) -> Result<BodyRoles, String> {
         ));
     }
     Ok(roles)
+}
+
+/// The `[home]` table in chain order: `None` when it is empty; an error naming the joint when it
+/// names a joint outside the chain, misses a chain joint, or puts one outside its limits.
+pub(super) fn home(m: &Manifest, chain: &Chain) -> Result<Option<Vec<f64>>, String> {
+    if m.home.is_empty() {
+        return Ok(None);
+    }
+    for joint in m.home.keys() {
+        if !chain.joints.iter().any(|j| &j.name == joint) {
+            return Err(format!(
+                "[home] {joint} is not a joint of the chain {} → {}",
+                chain.base_link, chain.tip_link
+            ));
+        }
+    }
+    let mut q = Vec::with_capacity(chain.dof());
+    for j in &chain.joints {
+        let v = *m.home.get(&j.name).ok_or_else(|| {
+            format!(
+                "[home] has no value for {}: give every chain joint, or no [home]",
+                j.name
+            )
+        })?;
+        if !v.is_finite() || (j.is_limited() && !(v >= j.lower && v <= j.upper)) {
+            return Err(format!(
+                "[home] {} = {v} is outside its limits [{}, {}]",
+                j.name, j.lower, j.upper
+            ));
+        }
+        q.push(v);
+    }
+    Ok(Some(q))
 }

@@ -25,7 +25,7 @@ use lfoc_core::geometry::Pose;
 
 mod assemble;
 use crate::Shape;
-use assemble::{limits, load_hand, pose, roles};
+use assemble::{home, limits, load_hand, pose, roles};
 use lfoc_core::world::{FileError, MemoryWorld, World};
 
 /// The robots shipped with lfoc: (name, manifest text, URDF text).
@@ -87,6 +87,9 @@ pub struct Target {
     pub bodies: Vec<Body>,
     /// Link pairs excluded from self-collision checks, each sorted.
     pub ignored_pairs: BTreeSet<(String, String)>,
+    /// The manifest's `[home]` configuration in chain joint order, if it has one: where the
+    /// robot stands before a program starts.
+    pub home: Option<Vec<f64>>,
     /// What became of each collision mesh of the URDF (empty for primitives only).
     pub meshes: Vec<MeshReport>,
 }
@@ -317,6 +320,7 @@ impl Target {
             }
         }
         let bodies = robot.bodies(&m.chain.base, &m.chain.tip, &m.held)?;
+        let home = home(&m, &chain).map_err(&bad)?;
         let (velocity, acceleration) = limits(&m, &chain).map_err(&bad)?;
         let roles = roles(&m, &chain).map_err(&bad)?;
         let hand = load_hand(world, dir, &m.hand)?;
@@ -394,6 +398,7 @@ impl Target {
             arm,
             bodies,
             ignored_pairs,
+            home,
             meshes,
         })
     }

@@ -59,6 +59,29 @@ pub struct Args {
     /// Re-check the output with `lfoc verify` (against the program) before writing it.
     #[arg(long)]
     pub verify: bool,
+    /// The robot's start configuration, one value per chain joint in chain order (rad or m);
+    /// default: the target's `[home]` (docs/targets.md).
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "q0,q1,…",
+        conflicts_with = "start_from"
+    )]
+    pub start: Option<String>,
+    /// The robot's start configuration as a ROS sensor_msgs/JointState in JSON (`name`,
+    /// `position`; joints outside the chain are ignored).
+    #[arg(long, value_name = "FILE")]
+    pub start_from: Option<PathBuf>,
+    /// Where the trajectory ends: `home` (a planned motion back to the target's `[home]`) or
+    /// `stay` (where the last task leaves the arm).
+    #[arg(long, value_enum, default_value_t = EndArg::Home)]
+    pub end: EndArg,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum EndArg {
+    Home,
+    Stay,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -104,6 +127,26 @@ pub enum ControllerGroup {
 
 // ---------------------------------------------------------------------------------------------
 // The command.
+
+/// `q0,q1,…` to the start state's positions (any count; the pipeline checks it against the
+/// chain).
+pub fn parse_start(text: &str) -> Result<Vec<f64>, String> {
+    let values: Result<Vec<f64>, _> = text.split(',').map(|v| v.trim().parse::<f64>()).collect();
+    match values {
+        Ok(v) if !v.is_empty() && v.iter().all(|x| x.is_finite()) => Ok(v),
+        _ => Err(format!(
+            "--start {text}: expected finite numbers q0,q1,… (rad or m), one per chain joint"
+        )),
+    }
+}
+
+/// True when the first diagnostic says the start state does not fit the chain (its count or a
+/// joint's limits), not that it collides.
+fn is_bad_start_value(diagnostics: &[Diagnostic]) -> bool {
+    diagnostics
+        .first()
+        .is_some_and(|d| matches!(d.code, "lfoc::start::count" | "lfoc::start::limits"))
+}
 
 /// `x,y,z,yaw` to `world_from_base`.
 pub fn parse_base(text: &str) -> Result<Pose, String> {
@@ -234,6 +277,23 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
         Ok(b) => b,
         Err(m) => return super::usage_error(m),
     };
+    let start = match (&args.start, &args.start_from) {
+        (Some(text), _) => match parse_start(text) {
+            Ok(q) => Some(lower::StartState::Positions(q)),
+            Err(m) => return super::usage_error(m),
+        },
+        (None, Some(path)) => {
+            let text = match read(path, format) {
+                Ok(t) => t,
+                Err(outcome) => return outcome,
+            };
+            match lower::StartState::from_joint_state(&text, &path.display().to_string()) {
+                Ok(s) => Some(s),
+                Err(d) => return report(&[d]),
+            }
+        }
+        (None, None) => None,
+    };
     let options = Options {
         format: match args.to.unwrap_or(OutputFormat::Json) {
             OutputFormat::Json => Format::Json,
@@ -252,6 +312,11 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
             },
         },
         scene,
+        start,
+        end: match args.end {
+            EndArg::Home => lower::EndState::Home,
+            EndArg::Stay => lower::EndState::Stay,
+        },
     };
     let request = Request {
         source: &source,
@@ -262,6 +327,16 @@ pub fn run(args: &Args, format: DiagFormat) -> Outcome {
     };
     let mut output = match lower::compile(&DiskWorld, &request) {
         Ok(o) => o,
+        // `--start` values of the wrong count or outside the limits are a bad flag value, as
+        // `fk`'s joint values are (docs/cli.md, exit codes); a start in collision is the input's.
+        Err(d) if args.start.is_some() && is_bad_start_value(&d) => {
+            let d = &d[0];
+            let help = d
+                .help
+                .as_deref()
+                .map_or(String::new(), |h| format!("\n  help: {h}"));
+            return super::usage_error(format!("--start: {}{help}", d.message));
+        }
         Err(d) => return report(&d),
     };
     if let Some(p) = &placed {
