@@ -26,6 +26,15 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// This thread's time on a CPU so far (/proc/thread-self/schedstat, Linux): on a loaded
+/// machine the wall clock counts other processes' turns too.
+fn cpu() -> Duration {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .map_or(Duration::ZERO, Duration::from_nanos)
+}
+
 fn median(mut v: Vec<Duration>) -> f64 {
     v.sort();
     v[v.len() / 2].as_secs_f64() * 1e3
@@ -89,6 +98,7 @@ fn main() {
         let dir = vendor_dir(&root, robot);
         let dir_str = dir.to_string_lossy().into_owned();
         let mut cold = Vec::new();
+        let mut cold_cpu = Vec::new();
         let mut meshes = 0;
         for _ in 0..runs {
             let options = LoadOptions {
@@ -96,9 +106,10 @@ fn main() {
                 cache: &NoCache,
                 ..LoadOptions::default()
             };
-            let clock = Instant::now();
+            let (clock, on_cpu) = (Instant::now(), cpu());
             let t = Target::load_with(&DiskWorld, &dir_str, &options).expect("vendor loads");
             cold.push(clock.elapsed());
+            cold_cpu.push(cpu() - on_cpu);
             meshes = t.meshes.len();
         }
         let cache = MemoryCache::default();
@@ -119,9 +130,10 @@ fn main() {
         let bundled = Target::load(&DiskWorld, robot).unwrap();
         let bundled_load = clock.elapsed();
         println!(
-            "{robot}: vendor URDF with {meshes} meshes ({pieces} convex pieces): load cold {:.1} ms, \
-             from the cache {:.1} ms; bundled primitives {:.2} ms",
+            "{robot}: vendor URDF with {meshes} meshes ({pieces} convex pieces): load cold {:.1} ms \
+             ({:.1} ms on the CPU), from the cache {:.1} ms; bundled primitives {:.2} ms",
             median(cold),
+            median(cold_cpu),
             median(warm),
             bundled_load.as_secs_f64() * 1e3
         );
