@@ -236,12 +236,12 @@ fn every_reference_mesh_approximates_within_its_bound() {
         eprintln!("skipped: {message}");
         return;
     }
-    // Meshes whose approximation lies further than BOUND outside: Nextage's waist and stand is
-    // open (its edges bound one triangle or three), so the decomposition's inner faces measure
-    // as outside and the single hull (0.23 m out) is kept. Listed so that the list stays true:
-    // the test fails when one of them meets the bound.
+    // Meshes whose approximation lies further than BOUND outside, listed so that the list stays
+    // true (the test fails when one of them meets the bound). Nextage's waist and stand was
+    // here (one hull, 0.23 m out) while mesh-loader's merge scrambled its 4 geometries' faces;
+    // read apart and merged by lfoc it decomposes to 0.135 m.
     const BOUND: f64 = 0.14;
-    const KNOWN_COARSE: &[&str] = &["WAIST_Link_mesh.dae"];
+    const KNOWN_COARSE: &[&str] = &[];
     let mut coarse = Vec::new();
     let mut count = 0;
     for dir in dirs {
