@@ -26,6 +26,8 @@
 //! below `MIN_STEP` of the segment, or more than `MAX_PLACEMENTS` placements, is not trusted: the
 //! segment is rejected, never accepted unproven.
 
+use std::collections::BinaryHeap;
+
 use lfoc_check::checked::Program;
 use lfoc_core::geometry::Pose;
 use lfoc_robot::chain::JointKind;
@@ -41,7 +43,10 @@ use super::EXACT_RANGE;
 use crate::plan::HandPlan;
 use crate::planner::{ConfigSpace, Conflict};
 
+mod lazy;
 mod pairs;
+
+use lazy::{Due, Lazy};
 
 /// Sampling range (rad) of a continuous joint: `[-CONTINUOUS_RANGE, CONTINUOUS_RANGE]`.
 pub const CONTINUOUS_RANGE: f64 = 2.0 * std::f64::consts::PI;
@@ -222,6 +227,14 @@ impl<'a> ConfigurationSpace<'a> {
         Placed { robot, held }
     }
 
+    fn element(&self, side: Side) -> &Element {
+        match side {
+            Side::Robot(i) => &self.robot.elements[i].element,
+            Side::Held(h) => &self.held[h].1,
+            Side::Scene(k) => &self.scene[k].element,
+        }
+    }
+
     fn side<'s>(&'s self, side: Side, placed: &'s Placed) -> (&'s Pose, &'s Element) {
         match side {
             Side::Robot(i) => (&placed.robot[i], &self.robot.elements[i].element),
@@ -317,42 +330,50 @@ impl ConfigSpace for ConfigurationSpace<'_> {
             return false;
         }
         let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+        // Pairs by the instant they are due, earliest first; at each instant only the due pairs
+        // are measured and only their elements placed (`Lazy`).
+        let mut due: BinaryHeap<Due> = (0..self.pairs.len())
+            .map(|pair| Due { s: 0.0, pair })
+            .collect();
         let rates: Vec<f64> = self
             .pairs
             .iter()
             .map(|p| p.levers.iter().zip(&delta).map(|(l, d)| l * d.abs()).sum())
             .collect();
-        let mut next = vec![0.0_f64; self.pairs.len()];
         let mut q = a.to_vec();
-        let mut s = 0.0_f64;
+        let mut lazy = Lazy::new(self);
         for _ in 0..MAX_PLACEMENTS {
+            let Some(&Due { s, .. }) = due.peek() else {
+                return true;
+            };
+            if s > 1.0 {
+                return true;
+            }
             for ((x, a), d) in q.iter_mut().zip(a).zip(&delta) {
                 *x = a + s * d;
             }
-            let placed = self.place(&q);
-            let mut earliest = f64::INFINITY;
-            for ((p, rate), due) in self.pairs.iter().zip(&rates).zip(next.iter_mut()) {
-                if *due <= s {
-                    let d = self.distance(p, &placed, EXACT_RANGE);
-                    if d < -p.limit {
-                        return false;
-                    }
-                    let step = if *rate > 0.0 {
-                        (d + p.limit) / rate
-                    } else {
-                        f64::INFINITY
-                    };
-                    if step < MIN_STEP {
-                        return false;
-                    }
-                    *due = s + step;
+            lazy.at(self, &q);
+            while let Some(&Due { s: at, pair }) = due.peek() {
+                if at > s {
+                    break;
                 }
-                earliest = earliest.min(*due);
+                due.pop();
+                let p = &self.pairs[pair];
+                let d = lazy.distance(self, p, EXACT_RANGE);
+                if d < -p.limit {
+                    return false;
+                }
+                let rate = rates[pair];
+                let step = if rate > 0.0 {
+                    (d + p.limit) / rate
+                } else {
+                    f64::INFINITY
+                };
+                if step < MIN_STEP {
+                    return false;
+                }
+                due.push(Due { s: s + step, pair });
             }
-            if earliest > 1.0 {
-                return true;
-            }
-            s = earliest;
         }
         false
     }

@@ -19,9 +19,15 @@ use std::path::Path;
 
 use parry3d_f64::math::Point;
 use parry3d_f64::query::PointQuery;
-use parry3d_f64::shape::{ConvexPolyhedron, TriMesh as ParryMesh, TriMeshFlags};
-use parry3d_f64::transformation::try_convex_hull;
+use parry3d_f64::shape::ConvexPolyhedron;
 use parry3d_f64::transformation::vhacd::{VHACDParameters, VHACD};
+
+mod cache;
+mod surface;
+
+pub use cache::{cache_key, decode, encode};
+use surface::{bounds, hull_of, Surface};
+pub use surface::{hull_volume, Distances};
 
 /// Mesh files larger than this are refused before they are read (a 1,000,000-triangle binary
 /// STL is 50 MB).
@@ -151,7 +157,11 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<TriMesh, MeshProblem> {
             )));
         }
     }
-    let loader = mesh_loader::Loader::default().merge_meshes(true);
+    // Each mesh of the file separately, merged below: mesh-loader 0.1.13's own merge offsets
+    // the faces of each next mesh by the last face's third index, not by the vertex count, so
+    // a Collada file of several indexed geometries (Nextage's waist: 4) came out with the
+    // faces of all but the first naming the wrong vertices.
+    let loader = mesh_loader::Loader::default().merge_meshes(false);
     // An OBJ may name .mtl material files; collision needs none, so nothing more is read.
     let no_files = |p: &Path| -> std::io::Result<Vec<u8>> {
         Err(std::io::Error::new(
@@ -357,211 +367,4 @@ fn cover(sets: &mut [Vec<Point<f64>>], points: &[Point<f64>]) {
     for (set, extra) in sets.iter_mut().zip(joins) {
         set.extend(extra);
     }
-}
-
-fn bounds(points: &[Point<f64>]) -> ([f64; 3], [f64; 3]) {
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in points {
-        for k in 0..3 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    (lo, hi)
-}
-
-type Hull = (Vec<[f64; 3]>, Vec<[u32; 3]>);
-
-/// The convex hull's vertices and faces, or why the points span no volume.
-fn hull_of(points: &[Point<f64>]) -> Result<Hull, MeshProblem> {
-    let flat = |thickness: f64| MeshProblem::Flat { thickness };
-    let (vertices, faces) = try_convex_hull(points).map_err(|_| flat(0.0))?;
-    if vertices.len() < 4 || faces.is_empty() {
-        return Err(flat(0.0));
-    }
-    // The thinnest width of the hull over its face normals bounds how flat the points are.
-    let mut thickness = f64::INFINITY;
-    for f in &faces {
-        let [a, b, c] = f.map(|i| vertices[i as usize]);
-        let Some(n) = (b - a).cross(&(c - a)).try_normalize(1e-18) else {
-            continue;
-        };
-        let depth = vertices
-            .iter()
-            .map(|v| (v - a).dot(&n))
-            .fold(0.0, |m: f64, d| m.max(d.abs()));
-        thickness = thickness.min(depth);
-    }
-    if thickness < MIN_THICKNESS {
-        return Err(flat(thickness));
-    }
-    Ok((vertices.iter().map(|p| [p.x, p.y, p.z]).collect(), faces))
-}
-
-/// The mesh surface as a parry triangle mesh with a bounding-volume tree, for distances.
-struct Surface {
-    mesh: Option<ParryMesh>,
-    triangles: Vec<[u32; 3]>,
-}
-
-impl Surface {
-    fn new(points: &[Point<f64>], triangles: &[[u32; 3]]) -> Surface {
-        let mut surface = Surface {
-            mesh: None,
-            triangles: triangles.to_vec(),
-        };
-        // Inside and outside are defined only for a closed mesh (parry's pseudo-normals).
-        let flags = match surface.edge_defects() {
-            (0, 0) => TriMeshFlags::ORIENTED,
-            _ => TriMeshFlags::empty(),
-        };
-        surface.mesh = ParryMesh::with_flags(points.to_vec(), triangles.to_vec(), flags)
-            .or_else(|_| ParryMesh::new(points.to_vec(), triangles.to_vec()))
-            .ok();
-        surface
-    }
-
-    /// (edges bounding one triangle, edges bounding three or more), vertices compared by index.
-    fn edge_defects(&self) -> (usize, usize) {
-        let mut edges: BTreeMap<(u32, u32), usize> = BTreeMap::new();
-        for &[a, b, c] in &self.triangles {
-            for (u, v) in [(a, b), (b, c), (c, a)] {
-                *edges.entry((u.min(v), u.max(v))).or_default() += 1;
-            }
-        }
-        let open = edges.values().filter(|&&n| n == 1).count();
-        let over = edges.values().filter(|&&n| n > 2).count();
-        (open, over)
-    }
-
-    /// The largest distance from the sample points of `hull`'s surface to the mesh; with
-    /// `solid`, points inside the (closed) mesh count 0.
-    fn excess(&self, hull: &Hull, solid: bool) -> f64 {
-        let Some(mesh) = &self.mesh else {
-            return f64::INFINITY; // Unmeasured: never taken for a close fit.
-        };
-        let (vertices, faces) = hull;
-        let p = |i: u32| {
-            let v = vertices[i as usize];
-            Point::new(v[0], v[1], v[2])
-        };
-        let mut worst: f64 = 0.0;
-        for &[a, b, c] in faces {
-            let (a, b, c) = (p(a), p(b), p(c));
-            for [wa, wb, wc] in SAMPLES {
-                let s = Point::from(a.coords * wa + b.coords * wb + c.coords * wc);
-                let projection = mesh.project_local_point(&s, solid);
-                if solid && projection.is_inside {
-                    continue;
-                }
-                worst = worst.max((projection.point - s).norm());
-            }
-        }
-        worst
-    }
-}
-
-/// Barycentric weights of the sample points of each hull face.
-const SAMPLES: [[f64; 3]; 7] = [
-    [1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0],
-    [0.5, 0.5, 0.0],
-    [0.0, 0.5, 0.5],
-    [0.5, 0.0, 0.5],
-    [2.0 / 3.0, 1.0 / 6.0, 1.0 / 6.0],
-    [1.0 / 6.0, 2.0 / 3.0, 1.0 / 6.0],
-    [1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0],
-];
-
-/// A 128-bit digest (two FNV-style multiply-rotate lanes over 8-byte words) of the mesh
-/// bytes, the scale and the parameters, in hex: the cache key. Not a cryptographic hash: the
-/// cache is the user's own directory, and a collision only reuses another mesh's pieces.
-pub fn cache_key(bytes: &[u8], scale: [f64; 3], params: &HullParams) -> String {
-    let mut lanes: [u64; 2] = [0xcbf2_9ce4_8422_2325, 0x6c62_272e_07bb_0142];
-    const PRIMES: [u64; 2] = [0x0000_0100_0000_01b3, 0x9e37_79b9_7f4a_7c15];
-    let mut eat = |word: u64| {
-        for (h, p) in lanes.iter_mut().zip(PRIMES) {
-            *h = (*h ^ word).wrapping_mul(p).rotate_left(29);
-        }
-    };
-    let mut chunks = bytes.chunks_exact(8);
-    for c in &mut chunks {
-        eat(u64::from_le_bytes([
-            c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7],
-        ]));
-    }
-    let mut tail = [0u8; 8];
-    tail[..chunks.remainder().len()].copy_from_slice(chunks.remainder());
-    eat(u64::from_le_bytes(tail));
-    eat(bytes.len() as u64);
-    for s in scale {
-        eat(s.to_bits());
-    }
-    eat(params.max_excess.to_bits());
-    eat(u64::from(params.resolution) << 32 | u64::from(params.max_pieces));
-    for c in FORMAT.bytes() {
-        eat(u64::from(c));
-    }
-    format!("{:016x}{:016x}", lanes[0], lanes[1])
-}
-
-/// The first line of a cached approximation; a change of algorithm changes it.
-const FORMAT: &str = "lfoc-hull 3";
-
-/// The approximation as text, for the cache: exact (`f64` round-trips through `{:?}`).
-pub fn encode(a: &Approximation) -> String {
-    let mut out = format!(
-        "{FORMAT}\nexcess {:?}\nhull_excess {:?}\ntriangles {}\nedges {} {}\n",
-        a.excess, a.hull_excess, a.triangles, a.open_edges, a.non_manifold_edges
-    );
-    for piece in &a.pieces {
-        out.push_str(&format!("piece {}\n", piece.len()));
-        for [x, y, z] in piece {
-            out.push_str(&format!("{x:?} {y:?} {z:?}\n"));
-        }
-    }
-    out
-}
-
-/// The text of [`encode`], or `None` when it is not (a stale or damaged cache entry).
-pub fn decode(text: &str) -> Option<Approximation> {
-    let mut lines = text.lines();
-    if lines.next()? != FORMAT {
-        return None;
-    }
-    let mut field = |name: &str| -> Option<String> {
-        let line = lines.next()?;
-        Some(line.strip_prefix(name)?.strip_prefix(' ')?.to_owned())
-    };
-    let excess: f64 = field("excess")?.parse().ok()?;
-    let hull_excess: f64 = field("hull_excess")?.parse().ok()?;
-    let triangles: usize = field("triangles")?.parse().ok()?;
-    let edges = field("edges")?;
-    let (open, over) = edges.split_once(' ')?;
-    let (open_edges, non_manifold_edges) = (open.parse().ok()?, over.parse().ok()?);
-    let mut pieces = Vec::new();
-    while let Some(line) = lines.next() {
-        let n: usize = line.strip_prefix("piece ")?.parse().ok()?;
-        let mut piece = Vec::with_capacity(n.min(1 << 16));
-        for _ in 0..n {
-            let mut c = lines.next()?.split(' ').map(str::parse::<f64>);
-            let p = [c.next()?.ok()?, c.next()?.ok()?, c.next()?.ok()?];
-            if c.next().is_some() || !p.iter().all(|v| v.is_finite()) {
-                return None;
-            }
-            piece.push(p);
-        }
-        if piece.len() < 4 {
-            return None;
-        }
-        pieces.push(piece);
-    }
-    (!pieces.is_empty()).then_some(Approximation {
-        pieces,
-        excess,
-        hull_excess,
-        triangles,
-        open_edges,
-        non_manifold_edges,
-    })
 }
