@@ -6,6 +6,9 @@
 //! the test fails when the list stops being true in either direction.
 #![allow(clippy::disallowed_methods)]
 
+#[path = "common/examples.rs"]
+mod examples;
+
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -16,14 +19,7 @@ use lfoc::world::DiskWorld;
 
 /// `tests/data/compile/*.lfo`, sorted by name.
 fn programs() -> Vec<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/compile"));
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.expect("directory entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "lfo"))
-        .collect();
-    files.sort();
-    files
+    examples::lfo_files(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/compile"))
 }
 
 fn stem(file: &std::path::Path) -> String {

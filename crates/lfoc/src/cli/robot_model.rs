@@ -362,29 +362,28 @@ fn document(robot: &str, fits: &[(LinkMesh, LinkFit)]) -> String {
                     rpy,
                     radius,
                     length,
-                } => format!(
-                    "    <collision>\n      <origin xyz=\"{}\" rpy=\"{}\"/>\n      \
-                     <geometry><cylinder radius=\"{}\" length=\"{}\"/></geometry>\n    \
-                     </collision>\n",
-                    triple(*xyz),
-                    triple(*rpy),
-                    n(*radius),
-                    n(*length)
-                ),
-                Primitive::Capsule {
+                }
+                | Primitive::Capsule {
                     xyz,
                     rpy,
                     radius,
                     length,
-                } => format!(
-                    "    <collision name=\"capsule\">\n      <origin xyz=\"{}\" rpy=\"{}\"/>\n      \
-                     <geometry><cylinder radius=\"{}\" length=\"{}\"/></geometry>\n    \
-                     </collision>\n",
-                    triple(*xyz),
-                    triple(*rpy),
-                    n(*radius),
-                    n(*length)
-                ),
+                } => {
+                    // lfoc reads a cylinder named "capsule" as a capsule (docs/targets.md).
+                    let name = match p.primitive {
+                        Primitive::Capsule { .. } => " name=\"capsule\"",
+                        _ => "",
+                    };
+                    format!(
+                        "    <collision{name}>\n      <origin xyz=\"{}\" rpy=\"{}\"/>\n      \
+                         <geometry><cylinder radius=\"{}\" length=\"{}\"/></geometry>\n    \
+                         </collision>\n",
+                        triple(*xyz),
+                        triple(*rpy),
+                        n(*radius),
+                        n(*length)
+                    )
+                }
             };
         }
         out += "  </link>\n";

@@ -6,8 +6,13 @@ use std::path::PathBuf;
 
 /// `examples/*.lfo`, sorted by name.
 pub fn paths() -> Vec<PathBuf> {
-    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
-    #[allow(clippy::disallowed_methods)] // tests read the examples directly
+    lfo_files(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"))
+}
+
+/// The `.lfo` files of directory `dir`, sorted by name.
+pub fn lfo_files(dir: &str) -> Vec<PathBuf> {
+    let dir = PathBuf::from(dir);
+    #[allow(clippy::disallowed_methods)] // tests read their programs directly
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|entry| entry.expect("directory entry").path())
