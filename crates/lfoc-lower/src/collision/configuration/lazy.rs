@@ -5,8 +5,7 @@ use std::cmp::Ordering;
 
 use lfoc_core::geometry::Pose;
 
-use super::super::parry::signed_distance;
-use super::{ConfigurationSpace, Pair, Side};
+use super::{measure, ConfigurationSpace, Pair, Side};
 
 /// A pair due for its next look at path parameter `s`; ordered so that a `BinaryHeap` pops the
 /// earliest first (ties by pair index, so the order is deterministic).
@@ -85,12 +84,12 @@ impl Lazy {
     ) -> f64 {
         let pa = self.pose(space, pair.a);
         let pb = self.pose(space, pair.b);
-        let ea = space.element(pair.a);
-        let eb = space.element(pair.b);
-        let bound = ea.distance_bound(&pa, eb, &pb);
-        if bound >= exact_below {
-            return bound;
-        }
-        signed_distance(&pa, &ea.geometry, &pb, &eb.geometry).unwrap_or(bound)
+        measure(
+            &pa,
+            space.element(pair.a),
+            &pb,
+            space.element(pair.b),
+            exact_below,
+        )
     }
 }

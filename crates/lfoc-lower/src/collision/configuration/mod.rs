@@ -248,11 +248,7 @@ impl<'a> ConfigurationSpace<'a> {
     fn distance(&self, pair: &Pair, placed: &Placed, exact_below: f64) -> f64 {
         let (pa, ea) = self.side(pair.a, placed);
         let (pb, eb) = self.side(pair.b, placed);
-        let bound = ea.distance_bound(pa, eb, pb);
-        if bound >= exact_below {
-            return bound;
-        }
-        signed_distance(pa, &ea.geometry, pb, &eb.geometry).unwrap_or(bound)
+        measure(pa, ea, pb, eb, exact_below)
     }
 
     fn named(&self, side: Side) -> Named {
@@ -392,4 +388,14 @@ impl ConfigSpace for ConfigurationSpace<'_> {
             depth: -d,
         })
     }
+}
+
+/// A lower bound on the signed distance (m) of two placed elements: exact when the bounding
+/// spheres' bound is below `exact_below`, the bound otherwise.
+fn measure(pa: &Pose, ea: &Element, pb: &Pose, eb: &Element, exact_below: f64) -> f64 {
+    let bound = ea.distance_bound(pa, eb, pb);
+    if bound >= exact_below {
+        return bound;
+    }
+    signed_distance(pa, &ea.geometry, pb, &eb.geometry).unwrap_or(bound)
 }
