@@ -45,7 +45,7 @@ use super::stages::Failure;
 use super::start::Ends;
 use crate::collision::{CollisionWorld, ConfigurationSpace, RobotModel, Timeline};
 use crate::plan::{HandPlan, JointPath, JointPoint, JointSegment, TransitKind, TransitPath};
-use crate::planner::{self, ConfigSpace, Conflict, Options};
+use crate::planner::{self, ConfigSpace, Conflict, Options, Search};
 
 /// Samples along a straight transit at which the deepest overlap is looked for, for the error.
 const CONFLICT_SAMPLES: usize = 64;
@@ -59,14 +59,25 @@ pub(super) enum Corners {
     Stop,
 }
 
-/// The extension step (joint-space norm) of the second search when the first finds no path.
-const NARROW_STEP: f64 = 0.2;
+/// The searches of a transit (joint-space step, samples), each on the same sample sequence: a
+/// short first search with the planner's step; then, for a narrow end (Fetch's tucked home
+/// rejects most 0.6 rad extensions: no path in 2000 samples where 0.2 rad steps found one in
+/// 129-269), short steps; then the whole first search. Before, the two searches of 2000 spent
+/// the first whole on an end it could not leave; the cost of no path at all is 10% more.
+const SEARCHES: [(f64, usize); 3] = [(0.6, 400), (0.2, 2000), (0.6, 2000)];
 
-/// The planner's budgets in the pipeline: its defaults without corner cutting, which would
-/// multiply the waypoints the smooth timing passes through (step 3 of the module doc).
+/// The planner's budgets in the pipeline: the searches above, without corner cutting, which
+/// would multiply the waypoints the smooth timing passes through (step 3 of the module doc).
 fn planner_options() -> Options {
+    let [(step, samples), rest @ ..] = SEARCHES;
     Options {
+        step,
+        samples,
         smoothing: 0,
+        then: rest
+            .iter()
+            .map(|&(step, samples)| Search { step, samples })
+            .collect(),
         ..Options::default()
     }
 }
@@ -260,21 +271,8 @@ fn plan_from_the_narrow_end(
     goal: &[f64],
     reverse: bool,
 ) -> Result<planner::Path, planner::PlanError> {
-    use planner::PlanError::{GoalInvalid, NoPath, StartInvalid};
-    // A narrow end (Fetch's tucked home) rejects most 0.6 rad extensions: one more search with
-    // short steps before giving up.
-    let plan = |a: &[f64], b: &[f64]| match planner::plan(space, a, b, &planner_options()) {
-        Err(NoPath { .. }) => planner::plan(
-            space,
-            a,
-            b,
-            &Options {
-                step: NARROW_STEP,
-                ..planner_options()
-            },
-        ),
-        other => other,
-    };
+    use planner::PlanError::{GoalInvalid, StartInvalid};
+    let plan = |a: &[f64], b: &[f64]| planner::plan(space, a, b, &planner_options());
     if !reverse {
         return plan(start, goal);
     }

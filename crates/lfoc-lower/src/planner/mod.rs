@@ -139,6 +139,20 @@ pub struct Options {
     pub shortcuts: usize,
     /// Rounds of corner cutting after shortcutting.
     pub smoothing: usize,
+    /// Further searches when the first finds no path, tried in order: each grows fresh trees
+    /// from the same ends and joint-by-joint branches with its own step and budget, on the
+    /// sample sequence of `seed` from its start (so a search's path does not depend on the
+    /// budgets before it). Empty by default.
+    pub then: Vec<Search>,
+}
+
+/// One more RRT-Connect search (`Options::then`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Search {
+    /// Longest extension toward a sample.
+    pub step: f64,
+    /// Iterations before this search gives up.
+    pub samples: usize,
 }
 
 impl Default for Options {
@@ -149,6 +163,7 @@ impl Default for Options {
             step: 0.6,
             shortcuts: 60,
             smoothing: 2,
+            then: Vec::new(),
         }
     }
 }
@@ -203,14 +218,38 @@ pub fn plan<S: ConfigSpace + ?Sized>(
             nodes: 0,
         });
     }
+    let first = Search {
+        step: options.step,
+        samples: options.samples,
+    };
+    let branches = || [from_start.clone(), from_goal.clone()];
     let mut rng = SplitMix64::new(options.seed);
-    let found = rrt::connect(
-        space,
-        (start, goal),
-        [from_start, from_goal],
-        options,
-        &mut rng,
-    )?;
+    let mut result = rrt::connect(space, (start, goal), branches(), &first, &mut rng);
+    for search in &options.then {
+        let Err(PlanError::NoPath { samples: spent, .. }) = result else {
+            break;
+        };
+        rng = SplitMix64::new(options.seed);
+        result = match rrt::connect(space, (start, goal), branches(), search, &mut rng) {
+            Ok(found) => Ok(rrt::Found {
+                samples: spent + found.samples,
+                ..found
+            }),
+            Err(PlanError::NoPath {
+                samples,
+                start_nodes,
+                goal_nodes,
+                gap,
+            }) => Err(PlanError::NoPath {
+                samples: spent + samples,
+                start_nodes,
+                goal_nodes,
+                gap,
+            }),
+            Err(other) => Err(other),
+        };
+    }
+    let found = result?;
     let waypoints = smooth::shortcut(space, found.waypoints, options.shortcuts, &mut rng);
     let mut waypoints = smooth::greedy(space, &waypoints);
     for _ in 0..options.smoothing {

@@ -4,7 +4,7 @@
 
 use lfoc_core::rng::SplitMix64;
 
-use super::{distance, lerp, ConfigSpace, Options, PlanError};
+use super::{distance, lerp, ConfigSpace, PlanError, Search};
 
 /// A path through the two trees, start to goal, before shortcutting.
 pub(super) struct Found {
@@ -96,23 +96,23 @@ fn squared(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
-/// Grow the two trees until they meet, at most `options.samples` iterations. `branches` are
+/// Grow the two trees until they meet, at most `search.samples` iterations. `branches` are
 /// configurations joined to the start and to the goal by valid edges, the trees' first nodes
 /// after their roots.
 pub(super) fn connect<S: ConfigSpace + ?Sized>(
     space: &S,
     (start, goal): (&[f64], &[f64]),
     branches: [Vec<Vec<f64>>; 2],
-    options: &Options,
+    search: &Search,
     rng: &mut SplitMix64,
 ) -> Result<Found, PlanError> {
     let bounds = space.bounds();
-    let step = options.step;
+    let step = search.step;
     // trees[0] grows from the start, trees[1] from the goal; `a` is the one that extends.
     let [from_start, from_goal] = branches;
     let mut trees = [Tree::new(start, from_start), Tree::new(goal, from_goal)];
     let mut sample = vec![0.0; bounds.len()];
-    for i in 0..options.samples {
+    for i in 0..search.samples {
         for (x, &(lo, hi)) in sample.iter_mut().zip(bounds) {
             *x = rng.uniform(lo, hi);
         }
@@ -146,7 +146,7 @@ pub(super) fn connect<S: ConfigSpace + ?Sized>(
         .map(|p| distance(p, &trees[1].q[trees[1].nearest(p)]))
         .fold(f64::INFINITY, f64::min);
     Err(PlanError::NoPath {
-        samples: options.samples,
+        samples: search.samples,
         start_nodes: trees[0].q.len(),
         goal_nodes: trees[1].q.len(),
         gap,

@@ -25,6 +25,18 @@
 //! exact distances where the robot comes close to something and almost nothing elsewhere. A step
 //! below `MIN_STEP` of the segment, or more than `MAX_PLACEMENTS` placements, is not trusted: the
 //! segment is rejected, never accepted unproven.
+//!
+//! # The band rule
+//!
+//! A pair's limit `δ` is a band of tolerated overlap, not a place to go. A pair that approaches
+//! it is looked at after ever shorter steps, `(d + δ) / r` with `d → −δ`, and would take hundreds
+//! of placements to reach `MIN_STEP` (the planner's tree extensions toward an obstacle did, and
+//! were most of a compile's time). So the check also rejects a segment as soon as a measured
+//! pair is deeper in the band than it was at the segment's start (`d < min(0, d₀) −
+//! BAND_NOISE`): a motion that starts clear may not enter the band, one that starts touching (a
+//! held object on its support) may not press deeper. That only rejects more (the check stays
+//! conservative: never true for an invalid segment), and a segment that does pass never
+//! overlaps by more than `δ` anywhere, by the step bound above.
 
 use std::collections::BinaryHeap;
 
@@ -56,6 +68,11 @@ const MIN_STEP: f64 = 1e-7;
 
 /// Most placements (forward kinematics) one motion check makes before it gives up (rejects).
 const MAX_PLACEMENTS: usize = 20_000;
+
+/// How much deeper (m) than at a segment's start a pair may be measured inside the contact band
+/// before the motion check calls the segment a move into contact: far below the band
+/// (`CONTACT_TOLERANCE`, 1 mm), above the distance queries' noise at touching shapes.
+const BAND_NOISE: f64 = 1e-5;
 
 /// Why the space cannot be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -336,6 +353,10 @@ impl ConfigSpace for ConfigurationSpace<'_> {
             .iter()
             .map(|p| p.levers.iter().zip(&delta).map(|(l, d)| l * d.abs()).sum())
             .collect();
+        // Per pair, the floor its measured distance may not go below: its limit, and, once it
+        // has been measured at the segment's start, no deeper into the contact band than it
+        // started (the band rule in the module doc).
+        let mut floor: Vec<Option<f64>> = vec![None; self.pairs.len()];
         let mut q = a.to_vec();
         let mut lazy = Lazy::new(self);
         for _ in 0..MAX_PLACEMENTS {
@@ -356,7 +377,8 @@ impl ConfigSpace for ConfigurationSpace<'_> {
                 due.pop();
                 let p = &self.pairs[pair];
                 let d = lazy.distance(self, p, EXACT_RANGE);
-                if d < -p.limit {
+                let deepest = *floor[pair].get_or_insert(d.min(0.0) - BAND_NOISE);
+                if d < -p.limit || d < deepest {
                     return false;
                 }
                 let rate = rates[pair];
