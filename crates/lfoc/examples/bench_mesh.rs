@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use lfoc::check;
+use lfoc::collision::Until;
 use lfoc::library::Library;
 use lfoc::lower::pipeline::{collision_stage, compile, Options, Request};
 use lfoc::robot::meshes::{LoadOptions, MemoryCache, NoCache};
@@ -160,7 +161,8 @@ fn main() {
                 let mut verdict = String::new();
                 for _ in 0..runs {
                     let clock = Instant::now();
-                    let r = collision_stage(&program, target, &out.plan, &path, &trajectory);
+                    let until = Until::End;
+                    let r = collision_stage(&program, target, &out.plan, &path, &trajectory, until);
                     times.push(clock.elapsed());
                     verdict = match r {
                         Ok(c) => format!(

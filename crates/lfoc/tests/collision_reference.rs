@@ -15,8 +15,9 @@ use std::collections::BTreeMap;
 
 use lfoc::checked::{Grasped, Object, ObjectId, Scene, Shape, Support, Surface, SurfaceId};
 use lfoc::collision::{
-    check_exhaustive, check_model, segment_end_times, Body, ClearanceReport, CollisionError,
-    CollisionWorld, Held, Interval, RobotModel, Timeline, CONTACT_TOLERANCE, REPORT_TOLERANCE,
+    check_exhaustive, check_model, check_model_until, segment_end_times, Body, ClearanceReport,
+    CollisionError, CollisionWorld, Held, Interval, RobotModel, Timeline, Until, CONTACT_TOLERANCE,
+    DEPTH_STEP, REPORT_TOLERANCE,
 };
 use lfoc::geometry::{pose, Pose, Quat, Unit, Vec3};
 use lfoc::library::Library;
@@ -32,8 +33,11 @@ use lfoc::trajectory::Trajectory;
 type Checked = Result<ClearanceReport, CollisionError>;
 
 /// Collision depths are the deepest sampled overlap, sampled at least every contact tolerance of
-/// motion: two sound checks may differ by that plus the reporting tolerance.
-const DEPTH_TOLERANCE: f64 = CONTACT_TOLERANCE + REPORT_TOLERANCE + 1e-9;
+/// motion and inside a collision every `DEPTH_STEP` of its depth: two sound checks may differ by
+/// that step plus the reporting tolerance.
+fn depth_tolerance(depth: f64) -> f64 {
+    (depth * DEPTH_STEP).max(CONTACT_TOLERANCE) + REPORT_TOLERANCE + 1e-9
+}
 
 /// Compare the fast check's verdict with the reference's; the differences, one line each.
 fn compare(case: &str, fast: &Checked, reference: &Checked) -> Vec<String> {
@@ -85,7 +89,7 @@ fn compare(case: &str, fast: &Checked, reference: &Checked) -> Vec<String> {
             for (k, e) in &rc {
                 match fc.get(k) {
                     None => out.push(format!("{case}: missed {k:?} ({e:.6} m deep)")),
-                    Some(d) if (d - e).abs() > DEPTH_TOLERANCE => {
+                    Some(d) if (d - e).abs() > depth_tolerance(d.max(*e)) => {
                         out.push(format!("{case} {k:?}: depth {d:.6}, reference {e:.6}"))
                     }
                     Some(_) => {}
@@ -108,12 +112,13 @@ fn compare(case: &str, fast: &Checked, reference: &Checked) -> Vec<String> {
     out
 }
 
-#[test]
-fn the_check_agrees_with_the_exhaustive_reference_on_every_compiled_example() {
+/// One bundled target's share; each target has a test of its own below, so that the harness
+/// runs them side by side.
+fn the_check_agrees_with_the_exhaustive_reference_on_the_examples_on(name: &str) {
     let library = Library::standard();
     let mut compared = 0;
     let mut problems = Vec::new();
-    for name in Target::bundled_names() {
+    {
         let target = Target::bundled(name).expect("bundled").expect("loads");
         let model = RobotModel::new(&target).expect("robot model");
         let mut retargeter = Retargeter::new(target).expect("bundled chain");
@@ -142,8 +147,30 @@ fn the_check_agrees_with_the_exhaustive_reference_on_every_compiled_example() {
             compared += 1;
         }
     }
-    assert!(compared >= 8, "only {compared} compiled examples compared");
+    assert!(
+        compared >= 4,
+        "{name}: only {compared} compiled examples compared"
+    );
     assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+#[test]
+fn the_check_agrees_with_the_exhaustive_reference_on_every_compiled_example_on_fetch() {
+    the_check_agrees_with_the_exhaustive_reference_on_the_examples_on("fetch");
+}
+
+#[test]
+fn the_check_agrees_with_the_exhaustive_reference_on_every_compiled_example_on_nextage() {
+    the_check_agrees_with_the_exhaustive_reference_on_the_examples_on("nextage");
+}
+
+#[test]
+fn every_bundled_target_has_its_reference_test() {
+    assert_eq!(
+        Target::bundled_names(),
+        ["fetch", "nextage"],
+        "a new bundled target needs its own reference test here"
+    );
 }
 
 /// A random joint path near the arm's comfortable start, the fingers moving between the open
@@ -264,6 +291,36 @@ fn scene_and_timeline(t: &Target, trajectory: &Trajectory) -> (CollisionWorld, T
     (world, Timeline { intervals })
 }
 
+/// The check that stops at the first collision (the lowering search's) against the whole
+/// check: the same report when clear; when not, one collision, in the whole check's first
+/// colliding segment, between two bodies the whole check finds there, no deeper than it finds.
+fn first_agrees(case: &str, first: &Checked, whole: &Checked) -> Vec<String> {
+    match (first, whole) {
+        (Ok(f), Ok(w)) if f == w => vec![],
+        (Err(CollisionError::Collisions(f)), Err(CollisionError::Collisions(w))) => {
+            let segment = w.iter().map(|c| c.segment).min();
+            match f.as_slice() {
+                [c] if Some(c.segment) == segment
+                    && w.iter().any(|o| {
+                        o.segment == c.segment
+                            && o.a.body == c.a.body
+                            && o.b.body == c.b.body
+                            && c.depth <= o.depth + 1e-9
+                    }) =>
+                {
+                    vec![]
+                }
+                _ => vec![format!(
+                    "{case}: first collision {f:?}, the whole check's first segment {segment:?}"
+                )],
+            }
+        }
+        _ => vec![format!(
+            "{case}: the check to the first collision gives another verdict"
+        )],
+    }
+}
+
 #[test]
 fn the_check_agrees_with_the_exhaustive_reference_on_random_trajectories() {
     let mut problems = Vec::new();
@@ -290,6 +347,14 @@ fn the_check_agrees_with_the_exhaustive_reference_on_random_trajectories() {
                 );
             }
             problems.extend(compare(&format!("{name} seed {seed}"), &fast, &reference));
+            let first = check_model_until(
+                &world,
+                &model,
+                &trajectory,
+                &timeline,
+                Until::FirstCollision,
+            );
+            problems.extend(first_agrees(&format!("{name} seed {seed}"), &first, &fast));
         }
     }
     // The seeds give both verdicts, so both comparisons are exercised.

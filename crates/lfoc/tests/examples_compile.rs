@@ -38,15 +38,16 @@ use std::path::PathBuf;
 ///   Fetch's elbow; none is built yet.
 const KNOWN_UNREACHABLE: &[(&str, &str)] = &[("fetch", "drawer"), ("nextage", "drawer")];
 
-#[test]
-fn every_example_compiles_on_every_bundled_target() {
+/// One bundled target's share; each target has a test of its own below, so that the harness
+/// runs them side by side.
+fn every_example_compiles_on(name: &str) {
     let files = examples::paths();
     assert!(
         files.len() >= 5,
         "expected the five examples, found {files:?}"
     );
     let mut failures = Vec::new();
-    for name in Target::bundled_names() {
+    {
         let target = Target::load(&DiskWorld, name).expect("bundled target loads");
         let mut retargeter = Retargeter::new(target).expect("bundled chain");
         for file in &files {
@@ -83,11 +84,30 @@ fn every_example_compiles_on_every_bundled_target() {
     assert!(regressions.is_empty(), "newly failing: {regressions:?}");
     let fixed: Vec<_> = KNOWN_UNREACHABLE
         .iter()
-        .filter(|p| !failed.contains(p))
+        .filter(|p| p.0 == name && !failed.contains(p))
         .collect();
     assert!(
         fixed.is_empty(),
         "now compiling, remove from KNOWN_UNREACHABLE: {fixed:?}"
+    );
+}
+
+#[test]
+fn every_example_compiles_on_fetch() {
+    every_example_compiles_on("fetch");
+}
+
+#[test]
+fn every_example_compiles_on_nextage() {
+    every_example_compiles_on("nextage");
+}
+
+#[test]
+fn every_bundled_target_has_its_examples_test() {
+    assert_eq!(
+        Target::bundled_names(),
+        ["fetch", "nextage"],
+        "a new bundled target needs its own examples test here"
     );
 }
 

@@ -66,8 +66,9 @@ const KNOWN_COLLIDING: &[(&str, &str, &str)] = &[
     ("nextage", "drawer", "lazy"),
 ];
 
-#[test]
-fn every_grasp_type_compiles_with_every_task_kind_on_every_bundled_target() {
+/// One bundled target's share of the test; each target has a test of its own below, so that
+/// the harness runs them side by side (`every_bundled_target_is_tested` keeps the list whole).
+fn every_grasp_type_compiles_with_every_task_kind_on(name: &str) {
     let examples = examples::texts();
     let used: BTreeSet<String> = examples.iter().flat_map(|(_, s)| task_kinds(s)).collect();
     for kind in [
@@ -81,7 +82,7 @@ fn every_grasp_type_compiles_with_every_task_kind_on_every_bundled_target() {
     let mut failures = Vec::new();
     let mut compiled = 0;
     let mut deepest = 0.0_f64;
-    for name in Target::bundled_names() {
+    {
         let target = Target::load(&DiskWorld, name).expect("bundled target loads");
         let mut retargeter = Retargeter::new(target).expect("bundled chain");
         for (stem, source) in &examples {
@@ -138,9 +139,29 @@ fn every_grasp_type_compiles_with_every_task_kind_on_every_bundled_target() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-    assert_eq!(compiled, 2 * 5 * 3 - KNOWN_COLLIDING.len());
+    let known = KNOWN_COLLIDING.iter().filter(|k| k.0 == name).count();
+    assert_eq!(compiled, 5 * 3 - known, "{name}");
     eprintln!(
-        "the hand at most {:.2} mm into what it grasps",
+        "{name}: the hand at most {:.2} mm into what it grasps",
         deepest * 1e3
+    );
+}
+
+#[test]
+fn every_grasp_type_compiles_with_every_task_kind_on_fetch() {
+    every_grasp_type_compiles_with_every_task_kind_on("fetch");
+}
+
+#[test]
+fn every_grasp_type_compiles_with_every_task_kind_on_nextage() {
+    every_grasp_type_compiles_with_every_task_kind_on("nextage");
+}
+
+#[test]
+fn every_bundled_target_is_tested() {
+    assert_eq!(
+        Target::bundled_names(),
+        ["fetch", "nextage"],
+        "a new bundled target needs its own grasp-type test here"
     );
 }

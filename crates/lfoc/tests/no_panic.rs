@@ -139,17 +139,14 @@ fn mutated_programs_parse_and_check_without_panicking() {
     println!("{runs} mutated programs checked");
 }
 
-#[test]
-fn mutated_programs_compile_or_fail_without_panicking() {
+/// Compiling is the slow reader: few mutations, on the shortest examples, one test each (so
+/// that the harness runs them side by side), each with its own seed.
+fn mutated_example_compiles_or_fails_without_panicking(example: &str, seed: u64) {
     let target = Target::load(&DiskWorld, "fetch").unwrap();
     let mut retargeter = Retargeter::new(target).unwrap();
-    let mut rng = SplitMix64::new(16);
+    let mut rng = SplitMix64::new(seed);
     let (mut compiled, mut runs) = (0, 0);
-    // Compiling is the slow reader: few mutations, on the shortest examples.
-    for (name, text) in examples()
-        .into_iter()
-        .filter(|(n, _)| n == "place_on_plate" || n == "drawer")
-    {
+    for (name, text) in examples().into_iter().filter(|(n, _)| n == example) {
         let budget = mutations(12);
         for i in (0..).take_while(|&i| budget.more(i)) {
             let mutated = mutate(&text, &mut rng);
@@ -161,7 +158,18 @@ fn mutated_programs_compile_or_fail_without_panicking() {
             runs += 1;
         }
     }
+    assert!(runs > 0, "no example named {example}");
     println!("{compiled} of {runs} mutated programs compiled");
+}
+
+#[test]
+fn mutated_place_on_plate_compiles_or_fails_without_panicking() {
+    mutated_example_compiles_or_fails_without_panicking("place_on_plate", 16);
+}
+
+#[test]
+fn mutated_drawer_compiles_or_fails_without_panicking() {
+    mutated_example_compiles_or_fails_without_panicking("drawer", 17);
 }
 
 #[test]

@@ -463,8 +463,9 @@ fn cli_writes_the_program_or_nothing() {
     }
 }
 
-#[test]
-fn observed_programs_compile_on_both_robots() {
+/// One bundled target's share; each target has a test of its own below, so that the harness
+/// runs them side by side.
+fn observed_programs_compile_on(target: &str) {
     // What observation writes is what `lfoc compile` lowers: each round-tripped demonstration
     // compiles, reachable and collision-free, on every bundled target.
     use lfoc::lower::pipeline::{compile_with, Options};
@@ -500,7 +501,7 @@ fn observed_programs_compile_on_both_robots() {
     let mut failures = Vec::new();
     for (name, want, options) in demos {
         let (_, text) = round_trip(&want, &options);
-        for target in Target::bundled_names() {
+        {
             let t = Target::load(&lfoc::world::DiskWorld, target).expect("bundled target");
             let mut r = Retargeter::new(t).expect("chain");
             let result = compile_with(&text, &mut r, &Options::default());
@@ -570,4 +571,24 @@ fn observed_programs_compile_on_both_robots() {
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+fn observed_programs_compile_on_fetch() {
+    observed_programs_compile_on("fetch");
+}
+
+#[test]
+fn observed_programs_compile_on_nextage() {
+    observed_programs_compile_on("nextage");
+}
+
+#[test]
+fn every_bundled_target_has_its_observed_programs_test() {
+    use lfoc::robot::target::Target;
+    assert_eq!(
+        Target::bundled_names(),
+        ["fetch", "nextage"],
+        "a new bundled target needs its own observed-programs test here"
+    );
 }

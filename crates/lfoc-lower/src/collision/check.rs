@@ -46,6 +46,18 @@
 //! timeline's [`Allowance`]s) are measured the same way: their deepest overlap is found within
 //! the tolerance, and an overlap deeper than the allowance is a collision.
 //!
+//! # Collisions
+//!
+//! A pair deeper than its limit is a collision; the check goes on only to find its deepest
+//! overlap (the report's depth and time): a trajectory that collides has no clearance to report.
+//! Between two checks at depths `p₁` and `p₂` with at most `g` of relative motion between them,
+//! the pair is nowhere deeper than `(p₁ + p₂ + g) / 2 ≤ max(p₁, p₂) + g / 2`; so its next check
+//! comes after [`DEPTH_STEP`] of its depth in motion (at least the contact tolerance), and the
+//! reported depth is the deepest within 5% of it (or half the tolerance). A hand 8 cm in the
+//! table is looked at every 8 mm of its motion, not every millimetre. Whether it leaves the
+//! collision and comes back in between does not matter: a body pair's collision in a segment is
+//! one finding, from its first instant, which the schedule before the overlap finds.
+//!
 //! # Exemptions
 //!
 //! None but one, by construction: an unbounded surface is cut at the front of the robot's
@@ -68,11 +80,22 @@ use super::robot::RobotModel;
 use super::scene::CollisionWorld;
 use super::stand::scene_elements;
 use super::timeline::{Allowance, Interval, Timeline};
-use super::{CONTACT_TOLERANCE, EXACT_RANGE, REPORT_TOLERANCE};
+use super::{CONTACT_TOLERANCE, DEPTH_STEP, EXACT_RANGE, REPORT_TOLERANCE};
 
 /// A floor under every step (s), so that time always advances in floating point; far below any
 /// step the bound gives for real limits (1 mm at 10 m/s is 100 µs).
 const MIN_STEP: f64 = 1e-9;
+
+/// How far a check goes (`check_model_until`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Until {
+    /// The whole trajectory: every collision, each with its deepest overlap.
+    End,
+    /// The first collision found, where it was found: all a search among candidates needs to
+    /// know of one that fails (where it first does), at a fraction of the cost when a hand
+    /// goes deep into a table for seconds.
+    FirstCollision,
+}
 
 /// One side of a pair: a robot element, an element of the held body, or a scene element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -124,6 +147,7 @@ pub(super) struct Checker<'a> {
     scene_elements: Vec<Vec<Element>>,
     queries: usize,
     exhaustive: bool,
+    until: Until,
 }
 
 /// Check a timed trajectory of `robot` in `world` against the task semantics of `timeline`.
@@ -134,7 +158,21 @@ pub fn check_model(
     trajectory: &Trajectory,
     timeline: &Timeline,
 ) -> Result<ClearanceReport, CollisionError> {
-    run(world, robot, trajectory, timeline, false)
+    run(world, robot, trajectory, timeline, false, Until::End)
+}
+
+/// [`check_model`] that goes only as far as `until` says: with [`Until::FirstCollision`] a
+/// trajectory that collides yields its first collision found (its segment is the first that
+/// collides; its depth is where it was found, not the deepest), and one that does not yields
+/// the same report as [`check_model`].
+pub fn check_model_until(
+    world: &CollisionWorld,
+    robot: &RobotModel,
+    trajectory: &Trajectory,
+    timeline: &Timeline,
+    until: Until,
+) -> Result<ClearanceReport, CollisionError> {
+    run(world, robot, trajectory, timeline, false, until)
 }
 
 /// [`check_model`] the slow way, the reference the fast check is tested against
@@ -148,7 +186,7 @@ pub fn check_exhaustive(
     trajectory: &Trajectory,
     timeline: &Timeline,
 ) -> Result<ClearanceReport, CollisionError> {
-    run(world, robot, trajectory, timeline, true)
+    run(world, robot, trajectory, timeline, true, Until::End)
 }
 
 fn run(
@@ -157,6 +195,7 @@ fn run(
     trajectory: &Trajectory,
     timeline: &Timeline,
     exhaustive: bool,
+    until: Until,
 ) -> Result<ClearanceReport, CollisionError> {
     if !robot.accepts(trajectory.joint_names()) {
         return Err(CollisionError::Joints {
@@ -166,6 +205,7 @@ fn run(
     }
     let mut checker = Checker::new(world, robot, trajectory);
     checker.exhaustive = exhaustive;
+    checker.until = until;
     let mut collisions = Vec::new();
     let mut segments = Vec::new();
     let mut allowed = Vec::new();
@@ -174,6 +214,9 @@ fn run(
         segments.push(clearance);
         collisions.extend(found);
         allowed.extend(touched);
+        if until == Until::FirstCollision && !collisions.is_empty() {
+            break;
+        }
     }
     if !collisions.is_empty() {
         collisions.sort_by(|a: &Collision, b: &Collision| a.time.total_cmp(&b.time));
@@ -204,6 +247,7 @@ impl<'a> Checker<'a> {
             scene_elements,
             queries: 0,
             exhaustive: false,
+            until: Until::End,
         }
     }
 
@@ -307,7 +351,7 @@ impl Checker<'_> {
         let mut t = iv.start;
         // Whether some pair's schedule was set before the segment had an exact clearance.
         let mut blind = false;
-        loop {
+        'time: loop {
             let placed = self.place(t, &last_from_held, held_elements);
             for pair in pairs.iter_mut().filter(|p| p.next <= t) {
                 self.queries += 1;
@@ -368,11 +412,16 @@ impl Checker<'_> {
                         entry.depth = -d;
                         entry.deepest_time = t;
                     }
+                    if self.until == Until::FirstCollision {
+                        break 'time;
+                    }
                 }
                 // The gap the pair may close before its next check: it must not pass its
                 // collision limit unseen, and must not pass below the segment's best clearance
                 // (or above its deepest allowed overlap) by more than the reporting tolerance.
+                // A pair already in collision only has its depth to find (see "Collisions").
                 let gap = match pair.allowance {
+                    _ if d < -limit => (-d * DEPTH_STEP).max(CONTACT_TOLERANCE),
                     None => {
                         let best = match clearance.distance {
                             Some(b) if clearance.exact => b,
@@ -382,11 +431,7 @@ impl Checker<'_> {
                             .min((d - best + REPORT_TOLERANCE).max(REPORT_TOLERANCE))
                     }
                     Some(_) => {
-                        let to_limit = if d > -limit {
-                            d + limit
-                        } else {
-                            CONTACT_TOLERANCE
-                        };
+                        let to_limit = d + limit;
                         to_limit.min((d + pair.deepest + REPORT_TOLERANCE).max(REPORT_TOLERANCE))
                     }
                 };

@@ -59,7 +59,7 @@ mod stand;
 mod timeline;
 
 pub use causes::{causes, Cause};
-pub use check::{check_exhaustive, check_model};
+pub use check::{check_exhaustive, check_model, check_model_until, Until};
 pub use clearance::{clearance_at, ClearanceAt, ClearanceSample};
 pub use closing::CLOSING_DEPTH;
 pub use configuration::{
@@ -88,6 +88,12 @@ pub const CONTACT_TOLERANCE: f64 = 1e-3;
 /// below the deepest overlap of an allowed contact its reported depth may lie).
 pub const REPORT_TOLERANCE: f64 = 1e-3;
 
+/// Inside a collision a pair is next checked after this fraction of its depth in motion (at
+/// least [`CONTACT_TOLERANCE`]), so that a collision's reported depth is its deepest within 5%
+/// (or half the tolerance): a collision only has its depth left to find (`check.rs`,
+/// "Collisions").
+pub const DEPTH_STEP: f64 = 0.1;
+
 /// Pairs whose bounding spheres are farther apart than this (m) are advanced on the sphere
 /// bound alone; closer pairs get the exact distance.
 pub const EXACT_RANGE: f64 = 0.10;
@@ -100,6 +106,17 @@ pub fn check(
     trajectory: &Trajectory,
     timeline: &Timeline,
 ) -> Result<ClearanceReport, CollisionError> {
+    check_until(world, target, trajectory, timeline, Until::End)
+}
+
+/// [`check`] as far as `until` says ([`check_model_until`]).
+pub fn check_until(
+    world: &CollisionWorld,
+    target: &Target,
+    trajectory: &Trajectory,
+    timeline: &Timeline,
+    until: Until,
+) -> Result<ClearanceReport, CollisionError> {
     let robot = RobotModel::new(target)?;
-    check_model(world, &robot, trajectory, timeline)
+    check_model_until(world, &robot, trajectory, timeline, until)
 }

@@ -45,12 +45,29 @@ impl Collision {
              treated as contact",
             self.depth, self.deepest_time, self.segment, CONTACT_TOLERANCE
         ))
-        .with_help(
-            "add via points that keep the hand and what it holds clear of the obstacle, or \
-             change the approach direction",
+        .with_help(COLLISION_HELP)
+    }
+
+    /// The collision as the lowering search's finding ([`super::Until::FirstCollision`]):
+    /// where it begins, and no depth, which that check does not look for.
+    pub fn to_first_diagnostic(&self) -> Diagnostic {
+        Diagnostic::error(
+            "lfoc::collision::contact",
+            format!(
+                "{} collides with {} at t = {:.3} s",
+                self.a, self.b, self.time
+            ),
         )
+        .with_label(
+            self.origin.span,
+            format!("the motion of this task ({}) collides", self.label),
+        )
+        .with_help(COLLISION_HELP)
     }
 }
+
+const COLLISION_HELP: &str = "add via points that keep the hand and what it holds clear of the \
+                              obstacle, or change the approach direction";
 
 /// The smallest distance found during one segment, and between which bodies.
 #[derive(Clone, Debug, PartialEq)]

@@ -8,7 +8,7 @@ use super::posture_rank::{rank_grasps, GraspRank};
 use super::stages::{collision_stage, refine_and_time, start_shift, Failure};
 use super::start::Ends;
 use super::transits::Corners;
-use crate::collision::ClearanceReport;
+use crate::collision::{ClearanceReport, Until};
 use crate::plan::{GraspPosture, HandPlan, JointPath, TransitKind};
 use crate::retarget::Retargeter;
 use crate::trajectory::Trajectory;
@@ -156,7 +156,7 @@ pub fn search(
         rolls: vec![0; counts.len()],
         start: 0,
     };
-    let mut furthest: Option<Failure> = None;
+    let mut furthest: Option<(Failure, Option<Box<Motion>>)> = None;
     let mut attempts = 0;
     // Per failed candidate, the choice in words and its first diagnostic, for the final error.
     let mut tried: Vec<(String, Option<Diagnostic>)> = Vec::new();
@@ -191,7 +191,7 @@ pub fn search(
                     clearance,
                 });
             }
-            Err(failure) => {
+            Err((failure, motion)) => {
                 let blamed = blamed_grasp(plan, failure.segment);
                 tried.push((choice.describe(plan), failure.diagnostics.first().cloned()));
                 let key = failure.diagnostics.first().map(super::tried::cause_key);
@@ -202,9 +202,9 @@ pub fn search(
                 };
                 if furthest
                     .as_ref()
-                    .map_or(true, |f| failure.progress() > f.progress())
+                    .map_or(true, |(f, _)| failure.progress() > f.progress())
                 {
-                    furthest = Some(failure);
+                    furthest = Some((failure, motion));
                 }
                 if attempts >= max_attempts
                     || same.1 >= SAME_CAUSE_LIMIT
@@ -225,7 +225,20 @@ pub fn search(
             return without;
         }
     }
-    let mut diagnostics = furthest.map_or_else(Vec::new, |f| f.diagnostics);
+    // The failure reported, in full: a collision the search found by its first instant is
+    // checked again to the end (every segment and cause, each at its deepest).
+    let mut diagnostics = match furthest {
+        None => Vec::new(),
+        Some((f, None)) => f.diagnostics,
+        Some((f, Some(m))) => {
+            let (target, until) = (retargeter.target(), Until::End);
+            match collision_stage(program, target, &m.plan, &m.path, &m.trajectory, until) {
+                Err((full, _)) => full,
+                // The same motion collided when checked to its first collision.
+                Ok(_) => f.diagnostics,
+            }
+        }
+    };
     if attempts > 1 {
         if let Some(d) = diagnostics.first_mut() {
             d.notes.push(format!(
@@ -293,27 +306,41 @@ fn advance(choice: &mut Choice, counts: &[usize], blamed: Option<usize>) -> bool
 /// joint path, trajectory, largest deviation and clearance.
 type Attempt = (HandPlan, JointPath, Trajectory, (f64, f64), ClearanceReport);
 
+/// A candidate's timed motion: the plan it executes, its joint path and trajectory.
+struct Motion {
+    plan: HandPlan,
+    path: JointPath,
+    trajectory: Trajectory,
+}
+
 /// Lower one candidate: retarget from start variant `start`, lower the transits, time, refine,
 /// check collisions. When the collision check finds the first collision in a planned transit
 /// timed as one smooth motion, the candidate is lowered again resting at the planned
 /// waypoints, so that it executes the planner's polyline (`transits` module doc, step 3). A
 /// failure's segment is one of `plan`.
+///
+/// The check stops at the first collision (all the search needs of a candidate that fails);
+/// such a failure comes with its motion, so that the whole check can report it in full should
+/// it be the one reported.
 fn attempt(
     program: &checked::Program,
     retargeter: &mut Retargeter,
     plan: &HandPlan,
     start: usize,
     ends: &Ends,
-) -> Result<Attempt, Failure> {
+) -> Result<Attempt, (Failure, Option<Box<Motion>>)> {
     // At rest at every waypoint of a planned transit: the executed motion is then the
     // planner's polyline, which its conservative motion check proved collision-free
     // (a spline through the waypoints leaves it, and the check over time samples it).
     let mut corners = Corners::Stop;
     loop {
         let (executed, path, trajectory, deviation) =
-            refine_and_time(program, retargeter, plan, start, (ends, corners))?;
+            refine_and_time(program, retargeter, plan, start, (ends, corners))
+                .map_err(|f| (f, None))?;
         let shift = start_shift(&executed);
-        match collision_stage(program, retargeter.target(), &executed, &path, &trajectory) {
+        let target = retargeter.target();
+        let until = Until::FirstCollision;
+        match collision_stage(program, target, &executed, &path, &trajectory, until) {
             Ok(clearance) => return Ok((executed, path, trajectory, deviation, clearance)),
             Err((_, segment))
                 if corners == Corners::Pass
@@ -324,11 +351,17 @@ fn attempt(
                 corners = Corners::Stop;
             }
             Err((diagnostics, segment)) => {
-                return Err(Failure {
+                let failure = Failure {
                     diagnostics,
                     segment: segment.saturating_sub(shift),
                     timed: true,
-                })
+                };
+                let motion = Motion {
+                    plan: executed,
+                    path,
+                    trajectory,
+                };
+                return Err((failure, Some(Box::new(motion))));
             }
         }
     }

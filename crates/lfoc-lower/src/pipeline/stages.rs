@@ -11,7 +11,7 @@ use super::start::Ends;
 use super::transits::{transit_stage, Corners};
 use super::Options;
 use crate::collision::{
-    self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline,
+    self, segment_end_times, ClearanceReport, CollisionError, CollisionWorld, Timeline, Until,
 };
 use crate::emit::{self, Lowered};
 use crate::expand::{self, HandSpec, SkillLibrary, Sweep};
@@ -451,6 +451,7 @@ pub fn collision_stage(
     plan: &HandPlan,
     path: &JointPath,
     trajectory: &Trajectory,
+    until: Until,
 ) -> Result<ClearanceReport, (Vec<Diagnostic>, usize)> {
     let world = CollisionWorld::new(&program.scene)
         .map_err(|e| (CollisionError::Scene(e).to_diagnostics(), 0))?;
@@ -469,12 +470,20 @@ pub fn collision_stage(
         (vec![d], 0)
     })?;
     // The whole trajectory: the fingers' shapes follow the hand joints.
-    collision::check(&world, target, trajectory, &timeline).map_err(|e| {
+    collision::check_until(&world, target, trajectory, &timeline, until).map_err(|e| {
         let segment = match &e {
             CollisionError::Collisions(list) => list.iter().map(|c| c.segment).min().unwrap_or(0),
             _ => 0,
         };
-        (e.to_diagnostics(), segment)
+        let diagnostics = match &e {
+            CollisionError::Collisions(list) if until == Until::FirstCollision => list
+                .first()
+                .map(|c| c.to_first_diagnostic())
+                .into_iter()
+                .collect(),
+            _ => e.to_diagnostics(),
+        };
+        (diagnostics, segment)
     })
 }
 

@@ -72,9 +72,11 @@ pub(super) fn notes(tried: &[(String, Option<Diagnostic>)]) -> Vec<String> {
     }
     if causes.len() > CAUSES_SHOWN {
         let rest: usize = causes[CAUSES_SHOWN..].iter().map(|(_, m)| m.len()).sum();
+        let other = causes.len() - CAUSES_SHOWN;
         out.push(format!(
-            "and {rest} candidates that failed in {} other ways",
-            causes.len() - CAUSES_SHOWN
+            "and {rest} candidate{} that failed in {other} other way{}",
+            if rest == 1 { "" } else { "s" },
+            if other == 1 { "" } else { "s" },
         ));
     }
     out
