@@ -118,34 +118,32 @@ fn the_check_agrees_with_the_exhaustive_reference_on_the_examples_on(name: &str)
     let library = Library::standard();
     let mut compared = 0;
     let mut problems = Vec::new();
-    {
-        let target = Target::bundled(name).expect("bundled").expect("loads");
-        let model = RobotModel::new(&target).expect("robot model");
-        let mut retargeter = Retargeter::new(target).expect("bundled chain");
-        for file in examples::paths() {
-            let source = std::fs::read_to_string(&file).expect("example readable");
-            let (ast, _) = lfoc::syntax::parse(&source, &library);
-            let checked = lfoc::check::check(&source, &ast, &library, Default::default());
-            let program = checked.program.expect("the examples check");
-            let Ok(output) = lower(&program, &mut retargeter, &Options::default()) else {
-                continue; // tests/examples_compile.rs lists the examples that do not compile
-            };
-            let (path, trajectory) = (output.path.unwrap(), output.trajectory.unwrap());
-            let world = CollisionWorld::new(&program.scene).expect("scene");
-            let segments: Vec<usize> = path.points.iter().map(|p| p.segment).collect();
-            let ends = segment_end_times(
-                output.plan.segments.len(),
-                &segments,
-                trajectory.waypoint_times(),
-            );
-            let timeline = Timeline::from_plan(&program, &output.plan, &ends, &world).unwrap();
-            let case = format!("{name} {}", file.display());
-            let fast = check_model(&world, &model, &trajectory, &timeline);
-            assert!(fast.is_ok(), "{case}: compiled, so the check passed it");
-            let reference = check_exhaustive(&world, &model, &trajectory, &timeline);
-            problems.extend(compare(&case, &fast, &reference));
-            compared += 1;
-        }
+    let target = Target::bundled(name).expect("bundled").expect("loads");
+    let model = RobotModel::new(&target).expect("robot model");
+    let mut retargeter = Retargeter::new(target).expect("bundled chain");
+    for file in examples::paths() {
+        let source = std::fs::read_to_string(&file).expect("example readable");
+        let (ast, _) = lfoc::syntax::parse(&source, &library);
+        let checked = lfoc::check::check(&source, &ast, &library, Default::default());
+        let program = checked.program.expect("the examples check");
+        let Ok(output) = lower(&program, &mut retargeter, &Options::default()) else {
+            continue; // tests/examples_compile.rs lists the examples that do not compile
+        };
+        let (path, trajectory) = (output.path.unwrap(), output.trajectory.unwrap());
+        let world = CollisionWorld::new(&program.scene).expect("scene");
+        let segments: Vec<usize> = path.points.iter().map(|p| p.segment).collect();
+        let ends = segment_end_times(
+            output.plan.segments.len(),
+            &segments,
+            trajectory.waypoint_times(),
+        );
+        let timeline = Timeline::from_plan(&program, &output.plan, &ends, &world).unwrap();
+        let case = format!("{name} {}", file.display());
+        let fast = check_model(&world, &model, &trajectory, &timeline);
+        assert!(fast.is_ok(), "{case}: compiled, so the check passed it");
+        let reference = check_exhaustive(&world, &model, &trajectory, &timeline);
+        problems.extend(compare(&case, &fast, &reference));
+        compared += 1;
     }
     assert!(
         compared >= 4,

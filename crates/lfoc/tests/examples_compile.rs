@@ -47,27 +47,25 @@ fn every_example_compiles_on(name: &str) {
         "expected the five examples, found {files:?}"
     );
     let mut failures = Vec::new();
-    {
-        let target = Target::load(&DiskWorld, name).expect("bundled target loads");
-        let mut retargeter = Retargeter::new(target).expect("bundled chain");
-        for file in &files {
-            let source = std::fs::read_to_string(file).expect("example readable");
-            match compile_with(&source, &mut retargeter, &Options::default()) {
-                Ok(output) => assert!(
-                    output.trajectory.is_some() && !output.text().is_empty(),
-                    "{name} {}: no trajectory emitted",
-                    file.display()
-                ),
-                Err(diagnostics) => failures.push((
-                    name.to_string(),
-                    stem(file),
-                    diagnostics
-                        .iter()
-                        .map(|d| format!("{}: {}", d.code, d.message))
-                        .collect::<Vec<_>>()
-                        .join("; "),
-                )),
-            }
+    let target = Target::load(&DiskWorld, name).expect("bundled target loads");
+    let mut retargeter = Retargeter::new(target).expect("bundled chain");
+    for file in &files {
+        let source = std::fs::read_to_string(file).expect("example readable");
+        match compile_with(&source, &mut retargeter, &Options::default()) {
+            Ok(output) => assert!(
+                output.trajectory.is_some() && !output.text().is_empty(),
+                "{name} {}: no trajectory emitted",
+                file.display()
+            ),
+            Err(diagnostics) => failures.push((
+                name.to_string(),
+                stem(file),
+                diagnostics
+                    .iter()
+                    .map(|d| format!("{}: {}", d.code, d.message))
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            )),
         }
     }
     let failed: Vec<(&str, &str)> = failures

@@ -82,59 +82,57 @@ fn every_grasp_type_compiles_with_every_task_kind_on(name: &str) {
     let mut failures = Vec::new();
     let mut compiled = 0;
     let mut deepest = 0.0_f64;
-    {
-        let target = Target::load(&DiskWorld, name).expect("bundled target loads");
-        let mut retargeter = Retargeter::new(target).expect("bundled chain");
-        for (stem, source) in &examples {
-            for grasp_type in GRASP_TYPES {
-                let Some(program) = with_grasp_type(source, grasp_type) else {
-                    continue;
-                };
-                let known = KNOWN_COLLIDING.contains(&(name, stem.as_str(), grasp_type));
-                match compile_with(&program, &mut retargeter, &Options::default()) {
-                    Ok(output) => {
-                        assert!(output.trajectory.is_some(), "{name} {stem} {grasp_type}");
-                        // The hand on what it grasps, not in it (issue 20, item 2): every
-                        // contact of the hand with what it grasps or holds within the contact
-                        // tolerance, its approach, closing, carry, opening and departure.
-                        let clearance = output.clearance.as_ref().expect("a clearance report");
-                        for c in clearance.allowed.iter().filter(|c| c.why == "grasp") {
-                            if c.depth > CONTACT_TOLERANCE {
-                                failures.push(format!(
-                                    "{name} {stem} {grasp_type}: {} {} mm into {} in segment {} \
-                                     ({}) at t = {:.3} s",
-                                    c.a,
-                                    c.depth * 1e3,
-                                    c.b,
-                                    c.segment,
-                                    c.label,
-                                    c.time
-                                ));
-                            }
-                            deepest = deepest.max(c.depth);
-                        }
-                        if known {
+    let target = Target::load(&DiskWorld, name).expect("bundled target loads");
+    let mut retargeter = Retargeter::new(target).expect("bundled chain");
+    for (stem, source) in &examples {
+        for grasp_type in GRASP_TYPES {
+            let Some(program) = with_grasp_type(source, grasp_type) else {
+                continue;
+            };
+            let known = KNOWN_COLLIDING.contains(&(name, stem.as_str(), grasp_type));
+            match compile_with(&program, &mut retargeter, &Options::default()) {
+                Ok(output) => {
+                    assert!(output.trajectory.is_some(), "{name} {stem} {grasp_type}");
+                    // The hand on what it grasps, not in it (issue 20, item 2): every
+                    // contact of the hand with what it grasps or holds within the contact
+                    // tolerance, its approach, closing, carry, opening and departure.
+                    let clearance = output.clearance.as_ref().expect("a clearance report");
+                    for c in clearance.allowed.iter().filter(|c| c.why == "grasp") {
+                        if c.depth > CONTACT_TOLERANCE {
                             failures.push(format!(
-                                "{name} {stem} {grasp_type}: compiles now; remove it from \
-                                 KNOWN_COLLIDING"
+                                "{name} {stem} {grasp_type}: {} {} mm into {} in segment {} \
+                                 ({}) at t = {:.3} s",
+                                c.a,
+                                c.depth * 1e3,
+                                c.b,
+                                c.segment,
+                                c.label,
+                                c.time
                             ));
                         }
-                        compiled += 1;
+                        deepest = deepest.max(c.depth);
                     }
-                    Err(diagnostics)
-                        if known
-                            && diagnostics
-                                .iter()
-                                .all(|d| d.code == "lfoc::collision::contact") => {}
-                    Err(diagnostics) => failures.push(format!(
-                        "{name} {stem} {grasp_type}: {}",
-                        diagnostics
-                            .iter()
-                            .map(|d| format!("{}: {}", d.code, d.message))
-                            .collect::<Vec<_>>()
-                            .join("; ")
-                    )),
+                    if known {
+                        failures.push(format!(
+                            "{name} {stem} {grasp_type}: compiles now; remove it from \
+                             KNOWN_COLLIDING"
+                        ));
+                    }
+                    compiled += 1;
                 }
+                Err(diagnostics)
+                    if known
+                        && diagnostics
+                            .iter()
+                            .all(|d| d.code == "lfoc::collision::contact") => {}
+                Err(diagnostics) => failures.push(format!(
+                    "{name} {stem} {grasp_type}: {}",
+                    diagnostics
+                        .iter()
+                        .map(|d| format!("{}: {}", d.code, d.message))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                )),
             }
         }
     }

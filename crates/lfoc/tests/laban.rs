@@ -11,8 +11,15 @@
 //! smaller), and the report must say `in_cell`.
 #![allow(clippy::disallowed_methods)]
 
+#[path = "common/compiled.rs"]
+mod compiled;
+#[path = "common/examples.rs"]
+mod examples;
+
+use compiled::compile;
+
 use lfoc::laban::LabanDirection;
-use lfoc::lower::pipeline::{compile_with, Options, Output};
+use lfoc::lower::pipeline::Output;
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
@@ -22,8 +29,7 @@ use std::path::PathBuf;
 const CELL_RADIUS_DEG: f64 = 31.4;
 
 fn example(name: &str) -> String {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../../examples/{name}"));
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    examples::text(name)
 }
 
 /// `source` with its first `laban(...)` clause replaced by `upper`/`fore` (symbol names).
@@ -39,16 +45,6 @@ fn with_laban(source: &str, upper: &str, fore: &str) -> String {
         &source[..k],
         &source[close..]
     )
-}
-
-fn compile(retargeter: &mut Retargeter, source: &str) -> Output {
-    compile_with(source, retargeter, &Options::default()).unwrap_or_else(|d| {
-        panic!(
-            "{}: {:?}",
-            retargeter.target().name,
-            d.iter().map(|d| &d.message).collect::<Vec<_>>()
-        )
-    })
 }
 
 /// The arm's (upper arm, forearm) unit vectors at the first task's measured point.

@@ -3,27 +3,23 @@
 //! approaches is a note with the angles (never a failure of a reachable pose).
 #![allow(clippy::disallowed_methods)]
 
+#[path = "common/compiled.rs"]
+mod compiled;
+#[path = "common/examples.rs"]
+mod examples;
+
+use compiled::compile;
+
 use lfoc::geometry::Vec3;
 use lfoc::laban::LabanDirection;
-use lfoc::lower::pipeline::{compile_with, Options, Output};
+use lfoc::lower::pipeline::Output;
 use lfoc::retarget::Retargeter;
 use lfoc::robot::target::Target;
 use lfoc::world::DiskWorld;
 use std::path::PathBuf;
 
 fn example(name: &str) -> String {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../../examples/{name}"));
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
-fn compile(retargeter: &mut Retargeter, source: &str) -> Output {
-    compile_with(source, retargeter, &Options::default()).unwrap_or_else(|d| {
-        panic!(
-            "{}: {:?}",
-            retargeter.target().name,
-            d.iter().map(|d| &d.message).collect::<Vec<_>>()
-        )
-    })
+    examples::text(name)
 }
 
 fn angle_deg(a: &Vec3, b: &Vec3) -> f64 {

@@ -501,71 +501,69 @@ fn observed_programs_compile_on(target: &str) {
     let mut failures = Vec::new();
     for (name, want, options) in demos {
         let (_, text) = round_trip(&want, &options);
-        {
-            let t = Target::load(&lfoc::world::DiskWorld, target).expect("bundled target");
-            let mut r = Retargeter::new(t).expect("chain");
-            let result = compile_with(&text, &mut r, &Options::default());
-            if KNOWN_UNREACHABLE.contains(&(name, target)) {
-                if result.is_ok() {
-                    failures.push(format!(
-                        "{name} on {target} now compiles: remove it from KNOWN_UNREACHABLE"
-                    ));
-                }
-                continue;
+        let t = Target::load(&lfoc::world::DiskWorld, target).expect("bundled target");
+        let mut r = Retargeter::new(t).expect("chain");
+        let result = compile_with(&text, &mut r, &Options::default());
+        if KNOWN_UNREACHABLE.contains(&(name, target)) {
+            if result.is_ok() {
+                failures.push(format!(
+                    "{name} on {target} now compiles: remove it from KNOWN_UNREACHABLE"
+                ));
             }
-            match result {
-                Err(d) => {
-                    let at = d[0].labels.first().map_or("", |l| l.message.as_str());
+            continue;
+        }
+        match result {
+            Err(d) => {
+                let at = d[0].labels.first().map_or("", |l| l.message.as_str());
+                failures.push(format!(
+                    "{name} on {target}: {} ({at})\n{text}",
+                    d[0].message
+                ));
+            }
+            // The observed Labanotation reaches the arm (issue 16): every clause observation
+            // wrote is measured on the compiled arm, symbol for symbol, and ranked every
+            // grasp's candidates.
+            Ok(out) => {
+                let json: serde_json::Value =
+                    serde_json::from_str(&out.text()).expect("JSON output");
+                let measured: Vec<String> = json["laban"]
+                    .as_array()
+                    .expect("laban")
+                    .iter()
+                    .map(|e| {
+                        let symbol = |limb: &str| {
+                            let name = e[limb]["demonstrated"].as_str().expect("a symbol");
+                            lfoc::laban::LabanDirection::parse(name)
+                                .expect("a symbol name")
+                                .text()
+                        };
+                        format!(
+                            "laban(upper: {}, fore: {})",
+                            symbol("upper_arm"),
+                            symbol("forearm")
+                        )
+                    })
+                    .collect();
+                // The clauses of the tasks (a comment also quotes the arm at the start).
+                let written: Vec<&str> = text
+                    .lines()
+                    .map(|line| line.split("//").next().unwrap_or(""))
+                    .flat_map(|line| {
+                        line.match_indices("laban(").map(move |(k, _)| {
+                            &line[k..k + line[k..].find(')').expect("closed") + 1]
+                        })
+                    })
+                    .collect();
+                if measured != written {
                     failures.push(format!(
-                        "{name} on {target}: {} ({at})\n{text}",
-                        d[0].message
+                        "{name} on {target}: measured {measured:?}, observed {written:?}"
                     ));
                 }
-                // The observed Labanotation reaches the arm (issue 16): every clause observation
-                // wrote is measured on the compiled arm, symbol for symbol, and ranked every
-                // grasp's candidates.
-                Ok(out) => {
-                    let json: serde_json::Value =
-                        serde_json::from_str(&out.text()).expect("JSON output");
-                    let measured: Vec<String> = json["laban"]
-                        .as_array()
-                        .expect("laban")
-                        .iter()
-                        .map(|e| {
-                            let symbol = |limb: &str| {
-                                let name = e[limb]["demonstrated"].as_str().expect("a symbol");
-                                lfoc::laban::LabanDirection::parse(name)
-                                    .expect("a symbol name")
-                                    .text()
-                            };
-                            format!(
-                                "laban(upper: {}, fore: {})",
-                                symbol("upper_arm"),
-                                symbol("forearm")
-                            )
-                        })
-                        .collect();
-                    // The clauses of the tasks (a comment also quotes the arm at the start).
-                    let written: Vec<&str> = text
-                        .lines()
-                        .map(|line| line.split("//").next().unwrap_or(""))
-                        .flat_map(|line| {
-                            line.match_indices("laban(").map(move |(k, _)| {
-                                &line[k..k + line[k..].find(')').expect("closed") + 1]
-                            })
-                        })
-                        .collect();
-                    if measured != written {
-                        failures.push(format!(
-                            "{name} on {target}: measured {measured:?}, observed {written:?}"
-                        ));
-                    }
-                    let grasps = json["choice"]["grasps"].as_array().expect("grasps");
-                    if !written.is_empty() && grasps.iter().any(|g| g["laban"]["rank"].is_null()) {
-                        failures.push(format!(
-                            "{name} on {target}: a grasp not ranked: {grasps:?}"
-                        ));
-                    }
+                let grasps = json["choice"]["grasps"].as_array().expect("grasps");
+                if !written.is_empty() && grasps.iter().any(|g| g["laban"]["rank"].is_null()) {
+                    failures.push(format!(
+                        "{name} on {target}: a grasp not ranked: {grasps:?}"
+                    ));
                 }
             }
         }

@@ -38,3 +38,11 @@ pub fn texts() -> Vec<(String, String)> {
         })
         .collect()
 }
+
+/// The text of `examples/NAME` (NAME with its `.lfo`).
+pub fn text(name: &str) -> String {
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples")).join(name);
+    #[allow(clippy::disallowed_methods)]
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text
+}
