@@ -35,7 +35,8 @@ use std::path::PathBuf;
 ///   moving the drawer: a hook grasp whose tool point is the hook's crook (about 7 cm further
 ///   along the fingers than the grasp centre, so the hand sits 7 cm higher), closing the hook
 ///   before the approach (the open fingers are what reach the table), and an IK seed that lifts
-///   Fetch's elbow; none is built yet.
+///   Fetch's elbow; none is built yet. The error says that `approach -z` (a hook from above)
+///   compiles on both robots (tests/other_approach.rs); the example keeps its approach.
 const KNOWN_UNREACHABLE: &[(&str, &str)] = &[("fetch", "drawer"), ("nextage", "drawer")];
 
 /// One bundled target's share; each target has a test of its own below, so that the harness

@@ -8,6 +8,7 @@
 //! target), and [`lower`] starts from a checked program. The stages are in `stages`, the search
 //! over grasp rolls and first configurations in `choose`, scene estimates in `estimates`.
 
+mod approaches;
 mod choose;
 mod closing;
 mod estimates;
@@ -180,10 +181,24 @@ pub fn compile(world: &dyn World, request: &Request) -> Result<Output, Vec<Diagn
 
 /// Source text to output on a loaded target: parse, apply scene estimates, check, then
 /// [`lower`].
+///
+/// When the program does not lower, the error says whether another approach of the grasp at
+/// fault would (`approaches`): each is compiled as an edit of `source`.
 pub fn compile_with(
     source: &str,
     retargeter: &mut Retargeter,
     options: &Options,
+) -> Result<Output, Vec<Diagnostic>> {
+    compile_within(source, retargeter, options, Some(MAX_ATTEMPTS))
+}
+
+/// [`compile_with`] with at most `attempts` candidates per search; `None` is a smaller budget
+/// and no search for other approaches (the compile of one such alternative).
+fn compile_within(
+    source: &str,
+    retargeter: &mut Retargeter,
+    options: &Options,
+    attempts: Option<usize>,
 ) -> Result<Output, Vec<Diagnostic>> {
     let library = Library::standard();
     let (mut program, diagnostics) = lfoc_syntax::parse(source, &library);
@@ -197,7 +212,19 @@ pub fn compile_with(
     match checked.program {
         Some(p) if !diag::has_errors(&checked.diagnostics) => {
             arm_stage(retargeter.target(), &named_hands(&program))?;
-            lower(&p, retargeter, options)
+            let budget = attempts.unwrap_or(approaches::ALTERNATIVE_ATTEMPTS);
+            let mut diagnostics = match lower_within(&p, retargeter, options, budget) {
+                Err(d) if attempts.is_some() => d,
+                result => return result,
+            };
+            let target = retargeter.target().name.clone();
+            let note = approaches::note(source, &program, &p, &diagnostics, &target, |edited| {
+                compile_within(edited, retargeter, options, None).is_ok()
+            });
+            if let (Some(note), Some(first)) = (note, diagnostics.first_mut()) {
+                first.notes.push(note);
+            }
+            Err(diagnostics)
         }
         _ => Err(checked.diagnostics),
     }
@@ -230,6 +257,16 @@ pub fn lower(
     retargeter: &mut Retargeter,
     options: &Options,
 ) -> Result<Output, Vec<Diagnostic>> {
+    lower_within(program, retargeter, options, MAX_ATTEMPTS)
+}
+
+/// [`lower`] lowering at most `max_attempts` candidates.
+fn lower_within(
+    program: &checked::Program,
+    retargeter: &mut Retargeter,
+    options: &Options,
+    max_attempts: usize,
+) -> Result<Output, Vec<Diagnostic>> {
     let left = program.hand.laterality == checked::Laterality::Left;
     arm_stage(retargeter.target(), &[(left, None)])?;
     let (substituted, notes) = with_target_hand(program, retargeter.target());
@@ -256,7 +293,7 @@ pub fn lower(
     let ends = Ends::resolve(retargeter.target(), options.start.as_ref(), options.end)
         .map_err(|d| vec![d])?;
     transits::check_start(program, retargeter.target(), &plan, &ends)?;
-    let lowered = choose_with(program, retargeter, &plan, &ends)?;
+    let lowered = choose_within(program, retargeter, &plan, &ends, max_attempts)?;
     let target = retargeter.target();
     let render = Render::Trajectory {
         format: options.format,
