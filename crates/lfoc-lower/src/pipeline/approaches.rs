@@ -3,8 +3,9 @@
 //! which".
 //!
 //! The program fixes each grasp's approach; the search varies only the roll, raise and tilt
-//! around it. When every candidate fails in a grasp's tasks, the axis approaches the program did
-//! not state are tried in turn for that grasp (from above first, then the four horizontal
+//! around it. When the candidate reported fails in a grasp task (its pre-grasp, approach or
+//! closing: the approach is blocked), the axis approaches the program did not state are tried
+//! in turn for that grasp (from above first, then the four horizontal
 //! ones), each as the program's own text with that one clause changed, through the whole
 //! pipeline (parse, check, lower) with a smaller candidate budget. The first that compiles is
 //! named in a note on the error; when none does, the note says so, so that the user need not
@@ -35,14 +36,17 @@ fn curable(d: &Diagnostic) -> bool {
     d.code.starts_with("lfoc::collision::") || d.code.starts_with("lfoc::retarget::")
 }
 
-/// The grasp whose tasks hold the first diagnostic's place: the index of the program's task
-/// (`checked` and `ast` list the tasks alike) of the last grasp at or before it.
+/// The grasp task that holds the first diagnostic's place (its pre-grasp, approach or closing:
+/// where the stated approach is blocked), as an index into the program's tasks (`checked` and
+/// `ast` list them alike); `None` when the failure lies in another task (a carry that meets the
+/// robot's own body is not the approach's doing, and trying five approaches of a long program
+/// there only costs time).
 fn grasp_at_fault(program: &checked::Program, d: &Diagnostic) -> Option<usize> {
     let at = d.primary_span()?.start;
     let task = program.tasks.iter().position(|t| {
         t.origin.span.start <= at && at < t.origin.span.end.max(t.origin.span.start + 1)
     })?;
-    (0..=task).rev().find(|&k| program.tasks[k].kind == "grasp")
+    (program.tasks[task].kind == "grasp").then_some(task)
 }
 
 /// `source` with the approach of task `task` (the AST's) set to `spelling`: its value replaced,
